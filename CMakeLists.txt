@@ -1,0 +1,71 @@
+cmake_minimum_required(VERSION 3.24)
+# C is enabled as well as C++: SUNDIALS' OpenMP vector target links OpenMP::OpenMP_C.
+project(crownsph VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(CROWNSPH_WERROR "Treat compiler warnings as errors" OFF)
+option(CROWNSPH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(CROWNSPH_BUILD_TESTS "Build the GoogleTest suite" ON)
+
+find_package(SUNDIALS 6.4 REQUIRED)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(toml11 REQUIRED)
+find_package(OpenMP REQUIRED COMPONENTS C CXX)
+
+add_compile_options(-Wall -Wextra)
+if(CROWNSPH_WERROR)
+  add_compile_options(-Werror)
+endif()
+if(CROWNSPH_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# The version string and git commit go into every summary.json.
+execute_process(COMMAND git rev-parse --short HEAD
+  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE CROWNSPH_GIT_COMMIT
+  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT CROWNSPH_GIT_COMMIT)
+  set(CROWNSPH_GIT_COMMIT "unknown")
+endif()
+configure_file(src/version.hpp.in ${CMAKE_BINARY_DIR}/generated/crownsph/version.hpp @ONLY)
+
+add_library(crownsph_lib
+  src/scene/toml_reader.cpp
+  src/scene/scene.cpp
+  src/layout/layout.cpp
+  src/neighbours/cell_list.cpp
+  src/walls/walls.cpp
+  src/terms/colour.cpp
+  src/terms/velocity_gradient.cpp
+  src/terms/forces.cpp
+  src/terms/mls.cpp
+  src/rhs/rhs.cpp
+  src/integrators/predictor_corrector.cpp
+  src/integrators/factory.cpp
+  src/io/hdf5.cpp
+  src/io/output.cpp
+  src/analysis/diagnostics.cpp
+  src/run/simulation.cpp
+)
+set_target_properties(crownsph_lib PROPERTIES OUTPUT_NAME crownsph)
+target_include_directories(crownsph_lib PUBLIC include ${CMAKE_BINARY_DIR}/generated)
+target_link_libraries(crownsph_lib PUBLIC
+  SUNDIALS::arkode SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::nvecopenmp
+  Eigen3::Eigen hdf5::hdf5 toml11::toml11 OpenMP::OpenMP_CXX)
+
+add_executable(crownsph src/cli/main.cpp src/cli/progress.cpp)
+target_link_libraries(crownsph PRIVATE crownsph_lib)
+
+if(CROWNSPH_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,17 @@
+#pragma once
+// Per-frame diagnostics and blow-up detection on a fluid state (layout of rhs.hpp).
+#include <optional>
+#include <string>
+
+#include "crownsph/io/output.hpp"
+#include "crownsph/layout.hpp"
+
+namespace crownsph {
+
+DiagnosticsRow diagnose(const Layout& layout, const double* y, double rho0, double gravity);
+
+// The first thing wrong with the state, or nothing: a non-finite value, a density deviation
+// beyond max_dev, or a fluid particle outside the domain. Names the particle and its place.
+std::optional<std::string> find_blow_up(const Layout& layout, const double* y, double rho0, double max_dev);
+
+}  // namespace crownsph

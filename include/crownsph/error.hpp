@@ -1,0 +1,28 @@
+#pragma once
+// Errors that crownsph reports to its user. Each kind maps to one exit status (docs/running.md).
+#include <stdexcept>
+#include <string>
+
+namespace crownsph {
+
+// Bad scene input: names the file, the line and the key. Exit status 2.
+class InputError : public std::runtime_error {
+ public:
+  InputError(const std::string& file, int line, const std::string& key, const std::string& what)
+      : std::runtime_error(file + ":" + std::to_string(line) + ": " + key + ": " + what) {}
+};
+
+// A run that went unstable (non-finite values, density out of bounds, particle out of the
+// domain) or an integrator that failed. Exit status 3.
+class RunError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Failure of a library call (HDF5, SUNDIALS, the file system). Exit status 4.
+class SystemError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+}  // namespace crownsph

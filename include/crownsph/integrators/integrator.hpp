@@ -1,0 +1,51 @@
+#pragma once
+// What every integrator sees: a vector and functions. No integrator knows about SPH.
+#include <cstddef>
+#include <algorithm>
+#include <functional>
+#include <memory>
+#include <string>
+
+namespace crownsph {
+
+struct OdeProblem {
+  std::size_t size = 0;
+  // y' = f(t, y).
+  std::function<void(double t, const double* y, double* ydot)> rhs;
+  // The explicit stability bound on the step at the state of the last rhs evaluation [s].
+  std::function<double()> stable_dt;
+  // After every accepted step: may edit y in place (returns true if it did; the MLS
+  // re-initialisation) and may throw RunError to stop the run.
+  std::function<bool(double t, double* y, long step)> after_step;
+};
+
+struct IntegratorStats {
+  long steps = 0, rhs_evals = 0, error_test_failures = 0, stability_limited_steps = 0;
+  double dt_min = 0, dt_max = 0, dt_sum = 0;
+  double last_dt = 0;
+  void record_step(double dt, bool stability_limited) {
+    dt_min = steps == 0 ? dt : std::min(dt_min, dt);
+    dt_max = std::max(dt_max, dt);
+    dt_sum += dt;
+    last_dt = dt;
+    ++steps;
+    stability_limited_steps += stability_limited;
+  }
+  double dt_mean() const { return steps ? dt_sum / static_cast<double>(steps) : 0.0; }
+};
+
+class Integrator {
+ public:
+  virtual ~Integrator() = default;
+  virtual std::string name() const = 0;
+  // Advances to exactly t_stop (a stop time, not an interpolation).
+  virtual void advance_to(double t_stop) = 0;
+  virtual double time() const = 0;
+  virtual const double* state() const = 0;
+  const IntegratorStats& stats() const { return stats_; }
+
+ protected:
+  IntegratorStats stats_;
+};
+
+}  // namespace crownsph

@@ -1,0 +1,57 @@
+#pragma once
+// Particles generated from a Scene (MODEL.md sections 3 and 5): fluid on the square lattice,
+// wall R-particles on each wall line and I-particles behind it out to the kernel support.
+#include <cstdint>
+#include <vector>
+
+#include "crownsph/scene.hpp"
+
+namespace crownsph {
+
+enum class Kind : std::uint8_t { Fluid = 0, WallR = 1, WallI = 2 };
+
+struct Box {
+  double x_min, x_max, y_min, y_max;
+  bool contains(double x, double y) const { return x >= x_min && x <= x_max && y >= y_min && y <= y_max; }
+};
+
+// Initial fluid state, structure of arrays. Mass per particle m = rho0 d0^2 (per unit depth).
+struct FluidSet {
+  std::vector<double> x, y, u, v, rho;
+  double mass = 0.0;  // [kg/m]
+  std::size_t size() const { return x.size(); }
+};
+
+// Fixed wall particles. For an I-particle: its foot (the R-particle it extrapolates through),
+// its fluid probe point at distance d0 inside the fluid along the wall normal, and d_I/d_F.
+struct WallSet {
+  std::vector<double> x, y;
+  std::vector<Kind> kind;
+  std::vector<int> foot;          // R index (into this set) for I-particles, own index for R
+  std::vector<double> probe_x, probe_y, ratio;  // ratio = d_I/d_F
+  double mass = 0.0;
+  std::size_t size() const { return x.size(); }
+};
+
+// The wall lines after snapping to the lattice (absent walls are +-infinity).
+struct WallLines {
+  double left, right, bottom, top;
+};
+
+struct Layout {
+  FluidSet fluid;
+  WallSet walls;
+  WallLines lines;
+  Box domain;      // leaving it stops the run
+  Box search_box;  // the cell list's box: domain plus wall rows and one support
+  bool symmetry_plane = false;
+  double d0 = 0.0, h = 0.0;
+  int wall_rows = 0;  // I-rows behind each wall: ceil(2h/d0)
+};
+
+Layout make_layout(const Scene& scene);
+
+// Fluid particles past a wall line (they must never be: MODEL.md section 3).
+std::size_t count_past_walls(const Layout& layout, const double* x, const double* y, std::size_t n);
+
+}  // namespace crownsph

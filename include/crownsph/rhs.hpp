@@ -1,0 +1,80 @@
+#pragma once
+// The right-hand side f(t, y) of the ODE system for the fluid state y (MODEL.md section 2):
+// neighbour lists for the positions in y, wall values, then only the enabled terms.
+//
+// State layout (also the N_Vector's): five blocks of nf doubles, y = [x | y | u | v | rho].
+#include <array>
+#include <cstddef>
+
+#include "crownsph/kernel.hpp"
+#include "crownsph/layout.hpp"
+#include "crownsph/neighbours.hpp"
+#include "crownsph/particles.hpp"
+#include "crownsph/scene.hpp"
+#include "crownsph/terms.hpp"
+
+namespace crownsph {
+
+enum Pass : int { kPassSetup, kPassNeighbours, kPassWalls, kPassColour, kPassNormals, kPassGradients,
+                  kPassForces, kPassMls, kPassCount };
+inline constexpr std::array<const char*, kPassCount> kPassNames{
+    "setup", "neighbours", "walls", "colour", "normals", "gradients", "forces", "mls"};
+
+struct PassStats {
+  std::array<long, kPassCount> runs{};      // how often each pass ran
+  std::array<double, kPassCount> seconds{};  // wall time inside each
+};
+
+ModelParams model_params(const Scene& scene, const Layout& layout);
+
+class RightHandSide {
+ public:
+  RightHandSide(const ModelParams& params, const Layout& layout);
+
+  std::size_t n_fluid() const { return nf_; }
+  std::size_t state_size() const { return 5 * nf_; }
+
+  // f(t, y): reads only y (not t: the model is autonomous) and writes ydot.
+  void evaluate(double t, const double* y, double* ydot);
+
+  // Replaces the densities in y by the MLS densities (10) of that state.
+  MlsStats reinitialise_density(double* y);
+
+  // Fills the particle arrays (positions, walls, pressures) for state y, without the force
+  // sums; used by output to write wall values of a frame.
+  void prepare(const double* y);
+
+  // The explicit step bound at the state of the last evaluation (MODEL.md section 4).
+  struct Bounds {
+    double acoustic, force, viscous, capillary;
+    double min() const;
+  };
+  Bounds bounds(double cfl, double force_coeff, double viscous_coeff, double capillary_coeff) const;
+
+  const ParticleArrays& particles() const { return P_; }
+  const NeighbourList& neighbours() const { return nl_; }
+  const PassStats& stats() const { return stats_; }
+  const ForceInfo& last_info() const { return info_; }
+  const ModelParams& params() const { return mp_; }
+  long evaluations() const { return evaluations_; }
+
+ private:
+  void load(const double* y);
+  void make_ghosts();
+
+  ModelParams mp_;
+  const Layout& layout_;
+  CubicSpline kernel_;
+  std::size_t nf_;
+  ParticleArrays P_;
+  CellList cells_;
+  NeighbourList nl_;
+  ForceInfo info_;
+  PassStats stats_;
+  long evaluations_ = 0;
+};
+
+// Packs the initial fluid state into y (size 5 nf).
+void pack_initial_state(const FluidSet& fluid, double* y);
+
+}  // namespace crownsph

@@ -1,0 +1,109 @@
+#pragma once
+// A validated description of one run, in SI units (docs/scene-format.md lists every key).
+#include <array>
+#include <string>
+#include <vector>
+
+namespace crownsph {
+
+struct FluidProps {
+  double rho0 = 1000.0;   // reference density [kg/m^3]
+  double mu = 0.0;        // dynamic viscosity [Pa s]
+  double sigma = 0.0;     // surface tension coefficient [N/m]
+  double c = 0.0;         // speed of sound of the equation of state (1) [m/s]
+  double gravity = -9.81; // vertical gravitational acceleration [m/s^2]
+};
+
+struct DropSpec {
+  bool present = false;
+  double diameter = 0.0;                 // [m]
+  std::array<double, 2> center{0, 0};    // [m]; y is derived (one d0 above the film) unless given
+  bool center_y_given = false;
+  std::array<double, 2> velocity{0, 0};  // uniform velocity [m/s]
+  std::array<double, 4> velocity_gradient{0, 0, 0, 0};  // du/dx, du/dy, dv/dx, dv/dy [1/s]
+};
+
+struct FilmSpec {
+  bool present = false;
+  double thickness = 0.0;  // H [m]
+};
+
+struct BlockSpec {
+  std::array<double, 2> corner{0, 0};  // lower-left corner [m]
+  std::array<double, 2> size{0, 0};    // width, height [m]
+  std::array<double, 2> velocity{0, 0};
+  bool hydrostatic = true;
+  int line = 0;  // scene-file line, for error messages
+};
+
+struct DomainSpec {
+  double x_min = -1, x_max = 1, y_min = 0, y_max = 1;  // [m]
+  bool wall_bottom = false, wall_left = false, wall_right = false, wall_top = false;
+  bool symmetry_plane = false;  // mirror plane at x = 0 replacing the half x < 0
+};
+
+struct PhysicsSpec {
+  bool pressure = true, viscosity = true, artificial_viscosity = true, surface_tension = true,
+       gravity = true, xsph = true, mls = true;
+  int mls_every = 20;                 // steps between MLS re-initialisations (10)
+  double deviatoric = 1.0 / 3.0;      // trace factor of the strain rate: 1/3 (paper) or 1/2
+  double alpha_pi = 1.0, beta_pi = 1.0;  // artificial viscosity (6)
+  double xsph_epsilon = 0.5;          // XSPH (9)
+};
+
+struct IntegratorSpec {
+  std::string method = "pc";  // pc | arkode-erk | cvode-adams
+  std::string table = "DORMAND_PRINCE_7_4_5";
+  std::string controller = "PID";
+  double rtol = 1e-4;
+  double atol_scale = 1.0;   // absolute tolerances = atol_scale * rtol * (d0, U, rho0)
+  double dt = 0.0;           // fixed step [s]; 0 = adaptive
+  double cfl = 0.3;          // acoustic Courant number
+  double force_coeff = 0.25, viscous_coeff = 0.125, capillary_coeff = 0.25;
+  bool stability_limit = true;  // give ARKODE the explicit stability bound
+  int max_order = 12;        // CVODE Adams
+  std::string mls_mode = "hook";  // hook | reset (ARKODE only)
+  bool step_log = false;
+};
+
+struct OutputSpec {
+  double end_time = 0.0;            // [s]
+  std::vector<double> times;        // output times [s], ascending, the last one is end_time
+};
+
+struct LimitsSpec {
+  double max_density_deviation = 0.1;  // stop when max |rho/rho0 - 1| exceeds it
+  long max_particles = 5'000'000;
+};
+
+struct Derived {  // printed at start and echoed in summary.json
+  double U = 0.0;       // impact / reference speed [m/s]
+  double We = 0.0, Oh = 0.0, H_star = 0.0;
+  double h = 0.0;       // smoothing length [m]
+};
+
+struct Scene {
+  std::string file;      // where it came from
+  std::string name;      // file stem
+  std::string source;    // the merged TOML text (file plus overrides)
+  FluidProps fluid;
+  DropSpec drop;
+  FilmSpec film;
+  std::vector<BlockSpec> blocks;
+  DomainSpec domain;
+  double d0 = 0.0, h_over_d0 = 1.5;  // lattice spacing [m], h/d0
+  PhysicsSpec physics;
+  IntegratorSpec integrator;
+  OutputSpec output;
+  LimitsSpec limits;
+  Derived derived;
+  std::vector<std::string> warnings;  // legal but suspicious values, printed once
+  std::vector<std::string> notes;     // derived values worth printing
+};
+
+// Reads, overrides (each "a.b.c=value") and validates. Throws InputError.
+Scene load_scene(const std::string& path, const std::vector<std::string>& overrides = {});
+Scene load_scene_text(const std::string& text, const std::string& name,
+                      const std::vector<std::string>& overrides = {});
+
+}  // namespace crownsph

@@ -1,0 +1,58 @@
+#include "crownsph/diagnostics.hpp"
+
+#include <cmath>
+#include <sstream>
+
+namespace crownsph {
+
+DiagnosticsRow diagnose(const Layout& L, const double* y, double rho0, double gravity) {
+  const std::size_t n = L.fluid.size();
+  const double m = L.fluid.mass;
+  DiagnosticsRow r{};
+  r.n_fluid = n;
+  r.mass = m * static_cast<double>(n) * (L.symmetry_plane ? 2.0 : 1.0);  // whole drop, both halves
+  double ke = 0, pe = 0, dev = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double u = y[2 * n + i], v = y[3 * n + i];
+    ke += 0.5 * m * (u * u + v * v);
+    pe += -m * gravity * y[n + i];  // g < 0 points down: PE = m |g| y
+    dev = std::max(dev, std::abs(y[4 * n + i] / rho0 - 1.0));
+  }
+  const double k = L.symmetry_plane ? 2.0 : 1.0;
+  r.kinetic = k * ke;
+  r.potential = k * pe;
+  r.max_density_dev = dev;
+  r.past_walls = count_past_walls(L, y, y + n, n);
+  return r;
+}
+
+std::optional<std::string> find_blow_up(const Layout& L, const double* y, double rho0, double max_dev) {
+  const std::size_t n = L.fluid.size();
+  auto where = [&](std::size_t i) {
+    std::ostringstream s;
+    s << "fluid particle " << i << " at (" << y[i] << ", " << y[n + i] << ") m";
+    return s.str();
+  };
+  for (std::size_t i = 0; i < n; ++i) {
+    for (int f = 0; f < 5; ++f) {
+      if (!std::isfinite(y[f * n + i])) {
+        static const char* names[] = {"x", "y", "u", "v", "rho"};
+        return where(i) + ": non-finite " + names[f];
+      }
+    }
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    const double d = std::abs(y[4 * n + i] / rho0 - 1.0);
+    if (d > max_dev) {
+      std::ostringstream s;
+      s << where(i) << ": density deviation |rho/rho0 - 1| = " << d << " exceeds limits.max_density_deviation = "
+        << max_dev;
+      return s.str();
+    }
+  }
+  for (std::size_t i = 0; i < n; ++i)
+    if (!L.domain.contains(y[i], y[n + i])) return where(i) + ": left the domain";
+  return std::nullopt;
+}
+
+}  // namespace crownsph

@@ -1,0 +1,34 @@
+#include "progress.hpp"
+
+#include <unistd.h>
+
+#include <cstdio>
+
+namespace crownsph::cli {
+
+ProgressDisplay::ProgressDisplay() : tty_(isatty(fileno(stderr)) != 0) {}
+
+void ProgressDisplay::update(const Progress& p) {
+  const double interval = tty_ ? 0.2 : 5.0;
+  if (p.wall_seconds - last_print_ < interval) return;
+  last_print_ = p.wall_seconds;
+  const double frac = p.end_time > 0 ? p.t / p.end_time : 1.0;
+  const double rate = p.wall_seconds > 0 ? static_cast<double>(p.steps) / p.wall_seconds : 0.0;
+  const double eta = frac > 0 ? p.wall_seconds * (1.0 - frac) / frac : 0.0;
+  if (tty_) {
+    constexpr int kWidth = 30;
+    const int filled = static_cast<int>(frac * kWidth);
+    std::fprintf(stderr, "\r[%-*.*s] %5.1f%%  t = %.4g / %.4g s  %ld steps  %.0f steps/s  ETA %.0f s   ", kWidth,
+                 filled, "##############################", 100 * frac, p.t, p.end_time, p.steps, rate, eta);
+  } else {
+    std::fprintf(stderr, "progress: %5.1f%%  t = %.4g / %.4g s  %ld steps  %.0f steps/s  ETA %.0f s\n", 100 * frac,
+                 p.t, p.end_time, p.steps, rate, eta);
+  }
+  printed_ = true;
+}
+
+void ProgressDisplay::finish() {
+  if (tty_ && printed_) std::fprintf(stderr, "\n");
+}
+
+}  // namespace crownsph::cli

@@ -1,0 +1,19 @@
+#pragma once
+// Progress display: a bar on a terminal, a plain line every few seconds otherwise.
+#include "crownsph/simulation.hpp"
+
+namespace crownsph::cli {
+
+class ProgressDisplay {
+ public:
+  ProgressDisplay();
+  void update(const Progress& p);
+  void finish();
+
+ private:
+  bool tty_;
+  double last_print_ = -1e9;
+  bool printed_ = false;
+};
+
+}  // namespace crownsph::cli

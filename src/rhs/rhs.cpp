@@ -1,0 +1,205 @@
+#include "crownsph/rhs.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+#include "crownsph/walls.hpp"
+
+namespace crownsph {
+
+namespace {
+
+class PassTimer {  // adds the wall time of one pass to the statistics
+ public:
+  PassTimer(PassStats& s, Pass p) : s_(s), p_(p), t0_(omp_get_wtime()) {}
+  ~PassTimer() {
+    s_.seconds[p_] += omp_get_wtime() - t0_;
+    ++s_.runs[p_];
+  }
+
+ private:
+  PassStats& s_;
+  Pass p_;
+  double t0_;
+};
+
+}  // namespace
+
+ModelParams model_params(const Scene& s, const Layout& L) {
+  const auto& ph = s.physics;
+  return {s.fluid.rho0, s.fluid.c, s.fluid.mu, s.fluid.sigma, s.fluid.gravity, ph.alpha_pi, ph.beta_pi,
+          ph.xsph_epsilon, ph.deviatoric, L.h, L.d0, ph.pressure, ph.viscosity && s.fluid.mu > 0,
+          ph.artificial_viscosity, ph.surface_tension && s.fluid.sigma > 0, ph.gravity, ph.xsph, ph.mls};
+}
+
+void pack_initial_state(const FluidSet& f, double* y) {
+  const std::size_t n = f.size();
+  std::copy(f.x.begin(), f.x.end(), y);
+  std::copy(f.y.begin(), f.y.end(), y + n);
+  std::copy(f.u.begin(), f.u.end(), y + 2 * n);
+  std::copy(f.v.begin(), f.v.end(), y + 3 * n);
+  std::copy(f.rho.begin(), f.rho.end(), y + 4 * n);
+}
+
+RightHandSide::RightHandSide(const ModelParams& params, const Layout& layout)
+    : mp_(params), layout_(layout), kernel_(layout.h), nf_(layout.fluid.size()) {
+  const auto& W = layout.walls;
+  P_.nf = nf_;
+  P_.nw = W.size();
+  const std::size_t base = nf_ + P_.nw;
+  // Room for the largest possible ghost set (every particle mirrored): no allocation later.
+  const std::size_t cap = layout.symmetry_plane ? 2 * base : base;
+  for (auto* a : {&P_.x, &P_.y, &P_.u, &P_.v, &P_.rho, &P_.p, &P_.m, &P_.vol, &P_.colour, &P_.sxx, &P_.sxy,
+                  &P_.syy, &P_.txx, &P_.txy, &P_.tyy})
+    a->assign(cap, 0.0);
+  P_.kind.assign(cap, Kind::Fluid);
+  P_.ghost_source.reserve(base);
+  std::fill(P_.m.begin(), P_.m.begin() + nf_, layout.fluid.mass);
+  for (std::size_t k = 0; k < P_.nw; ++k) {
+    P_.x[nf_ + k] = W.x[k];
+    P_.y[nf_ + k] = W.y[k];
+    P_.m[nf_ + k] = W.mass;
+    P_.kind[nf_ + k] = W.kind[k];
+    P_.rho[nf_ + k] = mp_.rho0;
+    P_.vol[nf_ + k] = W.mass / mp_.rho0;
+  }
+}
+
+void RightHandSide::load(const double* y) {
+  PassTimer t(stats_, kPassSetup);
+  const std::size_t n = nf_;
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    P_.x[i] = y[i];
+    P_.y[i] = y[n + i];
+    P_.u[i] = y[2 * n + i];
+    P_.v[i] = y[3 * n + i];
+    P_.rho[i] = y[4 * n + i];
+    P_.p[i] = mp_.p_of_rho(P_.rho[i]);
+    P_.vol[i] = P_.m[i] / P_.rho[i];
+  }
+  make_ghosts();
+}
+
+// Mirror images of every particle within one support of the plane x = 0.
+void RightHandSide::make_ghosts() {
+  P_.ng = 0;
+  P_.ghost_source.clear();
+  if (!layout_.symmetry_plane) return;
+  const double reach = kernel_.support();
+  const std::size_t base = nf_ + P_.nw;
+  for (std::size_t s = 0; s < base; ++s)
+    if (P_.x[s] < reach) P_.ghost_source.push_back(static_cast<std::uint32_t>(s));
+  P_.ng = P_.ghost_source.size();
+  for (std::size_t g = 0; g < P_.ng; ++g) {
+    const std::uint32_t s = P_.ghost_source[g];
+    P_.kind[base + g] = P_.kind[s];
+    P_.m[base + g] = P_.m[s];
+  }
+  mirror_state(P_);
+}
+
+void RightHandSide::prepare(const double* y) {
+  load(y);
+  {
+    PassTimer t(stats_, kPassNeighbours);
+    cells_.build(P_.x.data(), P_.y.data(), P_.size(), layout_.search_box, kernel_.support());
+    build_neighbours(cells_, kernel_, P_.x.data(), P_.y.data(), P_.targets(), nl_);
+  }
+  if (P_.nw > 0) {
+    PassTimer t(stats_, kPassWalls);
+    update_walls(P_, layout_.walls, nl_, cells_, kernel_, mp_);
+    mirror_state(P_);  // wall images take the new wall values
+  }
+}
+
+void RightHandSide::evaluate(double /*t*/, const double* y, double* ydot) {
+  prepare(y);
+  if (mp_.surface_tension) {
+    {
+      PassTimer t(stats_, kPassColour);
+      colour_pass(P_, nl_);
+      mirror_colour(P_);
+    }
+    PassTimer t(stats_, kPassNormals);
+    surface_stress_pass(P_, nl_, mp_);
+    mirror_surface_stress(P_);
+  }
+  if (mp_.viscosity) {
+    PassTimer t(stats_, kPassGradients);
+    viscous_stress_pass(P_, nl_, mp_);
+    mirror_viscous_stress(P_);
+  }
+  PassTimer t(stats_, kPassForces);
+  info_ = force_pass(P_, nl_, mp_, ydot);
+  ++evaluations_;
+}
+
+MlsStats RightHandSide::reinitialise_density(double* y) {
+  prepare(y);
+  PassTimer t(stats_, kPassMls);
+  return mls_density(P_, nl_, kernel_, y + 4 * nf_);
+}
+
+double RightHandSide::Bounds::min() const { return std::min({acoustic, force, viscous, capillary}); }
+
+RightHandSide::Bounds RightHandSide::bounds(double cfl, double force_coeff, double viscous_coeff,
+                                            double capillary_coeff) const {
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  const double h = mp_.h;
+  Bounds b{inf, inf, inf, inf};
+  b.acoustic = cfl * h / (mp_.c + info_.max_phi);
+  if (info_.max_accel > 0) b.force = force_coeff * std::sqrt(h / info_.max_accel);
+  if (mp_.viscosity) b.viscous = viscous_coeff * mp_.rho0 * h * h / mp_.mu;
+  if (mp_.surface_tension)
+    b.capillary = capillary_coeff * std::sqrt(mp_.rho0 * h * h * h / (2.0 * std::numbers::pi * mp_.sigma));
+  return b;
+}
+
+// --- mirror images ---------------------------------------------------------------------
+
+namespace {
+template <class F>
+void for_ghosts(ParticleArrays& P, F&& f) {
+  const std::size_t base = P.nf + P.nw;
+  for (std::size_t g = 0; g < P.ng; ++g) f(base + g, P.ghost_source[g]);
+}
+}  // namespace
+
+void mirror_state(ParticleArrays& P) {
+  for_ghosts(P, [&](std::size_t g, std::size_t s) {
+    P.x[g] = -P.x[s];
+    P.y[g] = P.y[s];
+    P.u[g] = -P.u[s];
+    P.v[g] = P.v[s];
+    P.rho[g] = P.rho[s];
+    P.p[g] = P.p[s];
+    P.vol[g] = P.vol[s];
+  });
+}
+
+void mirror_colour(ParticleArrays& P) {
+  for_ghosts(P, [&](std::size_t g, std::size_t s) { P.colour[g] = P.colour[s]; });
+}
+
+void mirror_surface_stress(ParticleArrays& P) {
+  for_ghosts(P, [&](std::size_t g, std::size_t s) {
+    P.sxx[g] = P.sxx[s];
+    P.sxy[g] = -P.sxy[s];
+    P.syy[g] = P.syy[s];
+  });
+}
+
+void mirror_viscous_stress(ParticleArrays& P) {
+  for_ghosts(P, [&](std::size_t g, std::size_t s) {
+    P.txx[g] = P.txx[s];
+    P.txy[g] = -P.txy[s];
+    P.tyy[g] = P.tyy[s];
+  });
+}
+
+}  // namespace crownsph

@@ -1,0 +1,165 @@
+#include "crownsph/simulation.hpp"
+
+#include <omp.h>
+
+#include <cmath>
+#include <filesystem>
+#include <iomanip>
+#include <sstream>
+
+#include "crownsph/diagnostics.hpp"
+#include "crownsph/error.hpp"
+#include "crownsph/io/output.hpp"
+#include "crownsph/version.hpp"
+
+namespace crownsph {
+
+Simulation::Simulation(const Scene& scene) : scene_(scene), layout_(make_layout(scene)) {
+  rhs_ = std::make_unique<RightHandSide>(model_params(scene, layout_), layout_);
+}
+
+Frame Simulation::make_frame(const double* y, double t, long step, double dt) {
+  rhs_->prepare(y);  // wall values and pressures of this state
+  const auto& P = rhs_->particles();
+  const std::size_t n = P.nf + P.nw;
+  Frame f;
+  f.time = t;
+  f.step = step;
+  f.dt = dt;
+  f.id.resize(n);
+  f.kind.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    f.id[i] = static_cast<std::int64_t>(i);
+    f.kind[i] = static_cast<std::uint8_t>(P.kind[i]);
+  }
+  f.x.assign(P.x.begin(), P.x.begin() + n);
+  f.y.assign(P.y.begin(), P.y.begin() + n);
+  f.u.assign(P.u.begin(), P.u.begin() + n);
+  f.v.assign(P.v.begin(), P.v.begin() + n);
+  f.rho.assign(P.rho.begin(), P.rho.begin() + n);
+  f.p.assign(P.p.begin(), P.p.begin() + n);
+  return f;
+}
+
+RunResult Simulation::run(const RunOptions& opt) {
+  const double t_start = omp_get_wtime();
+  RunResult result;
+  result.status = "running";
+  write_summary(opt.out_dir, scene_, layout_, result);
+  OutputWriter out(opt.out_dir);
+  out.attribute("d0 [m]", layout_.d0);
+  out.attribute("h [m]", layout_.h);
+  out.attribute("symmetry_plane", layout_.symmetry_plane ? 1.0 : 0.0);
+  out.attribute("rho0 [kg/m^3]", scene_.fluid.rho0);
+  out.attribute("c [m/s]", scene_.fluid.c);
+  out.attribute("film_top [m]", scene_.film.present ? scene_.domain.y_min + scene_.film.thickness : scene_.domain.y_min);
+  const std::size_t nf = layout_.fluid.size();
+  std::vector<double> y0(5 * nf);
+  pack_initial_state(layout_.fluid, y0.data());
+  const auto& ig = scene_.integrator;
+  const double rho0 = scene_.fluid.rho0, g = scene_.physics.gravity ? scene_.fluid.gravity : 0.0;
+  const int mls_every = scene_.physics.mls ? scene_.physics.mls_every : 0;
+
+  OdeProblem pb;
+  pb.size = y0.size();
+  pb.rhs = [this](double t, const double* y, double* yd) { rhs_->evaluate(t, y, yd); };
+  pb.stable_dt = [this, &ig]() {
+    return rhs_->bounds(ig.cfl, ig.force_coeff, ig.viscous_coeff, ig.capillary_coeff).min();
+  };
+  pb.after_step = [&](double t, double* y, long step) {
+    if (auto bad = find_blow_up(layout_, y, rho0, scene_.limits.max_density_deviation)) {
+      std::ostringstream s;
+      s << "unstable at t = " << std::setprecision(6) << t << " s, step " << step << ": " << *bad;
+      throw RunError(s.str());
+    }
+    bool edited = false;
+    if (mls_every > 0 && step % mls_every == 0) {
+      rhs_->reinitialise_density(y);
+      ++result.mls_applications;
+      edited = true;
+    }
+    if (opt.on_progress) opt.on_progress({t, scene_.output.end_time, step, omp_get_wtime() - t_start});
+    return edited;
+  };
+
+  auto frame_out = [&](const double* y, double t, long step, double dt) {
+    out.write_frame(make_frame(y, t, step, dt));
+    DiagnosticsRow row = diagnose(layout_, y, rho0, g);
+    row.t = t;
+    row.step = step;
+    row.dt = dt;
+    row.wall_time = omp_get_wtime() - t_start;
+    out.write_diagnostics(row);
+  };
+
+  auto integrator = make_integrator(scene_, pb, y0.data(), 0.0);
+  frame_out(y0.data(), 0.0, 0, 0.0);
+  try {
+    for (double t_out : scene_.output.times) {
+      integrator->advance_to(t_out);
+      frame_out(integrator->state(), integrator->time(), integrator->stats().steps, integrator->stats().last_dt);
+    }
+    result.status = "finished";
+  } catch (const RunError& e) {
+    result.status = "unstable";
+    result.message = e.what();
+    result.exit_code = 3;
+    // The last state is kept as a final frame when it is still finite enough to write.
+    const double* y = integrator->state();
+    bool finite = true;
+    for (std::size_t k = 0; k < 2 * nf && finite; ++k) finite = std::isfinite(y[k]);
+    if (finite) frame_out(y, integrator->time(), integrator->stats().steps, integrator->stats().last_dt);
+  }
+  result.stats = integrator->stats();
+  result.wall_seconds = omp_get_wtime() - t_start;
+  const auto& ps = rhs_->stats();
+  for (int p = 0; p < kPassCount; ++p)
+    if (p != kPassMls) result.rhs_seconds += ps.seconds[p];
+  write_summary(opt.out_dir, scene_, layout_, result);
+  return result;
+}
+
+namespace {
+std::string json_str(const std::string& s) {
+  std::string o = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') o += '\\', o += c;
+    else if (c == '\n') o += "\\n";
+    else if (static_cast<unsigned char>(c) < 0x20) o += ' ';
+    else o += c;
+  }
+  return o + "\"";
+}
+std::string num(double v) {
+  if (!std::isfinite(v)) return "null";
+  std::ostringstream s;
+  s << std::setprecision(10) << v;
+  return s.str();
+}
+}  // namespace
+
+void write_summary(const std::string& dir, const Scene& s, const Layout& L, const RunResult& r) {
+  std::ostringstream j;
+  const auto& st = r.stats;
+  std::size_t n_r = 0;
+  for (auto k : L.walls.kind) n_r += (k == Kind::WallR);
+  j << "{\n  \"crownsph_version\": " << json_str(kVersion) << ",\n  \"git_commit\": " << json_str(kGitCommit)
+    << ",\n  \"scene_file\": " << json_str(s.file) << ",\n  \"status\": " << json_str(r.status)
+    << ",\n  \"message\": " << json_str(r.message) << ",\n  \"exit_code\": " << r.exit_code
+    << ",\n  \"particles\": {\"fluid\": " << L.fluid.size() << ", \"wall_R\": " << n_r
+    << ", \"wall_I\": " << L.walls.size() - n_r << "},\n  \"derived\": {\"U [m/s]\": " << num(s.derived.U)
+    << ", \"We\": " << num(s.derived.We) << ", \"Oh\": " << num(s.derived.Oh) << ", \"H_star\": "
+    << num(s.derived.H_star) << ", \"h [m]\": " << num(L.h) << ", \"c [m/s]\": " << num(s.fluid.c)
+    << ", \"mu [Pa s]\": " << num(s.fluid.mu) << ", \"film_thickness [m]\": " << num(s.film.thickness)
+    << ", \"drop_center [m]\": [" << num(s.drop.center[0]) << ", " << num(s.drop.center[1]) << "]"
+    << "},\n  \"integrator\": " << json_str(s.integrator.method) << ",\n  \"threads\": " << omp_get_max_threads()
+    << ",\n  \"steps\": " << st.steps << ",\n  \"rhs_evals\": " << st.rhs_evals
+    << ",\n  \"error_test_failures\": " << st.error_test_failures << ",\n  \"stability_limited_steps\": "
+    << st.stability_limited_steps << ",\n  \"dt_min\": " << num(st.dt_min) << ",\n  \"dt_mean\": "
+    << num(st.dt_mean()) << ",\n  \"dt_max\": " << num(st.dt_max) << ",\n  \"mls_applications\": "
+    << r.mls_applications << ",\n  \"wall_time_s\": " << num(r.wall_seconds) << ",\n  \"rhs_time_s\": "
+    << num(r.rhs_seconds) << ",\n  \"scene\": " << json_str(s.source) << "\n}\n";
+  write_file_atomically(dir + "/summary.json", j.str());
+}
+
+}  // namespace crownsph

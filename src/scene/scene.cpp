@@ -1,0 +1,413 @@
+// Scene files: TOML -> validated Scene. Units are SI throughout (docs/scene-format.md).
+#include "crownsph/scene.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "crownsph/error.hpp"
+#include "toml_reader.hpp"
+
+namespace crownsph {
+
+using scene_detail::TableReader;
+
+namespace {
+
+std::string fmt(double v) {
+  std::ostringstream s;
+  s.precision(4);
+  s << v;
+  return s.str();
+}
+
+void positive(TableReader& t, const std::string& key, double v) {
+  if (!(v > 0.0) || !std::isfinite(v)) t.fail(key, "must be a positive number, got " + fmt(v));
+}
+
+void non_negative(TableReader& t, const std::string& key, double v) {
+  if (!(v >= 0.0) || !std::isfinite(v)) t.fail(key, "must be >= 0, got " + fmt(v));
+}
+
+void one_of(TableReader& t, const std::string& key, const std::string& v,
+            std::initializer_list<const char*> allowed) {
+  std::string list;
+  for (const char* a : allowed) {
+    if (v == a) return;
+    list += std::string(list.empty() ? "" : ", ") + a;
+  }
+  t.fail(key, "'" + v + "' is not one of: " + list);
+}
+
+struct Paper {  // the paper's dimensionless groups, when a scene uses them
+  double We = 0, H_star = 0, Oh = 0;
+};
+
+Paper read_paper(TableReader& t) {
+  Paper p;
+  p.We = t.number("We", 0.0);
+  p.H_star = t.number("H_star", 0.0);
+  p.Oh = t.number("Oh", 0.0);
+  if (t.has("We")) positive(t, "We", p.We);
+  if (t.has("H_star")) positive(t, "H_star", p.H_star);
+  if (t.has("Oh")) positive(t, "Oh", p.Oh);
+  return p;
+}
+
+void read_fluid(TableReader& t, Scene& s, const Paper& paper, TableReader& paper_t) {
+  auto& f = s.fluid;
+  f.rho0 = t.number("rho0", f.rho0);
+  positive(t, "rho0", f.rho0);
+  f.sigma = t.number("sigma", 0.0);
+  non_negative(t, "sigma", f.sigma);
+  f.gravity = t.number("gravity", f.gravity);
+  if (paper.Oh > 0) {
+    if (t.has("mu")) paper_t.fail("Oh", "give either paper.Oh or fluid.mu, not both");
+  } else {
+    f.mu = t.number("mu", 0.0);
+    non_negative(t, "mu", f.mu);
+  }
+}
+
+void read_drop(TableReader& t, Scene& s, const Paper& paper, TableReader& paper_t) {
+  auto& d = s.drop;
+  d.present = t.present();
+  if (!d.present) {
+    if (paper.We > 0) paper_t.fail("We", "paper.We needs a [drop]");
+    return;
+  }
+  d.diameter = t.number("diameter");
+  positive(t, "diameter", d.diameter);
+  d.center[0] = 0.0;
+  if (t.has("center")) {
+    d.center = t.pair("center", d.center);
+    d.center_y_given = true;
+  }
+  const bool has_speed = t.has("speed"), has_vel = t.has("velocity");
+  if (has_speed && has_vel) t.fail("speed", "give either drop.speed or drop.velocity, not both");
+  if (paper.We > 0 && (has_speed || has_vel))
+    paper_t.fail("We", "give either paper.We or the drop's speed, not both");
+  if (has_speed) {
+    const double u = t.number("speed");
+    non_negative(t, "speed", u);
+    d.velocity = {0.0, -u};
+  }
+  if (has_vel) d.velocity = t.pair("velocity", d.velocity);
+  d.velocity_gradient = t.matrix2("velocity_gradient", d.velocity_gradient);
+}
+
+void read_film(TableReader& t, Scene& s, const Paper& paper, TableReader& paper_t) {
+  s.film.present = t.present();
+  if (!s.film.present) {
+    if (paper.H_star > 0) paper_t.fail("H_star", "paper.H_star needs a [film]");
+    return;
+  }
+  if (paper.H_star > 0) {
+    if (t.has("thickness")) paper_t.fail("H_star", "give either paper.H_star or film.thickness, not both");
+    return;
+  }
+  s.film.thickness = t.number("thickness");
+  positive(t, "thickness", s.film.thickness);
+}
+
+void read_blocks(TableReader& root, Scene& s) {
+  for (TableReader* b : root.array_of_tables("block")) {
+    BlockSpec blk;
+    blk.corner = b->pair("corner", {0, 0});
+    if (!b->has("size")) b->fail("size", "missing required key");
+    blk.size = b->pair("size", {0, 0});
+    if (!(blk.size[0] > 0 && blk.size[1] > 0)) b->fail("size", "width and height must be positive");
+    blk.velocity = b->pair("velocity", blk.velocity);
+    blk.hydrostatic = b->boolean("hydrostatic", blk.hydrostatic);
+    blk.line = b->line_of("size");
+    s.blocks.push_back(blk);
+  }
+}
+
+void read_domain(TableReader& t, Scene& s) {
+  auto& d = s.domain;
+  d.x_min = t.number("x_min");
+  d.x_max = t.number("x_max");
+  d.y_min = t.number("y_min", 0.0);
+  d.y_max = t.number("y_max");
+  if (!(d.x_max > d.x_min)) t.fail("x_max", "must be greater than x_min");
+  if (!(d.y_max > d.y_min)) t.fail("y_max", "must be greater than y_min");
+  for (const auto& w : t.strings("walls")) {
+    if (w == "bottom") d.wall_bottom = true;
+    else if (w == "left") d.wall_left = true;
+    else if (w == "right") d.wall_right = true;
+    else if (w == "top") d.wall_top = true;
+    else if (w == "tank") d.wall_bottom = d.wall_left = d.wall_right = true;
+    else t.fail("walls", "'" + w + "' is not one of: bottom, left, right, top, tank");
+  }
+  d.symmetry_plane = t.boolean("symmetry_plane", false);
+  if (d.symmetry_plane) {
+    if (d.x_min != 0.0) t.fail("x_min", "must be 0 with a symmetry plane (the plane is x = 0)");
+    if (d.wall_left) t.fail("walls", "a left wall and a symmetry plane exclude each other");
+  }
+}
+
+void read_resolution(TableReader& t, Scene& s) {
+  s.d0 = t.number("d0");
+  positive(t, "d0", s.d0);
+  s.h_over_d0 = t.number("h_over_d0", 1.5);
+  if (!(s.h_over_d0 >= 1.0)) t.fail("h_over_d0", "must be >= 1, got " + fmt(s.h_over_d0));
+}
+
+void read_physics(TableReader& t, Scene& s) {
+  auto& p = s.physics;
+  p.pressure = t.boolean("pressure", p.pressure);
+  p.viscosity = t.boolean("viscosity", p.viscosity);
+  p.artificial_viscosity = t.boolean("artificial_viscosity", p.artificial_viscosity);
+  p.surface_tension = t.boolean("surface_tension", p.surface_tension);
+  p.gravity = t.boolean("gravity", p.gravity);
+  p.xsph = t.boolean("xsph", p.xsph);
+  p.mls = t.boolean("mls", p.mls);
+  p.mls_every = t.integer("mls_every", p.mls_every);
+  if (p.mls_every < 1) t.fail("mls_every", "must be >= 1");
+  const std::string dev = t.string("deviatoric", "paper");
+  one_of(t, "deviatoric", dev, {"paper", "2d"});
+  p.deviatoric = dev == "paper" ? 1.0 / 3.0 : 0.5;
+  p.alpha_pi = t.number("alpha_pi", p.alpha_pi);
+  p.beta_pi = t.number("beta_pi", p.beta_pi);
+  non_negative(t, "alpha_pi", p.alpha_pi);
+  non_negative(t, "beta_pi", p.beta_pi);
+  p.xsph_epsilon = t.number("xsph_epsilon", p.xsph_epsilon);
+  if (!(p.xsph_epsilon >= 0 && p.xsph_epsilon <= 1)) t.fail("xsph_epsilon", "must lie in [0, 1]");
+}
+
+void read_integrator(TableReader& t, Scene& s) {
+  auto& i = s.integrator;
+  i.method = t.string("method", i.method);
+  one_of(t, "method", i.method, {"pc", "arkode-erk", "cvode-adams"});
+  i.table = t.string("table", i.table);
+  i.controller = t.string("controller", i.controller);
+  one_of(t, "controller", i.controller, {"PID", "PI", "I", "Gustafsson"});
+  i.rtol = t.number("rtol", i.rtol);
+  positive(t, "rtol", i.rtol);
+  i.atol_scale = t.number("atol_scale", i.atol_scale);
+  positive(t, "atol_scale", i.atol_scale);
+  i.dt = t.number("dt", i.dt);
+  non_negative(t, "dt", i.dt);
+  i.cfl = t.number("cfl", i.cfl);
+  positive(t, "cfl", i.cfl);
+  if (i.method == "arkode-erk" && !(i.cfl < 1.0))
+    t.fail("cfl", "must be below 1 for arkode-erk (ERKStepSetCFLFraction)");
+  i.force_coeff = t.number("force_coeff", i.force_coeff);
+  i.viscous_coeff = t.number("viscous_coeff", i.viscous_coeff);
+  i.capillary_coeff = t.number("capillary_coeff", i.capillary_coeff);
+  positive(t, "force_coeff", i.force_coeff);
+  positive(t, "viscous_coeff", i.viscous_coeff);
+  positive(t, "capillary_coeff", i.capillary_coeff);
+  i.stability_limit = t.boolean("stability_limit", i.stability_limit);
+  i.max_order = t.integer("max_order", i.max_order);
+  if (i.max_order < 1 || i.max_order > 12) t.fail("max_order", "must lie in 1..12");
+  i.mls_mode = t.string("mls_mode", i.mls_mode);
+  one_of(t, "mls_mode", i.mls_mode, {"hook", "reset"});
+  i.step_log = t.boolean("step_log", i.step_log);
+}
+
+void read_output(TableReader& t, Scene& s) {
+  auto& o = s.output;
+  o.end_time = t.number("end_time");
+  positive(t, "end_time", o.end_time);
+  if (t.has("times") && t.has("interval")) t.fail("interval", "give either output.times or output.interval");
+  if (t.has("times")) {
+    o.times = t.numbers("times");
+    if (o.times.empty()) t.fail("times", "must hold at least one time");
+    for (std::size_t k = 0; k < o.times.size(); ++k) {
+      if (!(o.times[k] > 0)) t.fail("times", "output times must be positive (t = 0 is always written)");
+      if (k > 0 && !(o.times[k] > o.times[k - 1])) t.fail("times", "output times must increase");
+    }
+    if (o.times.front() > o.end_time)
+      t.fail("end_time", "end time " + fmt(o.end_time) + " s is before the first output " +
+                             fmt(o.times.front()) + " s");
+    if (o.times.back() > o.end_time * (1 + 1e-12))
+      t.fail("times", "output time " + fmt(o.times.back()) + " s is after end_time");
+  } else {
+    const double dt = t.number("interval", o.end_time);
+    positive(t, "interval", dt);
+    if (dt > o.end_time * (1 + 1e-12))
+      t.fail("end_time", "end time " + fmt(o.end_time) + " s is before the first output " + fmt(dt) + " s");
+    const auto n = static_cast<long>(std::floor(o.end_time / dt * (1 + 1e-12)));
+    if (n > 100000) t.fail("interval", "more than 100000 output frames");
+    for (long k = 1; k <= n; ++k) o.times.push_back(std::min(k * dt, o.end_time));
+  }
+  if (o.times.back() < o.end_time * (1 - 1e-12)) o.times.push_back(o.end_time);
+  o.times.back() = o.end_time;
+}
+
+void read_limits(TableReader& t, Scene& s) {
+  s.limits.max_density_deviation = t.number("max_density_deviation", s.limits.max_density_deviation);
+  positive(t, "max_density_deviation", s.limits.max_density_deviation);
+  const double mp = t.number("max_particles", static_cast<double>(s.limits.max_particles));
+  positive(t, "max_particles", mp);
+  s.limits.max_particles = static_cast<long>(mp);
+}
+
+// Film top row y (lattice row y_min + n d0 with n = round(H/d0)).
+double film_top(const Scene& s) {
+  return s.domain.y_min + std::round(s.film.thickness / s.d0) * s.d0;
+}
+
+// Paper groups -> dimensional values; placement; reference speed; sound speed.
+void derive(Scene& s, const Paper& paper, TableReader& fluid_t) {
+  auto& f = s.fluid;
+  const double D = s.drop.diameter;
+  if (paper.We > 0) {
+    if (!(f.sigma > 0)) fluid_t.fail("sigma", "paper.We needs a positive fluid.sigma");
+    const double U = std::sqrt(paper.We * f.sigma / (f.rho0 * D));
+    s.drop.velocity = {0.0, -U};
+    s.notes.push_back("U = sqrt(We sigma/(rho0 D)) = " + fmt(U) + " m/s");
+  }
+  if (paper.H_star > 0) {
+    s.film.thickness = paper.H_star * D;
+    s.notes.push_back("H = H* D = " + fmt(s.film.thickness) + " m");
+  }
+  if (paper.Oh > 0) {
+    f.mu = paper.Oh * std::sqrt(f.sigma * f.rho0 * D);
+    s.notes.push_back("mu = Oh sqrt(sigma rho0 D) = " + fmt(f.mu) + " Pa s");
+  }
+  if (s.drop.present && !s.drop.center_y_given) {
+    const double surface = s.film.present ? film_top(s) : s.domain.y_min;
+    s.drop.center[1] = surface + s.d0 + 0.5 * D;
+  }
+  // Reference speed: impact speed, or the largest initial or free-fall speed.
+  double U = std::hypot(s.drop.velocity[0], s.drop.velocity[1]);
+  const auto& g = s.drop.velocity_gradient;
+  U = std::max(U, 0.5 * D * std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2] + g[3] * g[3]));
+  double height = s.film.present ? s.film.thickness : 0.0;
+  for (const auto& b : s.blocks) {
+    height = std::max(height, b.size[1]);
+    U = std::max(U, std::hypot(b.velocity[0], b.velocity[1]));
+  }
+  if (s.physics.gravity) U = std::max(U, std::sqrt(2.0 * std::abs(f.gravity) * height));
+  s.derived.U = U;
+  s.derived.h = s.h_over_d0 * s.d0;
+  if (s.drop.present && f.sigma > 0) {
+    s.derived.We = f.rho0 * U * U * D / f.sigma;
+    s.derived.Oh = f.mu / std::sqrt(f.sigma * f.rho0 * D);
+    s.derived.H_star = s.film.present ? s.film.thickness / D : 0.0;
+  }
+  if (fluid_t.has("c") && fluid_t.has("c_over_U"))
+    fluid_t.fail("c_over_U", "give either fluid.c or fluid.c_over_U, not both");
+  if (fluid_t.has("c")) {
+    f.c = fluid_t.number("c");
+    positive(fluid_t, "c", f.c);
+  } else {
+    const double k = fluid_t.number("c_over_U", 10.0);
+    positive(fluid_t, "c_over_U", k);
+    if (!(U > 0)) fluid_t.fail("c", "no reference speed to scale: give fluid.c in m/s");
+    f.c = k * U;
+    s.notes.push_back("c = " + fmt(k) + " U = " + fmt(f.c) + " m/s");
+  }
+  if (U > 0 && f.c < 10.0 * U)
+    s.warnings.push_back("fluid.c = " + fmt(f.c) + " m/s is under 10x the reference speed " + fmt(U) +
+                         " m/s: density errors ~ Mach^2 may exceed 1%");
+}
+
+void check_geometry(Scene& s, TableReader& drop_t, TableReader& film_t, TableReader& root) {
+  const auto& d = s.domain;
+  const double eps = 1e-9 * s.d0;
+  if (s.film.present) {
+    if (!d.wall_bottom) film_t.fail("thickness", "a film needs a bottom wall (domain.walls)");
+    if (s.film.thickness < s.d0 - eps)
+      film_t.fail("thickness", "film " + fmt(s.film.thickness) + " m is thinner than one particle spacing d0 = " +
+                                   fmt(s.d0) + " m");
+    const double rows = std::round(s.film.thickness / s.d0);
+    if (rows < 4)
+      s.warnings.push_back("film has only " + fmt(rows) + " particle rows (fewer than 4)");
+  }
+  if (s.drop.present) {
+    const double R = 0.5 * s.drop.diameter, cx = s.drop.center[0], cy = s.drop.center[1];
+    if (s.film.present && cy - R < film_top(s) + 0.5 * s.d0 - eps)
+      drop_t.fail(drop_t.has("center") ? "center" : "diameter", "the drop overlaps the film");
+    const double xlo = s.domain.symmetry_plane ? -d.x_max : d.x_min;
+    const bool wall_hit = (d.wall_bottom && cy - R < d.y_min + 0.5 * s.d0) ||
+                          (d.wall_top && cy + R > d.y_max - 0.5 * s.d0) ||
+                          (d.wall_left && cx - R < d.x_min + 0.5 * s.d0) ||
+                          (d.wall_right && cx + R > d.x_max - 0.5 * s.d0);
+    if (wall_hit) drop_t.fail(drop_t.has("center") ? "center" : "diameter", "the drop overlaps a wall");
+    if (cx - R < xlo || cx + R > d.x_max || cy - R < d.y_min || cy + R > d.y_max)
+      drop_t.fail(drop_t.has("center") ? "center" : "diameter", "the drop does not fit inside the domain");
+    if (s.domain.symmetry_plane && cx != 0.0 && cx - R < 0.0)
+      drop_t.fail("center", "with a symmetry plane the drop must sit on x = 0 or wholly in x > 0");
+  }
+  for (const auto& b : s.blocks) {
+    const bool inside = b.corner[0] >= d.x_min - eps && b.corner[0] + b.size[0] <= d.x_max + eps &&
+                        b.corner[1] >= d.y_min - eps && b.corner[1] + b.size[1] <= d.y_max + eps;
+    if (!inside) throw InputError(s.file, b.line, "block", "block does not fit inside the domain");
+  }
+  if (!s.drop.present && !s.film.present && s.blocks.empty())
+    root.fail("drop", "the scene has no liquid: give a [drop], a [film] or a [[block]]");
+}
+
+Scene build(const toml::value& root_value, const std::string& file, const std::string& source) {
+  Scene s;
+  s.file = file;
+  s.name = std::filesystem::path(file).stem().string();
+  s.source = source;
+  TableReader root(root_value, "", file);
+  root.string("title", "");
+  TableReader& paper_t = root.table("paper");
+  const Paper paper = read_paper(paper_t);
+  TableReader& fluid_t = root.table("fluid");
+  TableReader& drop_t = root.table("drop");
+  TableReader& film_t = root.table("film");
+  TableReader& res_t = root.table("resolution");
+  if (!res_t.present()) root.fail("resolution", "missing required table [resolution]");
+  TableReader& dom_t = root.table("domain");
+  if (!dom_t.present()) root.fail("domain", "missing required table [domain]");
+  TableReader& out_t = root.table("output");
+  if (!out_t.present()) root.fail("output", "missing required table [output]");
+
+  read_resolution(res_t, s);
+  read_fluid(fluid_t, s, paper, paper_t);
+  read_drop(drop_t, s, paper, paper_t);
+  read_film(film_t, s, paper, paper_t);
+  read_blocks(root, s);
+  read_domain(dom_t, s);
+  read_physics(root.table("physics"), s);
+  read_integrator(root.table("integrator"), s);
+  read_output(out_t, s);
+  read_limits(root.table("limits"), s);
+  derive(s, paper, fluid_t);
+  check_geometry(s, drop_t, film_t, root);
+  root.reject_unknown();
+  return s;
+}
+
+Scene load_from_stream(std::istream& in, const std::string& file, const std::vector<std::string>& overrides) {
+  toml::value root;
+  try {
+    root = toml::parse(in, file);
+  } catch (const toml::exception& e) {
+    // toml11's message spans several lines; the first names the problem.
+    std::string msg = e.what();
+    const auto nl = msg.find('\n');
+    msg = msg.substr(0, nl);
+    if (msg.rfind("[error] ", 0) == 0) msg = msg.substr(8);
+    throw InputError(file, static_cast<int>(e.location().line()), "(syntax)", msg);
+  }
+  for (std::size_t k = 0; k < overrides.size(); ++k)
+    scene_detail::apply_override(root, overrides[k], static_cast<int>(k + 1));
+  return build(root, file, toml::format(root));
+}
+
+}  // namespace
+
+Scene load_scene(const std::string& path, const std::vector<std::string>& overrides) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, 0, "(file)", "cannot open the scene file");
+  return load_from_stream(in, path, overrides);
+}
+
+Scene load_scene_text(const std::string& text, const std::string& name,
+                      const std::vector<std::string>& overrides) {
+  std::istringstream in(text);
+  return load_from_stream(in, name, overrides);
+}
+
+}  // namespace crownsph

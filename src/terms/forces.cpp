@@ -1,0 +1,102 @@
+// Continuity (4), momentum (8) and XSPH (9). The pair loop is compiled once per combination
+// of enabled terms, so a term that is off costs nothing inside the loop.
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <utility>
+
+#include "crownsph/terms.hpp"
+
+namespace crownsph {
+
+namespace {
+
+constexpr unsigned kPressure = 1, kViscous = 2, kArtVisc = 4, kSurface = 8, kXsph = 16;
+
+template <unsigned Mask>
+ForceInfo force_kernel(const ParticleArrays& P, const NeighbourList& nl, const ModelParams& mp, double* ydot) {
+  const std::size_t nf = P.nf;
+  double* dx = ydot;
+  double* dy = ydot + nf;
+  double* du = ydot + 2 * nf;
+  double* dv = ydot + 3 * nf;
+  double* drho = ydot + 4 * nf;
+  const double h = mp.h, eta2 = 0.01 * h * h, gy = mp.gravity_on ? mp.gravity : 0.0;
+  double max_phi = 0.0, max_acc = 0.0;
+#pragma omp parallel for schedule(static) reduction(max : max_phi, max_acc)
+  for (std::size_t i = 0; i < nf; ++i) {
+    const double xi = P.x[i], yi = P.y[i], ui = P.u[i], vi = P.v[i], ri = P.rho[i];
+    const double inv_ri2 = 1.0 / (ri * ri);
+    const double pi = P.p[i] * inv_ri2;
+    double txxi = 0, txyi = 0, tyyi = 0;
+    if constexpr ((Mask & kViscous) != 0) txxi = P.txx[i] * inv_ri2, txyi = P.txy[i] * inv_ri2, tyyi = P.tyy[i] * inv_ri2;
+    double sxxi = 0, sxyi = 0, syyi = 0;
+    if constexpr ((Mask & kSurface) != 0) sxxi = P.sxx[i] * inv_ri2, sxyi = P.sxy[i] * inv_ri2, syyi = P.syy[i] * inv_ri2;
+    double ax = 0, ay = 0, cont = 0, xu = 0, xv = 0;
+    for (std::uint32_t q = nl.offset[i]; q < nl.offset[i + 1]; ++q) {
+      const std::uint32_t j = nl.j[q];
+      const double gx = nl.gx[q], gyw = nl.gy[q], mj = P.m[j], rj = P.rho[j];
+      const double uij = ui - P.u[j], vij = vi - P.v[j];
+      const double xij = xi - P.x[j], yij = yi - P.y[j];
+      cont += P.vol[j] * (uij * gx + vij * gyw);  // (4)
+      const double inv_rj2 = 1.0 / (rj * rj);
+      double iso = 0.0;  // coefficient of I in (8)
+      if constexpr ((Mask & kPressure) != 0) iso -= pi + P.p[j] * inv_rj2;
+      const double ur = uij * xij + vij * yij;
+      const double phi = h * ur / (xij * xij + yij * yij + eta2);  // (6)
+      if (ur < 0) {
+        max_phi = std::max(max_phi, -phi);
+        if constexpr ((Mask & kArtVisc) != 0) {
+          const double rbar = 0.5 * (ri + rj);  // c_i = c_j = c
+          iso -= (-mp.alpha_pi * mp.c * phi + mp.beta_pi * phi * phi) / rbar;
+        }
+      }
+      double fx = iso * gx, fy = iso * gyw;
+      if constexpr ((Mask & kViscous) != 0) {
+        const double txx = txxi + P.txx[j] * inv_rj2, txy = txyi + P.txy[j] * inv_rj2, tyy = tyyi + P.tyy[j] * inv_rj2;
+        fx += txx * gx + txy * gyw;
+        fy += txy * gx + tyy * gyw;
+      }
+      if constexpr ((Mask & kSurface) != 0) {
+        const double sxx = sxxi + P.sxx[j] * inv_rj2, sxy = sxyi + P.sxy[j] * inv_rj2, syy = syyi + P.syy[j] * inv_rj2;
+        fx += sxx * gx + sxy * gyw;
+        fy += sxy * gx + syy * gyw;
+      }
+      ax += mj * fx;
+      ay += mj * fy;
+      if constexpr ((Mask & kXsph) != 0) {
+        const double k = mj * nl.w[q] / (0.5 * (ri + rj));  // (9)
+        xu += k * uij;
+        xv += k * vij;
+      }
+    }
+    ay += gy;
+    du[i] = ax;
+    dv[i] = ay;
+    drho[i] = ri * cont;
+    dx[i] = ui - mp.xsph_epsilon * xu;
+    dy[i] = vi - mp.xsph_epsilon * xv;
+    max_acc = std::max(max_acc, std::hypot(ax, ay));
+  }
+  return {max_phi, max_acc};
+}
+
+using Kernel = ForceInfo (*)(const ParticleArrays&, const NeighbourList&, const ModelParams&, double*);
+
+template <unsigned... M>
+constexpr std::array<Kernel, sizeof...(M)> make_table(std::integer_sequence<unsigned, M...>) {
+  return {&force_kernel<M>...};
+}
+
+constexpr auto kKernels = make_table(std::make_integer_sequence<unsigned, 32>{});
+
+}  // namespace
+
+ForceInfo force_pass(const ParticleArrays& P, const NeighbourList& nl, const ModelParams& mp, double* ydot) {
+  const unsigned mask = (mp.pressure ? kPressure : 0) | (mp.viscosity ? kViscous : 0) |
+                        (mp.artificial_viscosity ? kArtVisc : 0) | (mp.surface_tension ? kSurface : 0) |
+                        (mp.xsph ? kXsph : 0);
+  return kKernels[mask](P, nl, mp, ydot);
+}
+
+}  // namespace crownsph
