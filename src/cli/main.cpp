@@ -2,6 +2,7 @@
 // 4 system error (docs/running.md).
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -92,9 +93,15 @@ int cmd_info(const Args& a) {
   const std::size_t nf = sim.layout().fluid.size();
   std::vector<double> y(5 * nf), yd(5 * nf);
   pack_initial_state(sim.layout().fluid, y.data());
-  const double t0 = omp_get_wtime();
-  sim.rhs().evaluate(0.0, y.data(), yd.data());
-  const double eval = omp_get_wtime() - t0;
+  sim.rhs().evaluate(0.0, y.data(), yd.data());  // warm-up: threads, first touch of memory
+  std::vector<double> times;
+  for (int k = 0; k < 5; ++k) {
+    const double t0 = omp_get_wtime();
+    sim.rhs().evaluate(0.0, y.data(), yd.data());
+    times.push_back(omp_get_wtime() - t0);
+  }
+  std::sort(times.begin(), times.end());
+  const double eval = times[2];  // median of 5
   const auto& ig = s.integrator;
   const auto b = sim.rhs().bounds(ig.cfl, ig.force_coeff, ig.viscous_coeff, ig.capillary_coeff);
   const double dt = ig.dt > 0 ? ig.dt : b.min();

@@ -1,0 +1,39 @@
+// The cubic spline of MODEL.md section 2: normalisation, gradient, continuity, support.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "crownsph/kernel.hpp"
+
+using crownsph::CubicSpline;
+
+TEST(Kernel, IntegratesToOneInTwoDimensions) {
+  // int_0^{2h} W(r) 2 pi r dr = 1. Simpson's rule on 4000 intervals of a piecewise cubic is
+  // exact up to ~1e-12 apart from the kink at q = 1, which lies on a node.
+  const CubicSpline k(0.3);
+  const int n = 4000;
+  const double a = 0, b = k.support(), dr = (b - a) / n;
+  double s = 0;
+  for (int i = 0; i <= n; ++i) {
+    const double r = a + i * dr, wgt = (i == 0 || i == n) ? 1 : (i % 2 ? 4 : 2);
+    s += wgt * k.w(r) * 2 * M_PI * r;
+  }
+  EXPECT_NEAR(s * dr / 3, 1.0, 1e-10);
+}
+
+TEST(Kernel, GradientMatchesFiniteDifference) {
+  const CubicSpline k(1.0);
+  for (double r : {0.1, 0.5, 0.99, 1.01, 1.5, 1.9}) {
+    const double e = 1e-6, fd = (k.w(r + e) - k.w(r - e)) / (2 * e);
+    EXPECT_NEAR(k.f(r) * r, fd, 1e-8) << "r = " << r;  // F = (dW/dr)/r
+  }
+}
+
+TEST(Kernel, ContinuousAtQOneAndZeroAtSupport) {
+  const CubicSpline k(1.0);
+  EXPECT_NEAR(k.w(1.0 - 1e-12), k.w(1.0 + 1e-12), 1e-10);  // the corrected (2-q)^3/6 branch
+  EXPECT_NEAR(k.f(1.0 - 1e-12), k.f(1.0 + 1e-12), 1e-10);
+  EXPECT_EQ(k.w(2.0), 0.0);
+  EXPECT_EQ(k.f(2.0), 0.0);
+  EXPECT_NEAR(k.w(2.0 - 1e-4), 0.0, 1e-12);
+}

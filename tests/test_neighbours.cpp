@@ -1,0 +1,88 @@
+// Cell list and neighbour lists against a brute-force search.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <random>
+#include <set>
+
+#include "crownsph/neighbours.hpp"
+
+using namespace crownsph;
+
+namespace {
+
+std::set<std::pair<std::uint32_t, std::uint32_t>> brute(const std::vector<double>& x, const std::vector<double>& y,
+                                                        double reach, const Box& box) {
+  std::set<std::pair<std::uint32_t, std::uint32_t>> s;
+  for (std::uint32_t i = 0; i < x.size(); ++i) {
+    if (!box.contains(x[i], y[i])) continue;
+    for (std::uint32_t j = 0; j < x.size(); ++j) {
+      if (!box.contains(x[j], y[j])) continue;
+      const double dx = x[i] - x[j], dy = y[i] - y[j];
+      if (dx * dx + dy * dy < reach * reach) s.insert({i, j});
+    }
+  }
+  return s;
+}
+
+std::set<std::pair<std::uint32_t, std::uint32_t>> listed(const NeighbourList& nl, const std::vector<double>& x,
+                                                         const std::vector<double>& y, const Box& box) {
+  std::set<std::pair<std::uint32_t, std::uint32_t>> s;
+  for (std::uint32_t i = 0; i + 1 < nl.offset.size(); ++i) {
+    if (!box.contains(x[i], y[i])) continue;
+    for (auto q = nl.offset[i]; q < nl.offset[i + 1]; ++q) s.insert({i, nl.j[q]});
+  }
+  return s;
+}
+
+}  // namespace
+
+TEST(Neighbours, RandomSetMatchesBruteForce) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> U(-0.2, 1.2);
+  std::vector<double> x(1500), y(1500);
+  for (std::size_t i = 0; i < x.size(); ++i) x[i] = U(rng), y[i] = U(rng);
+  const CubicSpline k(0.02);
+  const Box box{0, 1, 0, 1};  // some particles lie outside: counted, never listed
+  CellList cl;
+  cl.build(x.data(), y.data(), x.size(), box, k.support());
+  std::size_t out = 0;
+  for (std::size_t i = 0; i < x.size(); ++i) out += !box.contains(x[i], y[i]);
+  EXPECT_EQ(cl.outside(), out);
+  EXPECT_GT(out, 0u);
+  NeighbourList nl;
+  build_neighbours(cl, k, x.data(), y.data(), x.size(), nl);
+  EXPECT_EQ(listed(nl, x, y, box), brute(x, y, k.support(), box));
+}
+
+TEST(Neighbours, LatticeAtExactlyTwoH) {
+  // d0 = 1, h = 1.5: 2h = 3 exactly, and lattice distances 3 are exact in floating point.
+  // A pair at exactly 2h has W = 0 and is left out by both searches.
+  std::vector<double> x, y;
+  for (int j = 0; j < 12; ++j)
+    for (int i = 0; i < 12; ++i) x.push_back(i), y.push_back(j);
+  const CubicSpline k(1.5);
+  const Box box{-1, 13, -1, 13};
+  CellList cl;
+  cl.build(x.data(), y.data(), x.size(), box, k.support());
+  NeighbourList nl;
+  build_neighbours(cl, k, x.data(), y.data(), x.size(), nl);
+  EXPECT_EQ(listed(nl, x, y, box), brute(x, y, k.support(), box));
+  // Interior particle (5,5): offsets with i^2 + j^2 < 9 -> 1 + 4 + 4 + 4 + 8 + 4 = 25 (self
+  // included; the four at distance exactly 3 are out).
+  const std::uint32_t c = 5 * 12 + 5;
+  EXPECT_EQ(nl.offset[c + 1] - nl.offset[c], 25u);
+}
+
+TEST(Neighbours, NonFiniteAndFarParticlesAreCountedNotRead) {
+  std::vector<double> x{0.5, NAN, 1e300, 0.51}, y{0.5, 0.5, 0.5, 0.5};
+  const CubicSpline k(0.05);
+  CellList cl;
+  cl.build(x.data(), y.data(), x.size(), Box{0, 1, 0, 1}, k.support());
+  EXPECT_EQ(cl.outside(), 2u);
+  NeighbourList nl;
+  build_neighbours(cl, k, x.data(), y.data(), x.size(), nl);
+  EXPECT_EQ(nl.offset[1] - nl.offset[0], 2u);  // itself and particle 3
+  EXPECT_EQ(nl.offset[2] - nl.offset[1], 0u);  // NaN particle: nothing
+  EXPECT_EQ(nl.offset[3] - nl.offset[2], 0u);
+}

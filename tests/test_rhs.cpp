@@ -1,0 +1,160 @@
+// The right-hand side: conservation, switched-off terms, thread independence, symmetry plane.
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <cmath>
+#include <map>
+#include <random>
+
+#include "crownsph/layout.hpp"
+#include "crownsph/rhs.hpp"
+#include "crownsph/scene.hpp"
+
+using namespace crownsph;
+
+namespace {
+
+const std::string kFreeDrop = R"([fluid]
+rho0 = 1000.0
+mu = 0.05
+sigma = 0.07
+c = 20.0
+[drop]
+diameter = 0.004
+center = [0.0, 0.0]
+velocity = [0.0, 0.0]
+[domain]
+x_min = -0.01
+x_max = 0.01
+y_min = -0.01
+y_max = 0.01
+[resolution]
+d0 = 2e-4
+[physics]
+gravity = false
+[output]
+end_time = 1e-3
+)";
+
+// A disordered state: lattice positions jittered by 0.25 d0, random velocities and densities.
+std::vector<double> disordered_state(const Layout& L, unsigned seed) {
+  const std::size_t n = L.fluid.size();
+  std::vector<double> y(5 * n);
+  pack_initial_state(L.fluid, y.data());
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> U(-1, 1);
+  for (std::size_t i = 0; i < n; ++i) {
+    y[i] += 0.25 * L.d0 * U(rng);
+    y[n + i] += 0.25 * L.d0 * U(rng);
+    y[2 * n + i] = 0.5 * U(rng);
+    y[3 * n + i] = 0.5 * U(rng);
+    y[4 * n + i] *= 1.0 + 0.01 * U(rng);
+  }
+  return y;
+}
+
+}  // namespace
+
+TEST(Rhs, ConservesMomentumWithEveryTermOn) {
+  // Without walls and gravity each pairwise force is antisymmetric (grad_j W_ji = -grad_i W_ij),
+  // so sum_i m_i du_i/dt vanishes to rounding: |sum m a| / sum m |a| ~ 1e-16 * sqrt(N).
+  const Scene s = load_scene_text(kFreeDrop, "drop.toml");
+  const Layout L = make_layout(s);
+  RightHandSide f(model_params(s, L), L);
+  ASSERT_TRUE(f.params().viscosity && f.params().surface_tension && f.params().artificial_viscosity);
+  const std::size_t n = L.fluid.size();
+  const auto y = disordered_state(L, 1);
+  std::vector<double> yd(5 * n);
+  f.evaluate(0, y.data(), yd.data());
+  double px = 0, py = 0, scale = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    px += yd[2 * n + i];
+    py += yd[3 * n + i];
+    scale += std::hypot(yd[2 * n + i], yd[3 * n + i]);
+  }
+  EXPECT_GT(scale, 0);
+  EXPECT_LT(std::abs(px) / scale, 1e-13);
+  EXPECT_LT(std::abs(py) / scale, 1e-13);
+}
+
+TEST(Rhs, SwitchedOffTermsDoNotRun) {
+  const std::vector<std::string> off{"physics.surface_tension=false", "physics.viscosity=false"};
+  for (bool on : {true, false}) {
+    const Scene s = load_scene_text(kFreeDrop, "drop.toml", on ? std::vector<std::string>{} : off);
+    const Layout L = make_layout(s);
+    RightHandSide f(model_params(s, L), L);
+    std::vector<double> y(f.state_size()), yd(f.state_size());
+    pack_initial_state(L.fluid, y.data());
+    f.evaluate(0, y.data(), yd.data());
+    f.evaluate(0, y.data(), yd.data());
+    const auto& r = f.stats().runs;
+    EXPECT_EQ(r[kPassForces], 2);
+    EXPECT_EQ(r[kPassColour], on ? 2 : 0);
+    EXPECT_EQ(r[kPassNormals], on ? 2 : 0);
+    EXPECT_EQ(r[kPassGradients], on ? 2 : 0);
+    EXPECT_EQ(r[kPassWalls], 0);  // no walls in this scene
+  }
+}
+
+TEST(Rhs, ResultDoesNotDependOnThreadCount) {
+  const Scene s = load_scene_text(kFreeDrop, "drop.toml");
+  const Layout L = make_layout(s);
+  const auto y = disordered_state(L, 2);
+  std::vector<std::vector<double>> out;
+  const int saved = omp_get_max_threads();
+  for (int threads : {1, 2, 3}) {
+    omp_set_num_threads(threads);
+    RightHandSide f(model_params(s, L), L);
+    out.emplace_back(f.state_size());
+    f.evaluate(0, y.data(), out.back().data());
+  }
+  omp_set_num_threads(saved);
+  EXPECT_EQ(out[0], out[1]);  // bitwise: every particle gathers its own sums in a fixed order
+  EXPECT_EQ(out[0], out[2]);
+}
+
+TEST(Rhs, SymmetryPlaneMatchesTheFullDomain) {
+  const std::string base = R"([fluid]
+rho0 = 1200.0
+mu = 0.022
+sigma = 0.0652
+c = 100.0
+[drop]
+diameter = 3e-3
+speed = 5.0
+[film]
+thickness = 1.2e-3
+[resolution]
+d0 = 2e-4
+[output]
+end_time = 1e-3
+[domain]
+x_max = 0.006
+y_max = 0.01
+)";
+  const Scene half = load_scene_text(base + "symmetry_plane = true\nx_min = 0.0\nwalls = [\"bottom\", \"right\"]\n", "half.toml");
+  const Scene full = load_scene_text(base + "x_min = -0.006\nwalls = [\"tank\"]\n", "full.toml");
+  const Layout Lh = make_layout(half), Lf = make_layout(full);
+  ASSERT_EQ(2 * Lh.fluid.size(), Lf.fluid.size());
+  RightHandSide fh(model_params(half, Lh), Lh), ff(model_params(full, Lf), Lf);
+  std::vector<double> yh(fh.state_size()), yf(ff.state_size()), dh(fh.state_size()), df(ff.state_size());
+  pack_initial_state(Lh.fluid, yh.data());
+  pack_initial_state(Lf.fluid, yf.data());
+  fh.evaluate(0, yh.data(), dh.data());
+  ff.evaluate(0, yf.data(), df.data());
+  const std::size_t nh = Lh.fluid.size(), nf = Lf.fluid.size();
+  std::map<std::pair<long, long>, std::size_t> at;
+  for (std::size_t i = 0; i < nf; ++i) at[{std::lround(yf[i] * 1e7), std::lround(yf[nf + i] * 1e7)}] = i;
+  double worst = 0, scale = 0;
+  for (std::size_t i = 0; i < nh; ++i) {
+    const auto it = at.find({std::lround(yh[i] * 1e7), std::lround(yh[nh + i] * 1e7)});
+    ASSERT_NE(it, at.end());
+    for (int fld = 0; fld < 5; ++fld) {
+      const double a = dh[fld * nh + i], b = df[fld * nf + it->second];
+      worst = std::max(worst, std::abs(a - b));
+      scale = std::max(scale, std::abs(b));
+    }
+  }
+  // Same sums in another order: equal to rounding relative to the largest derivative.
+  EXPECT_LT(worst / scale, 1e-11);
+}
