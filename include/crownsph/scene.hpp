@@ -21,6 +21,7 @@ struct DropSpec {
   bool center_y_given = false;
   std::array<double, 2> velocity{0, 0};  // uniform velocity [m/s]
   std::array<double, 4> velocity_gradient{0, 0, 0, 0};  // du/dx, du/dy, dv/dx, dv/dy [1/s]
+  double center_pressure = 0.0;  // initial p = p_c (1 - r^2/R^2), set through the density [Pa]
 };
 
 struct FilmSpec {

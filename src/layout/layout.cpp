@@ -117,8 +117,9 @@ void make_drop(const Scene& s, FluidSet& f) {
       if (dx * dx + dy * dy >= R * R) continue;
       const double x = d.center[0] + dx, y = d.center[1] + dy;
       if (s.domain.symmetry_plane && x < 0) continue;
+      const double p = d.center_pressure * (1.0 - (dx * dx + dy * dy) / (R * R));
       add_fluid(f, x, y, d.velocity[0] + g[0] * dx + g[1] * dy, d.velocity[1] + g[2] * dx + g[3] * dy,
-                s.fluid.rho0);
+                s.fluid.rho0 + p / (s.fluid.c * s.fluid.c));
     }
   }
 }
@@ -195,7 +196,12 @@ Layout make_layout(const Scene& s) {
   L.fluid.mass = s.fluid.rho0 * s.d0 * s.d0;
   make_walls(s, L.lines, L.wall_rows, L.walls);
   const auto& d = s.domain;
-  L.domain = {L.symmetry_plane ? -d.x_max : d.x_min, d.x_max, d.y_min, d.y_max};
+  // A wall side of the domain lies at the wall line plus the wall's depth: a particle that
+  // crosses into the wall rows is counted (count_past_walls), one beyond them is lost.
+  const double depth = L.wall_rows * s.d0;
+  L.domain = {d.wall_left ? L.lines.left - depth : (L.symmetry_plane ? -d.x_max : d.x_min),
+              d.wall_right ? L.lines.right + depth : d.x_max, d.wall_bottom ? L.lines.bottom - depth : d.y_min,
+              d.wall_top ? L.lines.top + depth : d.y_max};
   const double margin = (L.wall_rows + 1) * s.d0 + 2.0 * L.h;
   L.search_box = {L.domain.x_min - margin, L.domain.x_max + margin, L.domain.y_min - margin,
                   L.domain.y_max + margin};

@@ -96,6 +96,7 @@ void read_drop(TableReader& t, Scene& s, const Paper& paper, TableReader& paper_
   }
   if (has_vel) d.velocity = t.pair("velocity", d.velocity);
   d.velocity_gradient = t.matrix2("velocity_gradient", d.velocity_gradient);
+  d.center_pressure = t.number("center_pressure", 0.0);
 }
 
 void read_film(TableReader& t, Scene& s, const Paper& paper, TableReader& paper_t) {
@@ -277,7 +278,12 @@ void derive(Scene& s, const Paper& paper, TableReader& fluid_t) {
   // Reference speed: impact speed, or the largest initial or free-fall speed.
   double U = std::hypot(s.drop.velocity[0], s.drop.velocity[1]);
   const auto& g = s.drop.velocity_gradient;
-  U = std::max(U, 0.5 * D * std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2] + g[3] * g[3]));
+  {  // largest speed of the linear field on the drop: R times the spectral norm of grad u
+    const double fro2 = g[0] * g[0] + g[1] * g[1] + g[2] * g[2] + g[3] * g[3];
+    const double det = g[0] * g[3] - g[1] * g[2];
+    const double s2 = 0.5 * (fro2 + std::sqrt(std::max(0.0, fro2 * fro2 - 4 * det * det)));
+    U = std::max(U, 0.5 * D * std::sqrt(s2));
+  }
   double height = s.film.present ? s.film.thickness : 0.0;
   for (const auto& b : s.blocks) {
     height = std::max(height, b.size[1]);

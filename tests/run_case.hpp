@@ -1,0 +1,49 @@
+#pragma once
+// Test helper: run a scene of cases/ (with overrides) into a fresh temporary folder.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "crownsph/io/output.hpp"
+#include "crownsph/simulation.hpp"
+
+namespace crownsph::testing {
+
+struct CaseRun {
+  Scene scene;
+  RunResult result;
+  std::string dir;
+  std::vector<Frame> frames;
+};
+
+inline std::string case_path(const std::string& name) {
+  return std::string(CROWNSPH_SOURCE_DIR) + "/cases/" + name + ".toml";
+}
+
+inline CaseRun run_case(const std::string& name, const std::vector<std::string>& overrides) {
+  CaseRun c;
+  c.scene = load_scene(case_path(name), overrides);
+  c.dir = (std::filesystem::temp_directory_path() / ("crownsph_test_" + name)).string();
+  std::filesystem::remove_all(c.dir);
+  std::filesystem::create_directories(c.dir);
+  Simulation sim(c.scene);
+  RunOptions opt;
+  opt.out_dir = c.dir;
+  c.result = sim.run(opt);
+  const std::string h5 = c.dir + "/particles.h5";
+  for (std::size_t k = 0, n = count_frames(h5); k < n; ++k) c.frames.push_back(read_frame(h5, k));
+  return c;
+}
+
+// Fluid particles of a frame satisfying pred(i).
+template <class F>
+std::vector<std::size_t> fluid_where(const Frame& f, F&& pred) {
+  std::vector<std::size_t> out;
+  for (std::size_t i = 0; i < f.size(); ++i)
+    if (f.kind[i] == 0 && pred(i)) out.push_back(i);
+  return out;
+}
+
+}  // namespace crownsph::testing

@@ -1,0 +1,163 @@
+// The validation scenes of docs/validation.md at coarse resolution (seconds each). Each
+// asserts a measured quantity against its reference; the tolerances are argued inline.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include "run_case.hpp"
+
+using namespace crownsph;
+using namespace crownsph::testing;
+
+namespace {
+std::size_t count_fluid(const Frame& f) { return static_cast<std::size_t>(std::count(f.kind.begin(), f.kind.end(), 0)); }
+
+void expect_no_wall_crossing(const CaseRun& c) {
+  // MODEL.md section 3: no fluid particle ever crosses a wall. The frames hold every particle;
+  // the check uses the snapped wall lines of the layout.
+  const Layout L = make_layout(c.scene);
+  for (const auto& f : c.frames) {
+    std::size_t past = 0;
+    for (std::size_t i = 0; i < f.size(); ++i)
+      if (f.kind[i] == 0)
+        past += f.x[i] < L.lines.left || f.x[i] > L.lines.right || f.y[i] < L.lines.bottom || f.y[i] > L.lines.top;
+    EXPECT_EQ(past, 0u) << "at t = " << f.time;
+  }
+}
+}  // namespace
+
+TEST(Validation, HydrostaticTank) {
+  const auto c = run_case("hydrostatic_tank", {"resolution.d0=0.01", "output.end_time=1.0", "output.interval=0.05"});
+  ASSERT_EQ(c.result.status, "finished") << c.result.message;
+  const double g = 9.81, H = 0.2, rho0 = 1000;  // block top row at y = H
+  auto rms_speed = [](const Frame& f) {
+    double s = 0;
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < f.size(); ++i)
+      if (f.kind[i] == 0) s += f.u[i] * f.u[i] + f.v[i] * f.v[i], ++n;
+    return std::sqrt(s / static_cast<double>(n));
+  };
+  double peak = 0;
+  for (const auto& f : c.frames) peak = std::max(peak, rms_speed(f));
+  double perr = 0, vmax = 0;
+  const std::size_t last = 3;  // average the pressure error over the last frames (0.9 - 1.0 s)
+  for (std::size_t k = c.frames.size() - last; k < c.frames.size(); ++k) {
+    const Frame& f = c.frames[k];
+    const auto fluid = fluid_where(f, [](std::size_t) { return true; });
+    double se = 0;
+    for (auto i : fluid) {
+      const double pe = rho0 * g * (H - f.y[i]);
+      se += (f.p[i] - pe) * (f.p[i] - pe);
+      vmax = std::max(vmax, std::hypot(f.u[i], f.v[i]));
+    }
+    perr += std::sqrt(se / static_cast<double>(fluid.size())) / (rho0 * g * H) / last;
+  }
+  // Kernel truncation at the free surface and at the walls gives local errors O(d0/H) = 5% here;
+  // the RMS over the depth, measured 2-4% at d0 = 0.01 and 0.6% at 0.005 (docs/validation.md).
+  EXPECT_LT(perr, 0.05);
+  // Settling: the start-up disturbance (from the bottom corners) decays. Residual speeds are
+  // acoustic noise, a few % of sqrt(g H) = 1.4 m/s.
+  EXPECT_LT(rms_speed(c.frames.back()), 0.5 * peak);
+  EXPECT_LT(vmax, 0.05 * std::sqrt(g * H));
+  EXPECT_EQ(count_fluid(c.frames.back()), count_fluid(c.frames.front()));  // mass: no particle lost
+  expect_no_wall_crossing(c);
+}
+
+TEST(Validation, DamBreakSurgeFront) {
+  // Martin & Moyce (1952), a = 1 m, coarse d0 = a/20.
+  const auto c = run_case("dam_break", {"resolution.d0=0.05"});
+  ASSERT_EQ(c.result.status, "finished") << c.result.message;
+  const double a = 1.0, g = 9.81;
+  std::vector<double> T, Z;
+  for (const auto& f : c.frames) {
+    double front = 0;
+    for (std::size_t i = 0; i < f.size(); ++i)
+      if (f.kind[i] == 0) front = std::max(front, f.x[i]);
+    T.push_back(f.time * std::sqrt(2 * g / a));
+    Z.push_back(front / a);
+  }
+  const double exp_pts[][2] = {{0.41, 1.11}, {0.84, 1.22}, {1.19, 1.44}, {1.43, 1.67}, {1.63, 1.89},
+                               {1.83, 2.11}, {1.98, 2.33}, {2.20, 2.56}, {2.32, 2.78}, {2.51, 3.00},
+                               {2.65, 3.22}, {2.83, 3.44}, {2.98, 3.67}};  // before the far wall
+  for (const auto& e : exp_pts) {
+    const auto k = static_cast<std::size_t>(std::upper_bound(T.begin(), T.end(), e[0]) - T.begin());
+    ASSERT_GT(k, 0u);
+    ASSERT_LT(k, T.size());
+    const double z = Z[k - 1] + (Z[k] - Z[k - 1]) * (e[0] - T[k - 1]) / (T[k] - T[k - 1]);
+    // SPH fronts run 5-15% ahead of these points (the experiment's gate release delays it;
+    // the same lead is in Colagrossi & Landrini 2003). 20% bound on the relative error...
+    EXPECT_LT(std::abs(z - e[1]) / e[1], 0.20) << "T = " << e[0];
+    // ...and never faster than the shallow-water (Ritter) front Z = 1 + 2T, a hard upper bound.
+    EXPECT_LT(z, 1 + 2 * e[0]) << "T = " << e[0];
+  }
+  EXPECT_EQ(count_fluid(c.frames.back()), count_fluid(c.frames.front()));
+  expect_no_wall_crossing(c);
+}
+
+namespace {
+struct Ellipse {
+  double A, a;
+};
+// dA/dt = A^2 (a^4 - 1)/(a^4 + 1), da/dt = -a A by RK4 at 1e-7 s (error << 1e-8).
+Ellipse ellipse_at(double t_end) {
+  Ellipse s{100.0, 1.0};
+  auto F = [](Ellipse e) { return Ellipse{e.A * e.A * (std::pow(e.a, 4) - 1) / (std::pow(e.a, 4) + 1), -e.a * e.A}; };
+  const int n = static_cast<int>(std::ceil(t_end / 1e-7));
+  const double dt = t_end / n;
+  for (int k = 0; k < n; ++k) {
+    const Ellipse k1 = F(s), k2 = F({s.A + 0.5 * dt * k1.A, s.a + 0.5 * dt * k1.a});
+    const Ellipse k3 = F({s.A + 0.5 * dt * k2.A, s.a + 0.5 * dt * k2.a}), k4 = F({s.A + dt * k3.A, s.a + dt * k3.a});
+    s.A += dt / 6 * (k1.A + 2 * k2.A + 2 * k3.A + k4.A);
+    s.a += dt / 6 * (k1.a + 2 * k2.a + 2 * k3.a + k4.a);
+  }
+  return s;
+}
+double second_moment_y(const Frame& f) {
+  double s = 0;
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < f.size(); ++i) s += f.y[i] * f.y[i], ++n;
+  return s / static_cast<double>(n);
+}
+}  // namespace
+
+TEST(Validation, EllipticalDrop) {
+  const auto c = run_case("elliptical_drop", {"resolution.d0=0.05", "output.interval=0.0001"});
+  ASSERT_EQ(c.result.status, "finished") << c.result.message;
+  EXPECT_NEAR(1.0 / ellipse_at(0.0076).a, 1.9445, 1e-4);  // the reference value
+  // Semi-axis b from the second moment, <y^2> = b^2/4 for a uniform ellipse, taken relative to
+  // t = 0 so that the lattice's own discretisation of the circle cancels.
+  const double m0 = second_moment_y(c.frames.front());
+  double mean_p = 0, mean_p_exact = 0;
+  for (const auto& f : c.frames) {
+    const Ellipse e = ellipse_at(f.time);
+    const double b = std::sqrt(second_moment_y(f) / m0), b_exact = 1.0 / e.a;
+    // Measured 0.03% at d0 = 0.025, 0.1% here; 1% bound leaves room for the coarse lattice.
+    EXPECT_NEAR(b / b_exact, 1.0, 0.01) << "t = " << f.time;
+    const double dA = e.A * e.A * (std::pow(e.a, 4) - 1) / (std::pow(e.a, 4) + 1);
+    mean_p_exact += 0.5 * 1000.0 * e.a * e.a * (e.A * e.A - dA);
+    const auto centre = fluid_where(f, [&](std::size_t i) { return std::hypot(f.x[i] / e.a, f.y[i] * e.a) < 0.2; });
+    double p = 0;
+    for (auto i : centre) p += f.p[i];
+    mean_p += p / static_cast<double>(centre.size());
+  }
+  // The weakly compressible pressure rings acoustically (+-40%, period ~ R/c) about the
+  // incompressible value with no artificial viscosity to damp it; its time mean over 77 frames
+  // follows the analytic mean p0 = (rho/2) a^2 (A^2 - dA/dt) to within 15%.
+  EXPECT_NEAR(mean_p / mean_p_exact, 1.0, 0.15);
+}
+
+TEST(Validation, DropImpactCoarse) {
+  const auto c = run_case("paper_case2_coarse", {"output.end_time=1e-3", "output.interval=2.5e-4"});
+  ASSERT_EQ(c.result.status, "finished") << c.result.message;
+  const Frame& f = c.frames.back();
+  const double d0 = c.scene.d0, film_top = c.scene.film.thickness, D = c.scene.drop.diameter;
+  // A crown: liquid outside the drop's footprint (|x| > D/2) rising several d0 above the film.
+  double crown = 0;
+  for (std::size_t i = 0; i < f.size(); ++i)
+    if (f.kind[i] == 0 && std::abs(f.x[i]) > 0.5 * D) crown = std::max(crown, f.y[i] - film_top);
+  EXPECT_GT(crown, 5 * d0);
+  EXPECT_EQ(count_fluid(f), count_fluid(c.frames.front()));
+  expect_no_wall_crossing(c);
+}
