@@ -7,6 +7,8 @@ add_executable(crownsph_tests
   test_neighbours.cpp
   test_hdf5.cpp
   test_rhs.cpp
+  test_mls.cpp
+  test_cli.cpp
   test_validation.cpp
 )
 target_link_libraries(crownsph_tests PRIVATE crownsph_lib GTest::gtest_main)

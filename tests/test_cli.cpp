@@ -1,0 +1,83 @@
+// The crownsph command: exit statuses, one-line errors, nothing written on bad input.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Result {
+  int status;
+  std::string output;
+};
+
+Result run(const std::string& args) {
+  const std::string cmd = std::string(CROWNSPH_BINARY) + " " + args + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf{};
+  while (p && fgets(buf.data(), buf.size(), p)) out += buf.data();
+  const int rc = p ? pclose(p) : -1;
+  return {WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, out};
+}
+
+std::string src(const std::string& rel) { return std::string(CROWNSPH_SOURCE_DIR) + "/" + rel; }
+
+}  // namespace
+
+TEST(Cli, BadSceneExitsWithStatusTwoAndWritesNothing) {
+  const fs::path dir = fs::temp_directory_path() / "crownsph_cli_bad";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const fs::path scene = dir / "bad.toml";
+  std::ifstream in(src("cases/paper_case2_coarse.toml"));
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  text.replace(text.find("diameter = 4.2e-3"), 17, "diameter = -4.2e-3");
+  std::ofstream(scene) << text;
+  const fs::path out = dir / "out";
+  const Result r = run("run " + scene.string() + " --out " + out.string());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.output.find("bad.toml:"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(": drop.diameter: must be a positive number, got -0.0042"), std::string::npos) << r.output;
+  EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << "one line: " << r.output;
+  EXPECT_FALSE(fs::exists(out));
+  fs::remove_all(dir);
+}
+
+TEST(Cli, BadOverrideAndUsage) {
+  Result r = run("info " + src("cases/paper_case2_coarse.toml") + " --set integrator.method=rk99");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.output.find("--set[1]:1: integrator.method: 'rk99' is not one of: pc, arkode-erk, cvode-adams"),
+            std::string::npos)
+      << r.output;
+  EXPECT_EQ(run("frobnicate x.toml").status, 1);
+  EXPECT_EQ(run("run").status, 1);
+  EXPECT_EQ(run("run /nonexistent/scene.toml").status, 2);
+  EXPECT_EQ(run("--help").status, 0);
+}
+
+TEST(Cli, InfoPrintsCountsAndDerivedValues) {
+  const Result r = run("info " + src("cases/paper_case2.toml"));
+  ASSERT_EQ(r.status, 0) << r.output;
+  for (const char* what : {"particles  ", " fluid, ", "U = sqrt(We sigma/(rho0 D)) = 5.099 m/s", "H = H* D = 0.0021 m",
+                           "c = 20 U = 102 m/s", "h = ", "dt = ", "estimate   "})
+    EXPECT_NE(r.output.find(what), std::string::npos) << what << "\n" << r.output;
+}
+
+TEST(Cli, RefusesToOverwriteAnEarlierRun) {
+  const fs::path out = fs::temp_directory_path() / "crownsph_cli_rerun";
+  fs::remove_all(out);
+  const std::string base = "run " + src("cases/paper_case2_coarse.toml") + " --out " + out.string() +
+                           " --set output.end_time=2e-5 --set output.interval=1e-5";
+  ASSERT_EQ(run(base).status, 0);
+  const Result again = run(base);
+  EXPECT_EQ(again.status, 2);
+  EXPECT_NE(again.output.find("pass --overwrite"), std::string::npos) << again.output;
+  EXPECT_EQ(run(base + " --overwrite").status, 0);
+  fs::remove_all(out);
+}
