@@ -15,6 +15,7 @@ struct ParticleArrays {
   std::vector<std::uint32_t> ghost_source;  // ng entries: the particle each ghost mirrors
   std::vector<double> colour;               // smoothed colour a^ (surface tension)
   std::vector<double> sxx, sxy, syy;        // surface stress phi (7)
+  std::vector<double> nx, ny, nmag, kappa;  // unit normal, scaled |n|, curvature (csf form)
   std::vector<double> txx, txy, tyy;        // viscous stress tau = 2 mu eps
   std::size_t size() const { return nf + nw + ng; }
   std::size_t targets() const { return nf + nw; }  // particles that own a neighbour list
@@ -25,7 +26,9 @@ struct ModelParams {
   double rho0, c, mu, sigma, gravity;
   double alpha_pi, beta_pi, xsph_epsilon, deviatoric;
   double h, d0;
+  double surface_scale;  // multiplies |n| in the surface stress: 1, or 1/(band integral)
   bool pressure, viscosity, artificial_viscosity, surface_tension, gravity_on, xsph, mls;
+  bool surface_csf;  // curvature form instead of the stress form (7)
   double p_of_rho(double rho) const { return c * c * (rho - rho0); }  // (1)
   double rho_of_p(double p) const { return rho0 + p / (c * c); }       // inverse of (1)
 };
@@ -35,6 +38,7 @@ struct ModelParams {
 void mirror_state(ParticleArrays& P);
 void mirror_colour(ParticleArrays& P);
 void mirror_surface_stress(ParticleArrays& P);
+void mirror_normals(ParticleArrays& P);
 void mirror_viscous_stress(ParticleArrays& P);
 
 }  // namespace crownsph

@@ -50,6 +50,11 @@ struct PhysicsSpec {
   double deviatoric = 1.0 / 3.0;      // trace factor of the strain rate: 1/3 (paper) or 1/2
   double alpha_pi = 1.0, beta_pi = 1.0;  // artificial viscosity (6)
   double xsph_epsilon = 0.5;          // XSPH (9)
+  // Free-surface delta correction of the surface stress (docs/model.md): "none" (the model as
+  // written) or "flat" (divide |n| by its band integral on a flat lattice surface).
+  std::string surface_delta = "none";
+  // "stress" (7), the model as written; or "csf": Morris 2000's curvature form, sigma kappa n.
+  std::string surface_form = "stress";
 };
 
 struct IntegratorSpec {

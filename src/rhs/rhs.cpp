@@ -31,9 +31,11 @@ class PassTimer {  // adds the wall time of one pass to the statistics
 
 ModelParams model_params(const Scene& s, const Layout& L) {
   const auto& ph = s.physics;
+  const double scale = ph.surface_delta == "flat" ? 1.0 / flat_surface_band_integral(s.h_over_d0) : 1.0;
   return {s.fluid.rho0, s.fluid.c, s.fluid.mu, s.fluid.sigma, s.fluid.gravity, ph.alpha_pi, ph.beta_pi,
-          ph.xsph_epsilon, ph.deviatoric, L.h, L.d0, ph.pressure, ph.viscosity && s.fluid.mu > 0,
-          ph.artificial_viscosity, ph.surface_tension && s.fluid.sigma > 0, ph.gravity, ph.xsph, ph.mls};
+          ph.xsph_epsilon, ph.deviatoric, L.h, L.d0, scale, ph.pressure, ph.viscosity && s.fluid.mu > 0,
+          ph.artificial_viscosity, ph.surface_tension && s.fluid.sigma > 0, ph.gravity, ph.xsph, ph.mls,
+          ph.surface_form == "csf"};
 }
 
 void pack_initial_state(const FluidSet& f, double* y) {
@@ -54,7 +56,7 @@ RightHandSide::RightHandSide(const ModelParams& params, const Layout& layout)
   // Room for the largest possible ghost set (every particle mirrored): no allocation later.
   const std::size_t cap = layout.symmetry_plane ? 2 * base : base;
   for (auto* a : {&P_.x, &P_.y, &P_.u, &P_.v, &P_.rho, &P_.p, &P_.m, &P_.vol, &P_.colour, &P_.sxx, &P_.sxy,
-                  &P_.syy, &P_.txx, &P_.txy, &P_.tyy})
+                  &P_.syy, &P_.txx, &P_.txy, &P_.tyy, &P_.nx, &P_.ny, &P_.nmag, &P_.kappa})
     a->assign(cap, 0.0);
   P_.kind.assign(cap, Kind::Fluid);
   P_.ghost_source.reserve(base);
@@ -127,7 +129,12 @@ void RightHandSide::evaluate(double /*t*/, const double* y, double* ydot) {
     }
     PassTimer t(stats_, kPassNormals);
     surface_stress_pass(P_, nl_, mp_);
-    mirror_surface_stress(P_);
+    if (mp_.surface_csf) {
+      mirror_normals(P_);
+      curvature_pass(P_, nl_);
+    } else {
+      mirror_surface_stress(P_);
+    }
   }
   if (mp_.viscosity) {
     PassTimer t(stats_, kPassGradients);
@@ -191,6 +198,14 @@ void mirror_surface_stress(ParticleArrays& P) {
     P.sxx[g] = P.sxx[s];
     P.sxy[g] = -P.sxy[s];
     P.syy[g] = P.syy[s];
+  });
+}
+
+void mirror_normals(ParticleArrays& P) {
+  for_ghosts(P, [&](std::size_t g, std::size_t s) {
+    P.nx[g] = -P.nx[s];
+    P.ny[g] = P.ny[s];
+    P.nmag[g] = P.nmag[s];
   });
 }
 

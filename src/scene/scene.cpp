@@ -176,6 +176,10 @@ void read_physics(TableReader& t, Scene& s) {
   non_negative(t, "alpha_pi", p.alpha_pi);
   non_negative(t, "beta_pi", p.beta_pi);
   p.xsph_epsilon = t.number("xsph_epsilon", p.xsph_epsilon);
+  p.surface_delta = t.string("surface_delta", p.surface_delta);
+  one_of(t, "surface_delta", p.surface_delta, {"none", "flat"});
+  p.surface_form = t.string("surface_form", p.surface_form);
+  one_of(t, "surface_form", p.surface_form, {"stress", "csf"});
   if (!(p.xsph_epsilon >= 0 && p.xsph_epsilon <= 1)) t.fail("xsph_epsilon", "must lie in [0, 1]");
 }
 

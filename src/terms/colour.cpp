@@ -15,6 +15,32 @@ void colour_pass(ParticleArrays& P, const NeighbourList& nl) {
   for (std::size_t i = P.nf; i < P.nf + P.nw; ++i) P.colour[i] = 1.0;
 }
 
+double flat_surface_band_integral(double h_over_d0) {
+  // Lattice d0 = 1, rows y = 0, -1, -2, ... (top row y = 0), columns |x| <= 12: deep and wide
+  // enough that the central column sees a full support below the band. Same sums as the passes.
+  const CubicSpline k(h_over_d0);
+  const int w = 12, depth = static_cast<int>(4 * h_over_d0) + 8;
+  auto colour = [&](double x, double y) {
+    double a = 0;
+    for (int j = 0; j >= -depth; --j)
+      for (int i = -w; i <= w; ++i) a += k.w(std::hypot(x - i, y - j));
+    return a;
+  };
+  const double zeta = 0.01 / h_over_d0;
+  double integral = 0;
+  for (int j = 0; j >= -depth + static_cast<int>(2 * h_over_d0) + 2; --j) {
+    const double ai = colour(0, j);
+    double ny = 0;
+    for (int jj = 0; jj >= -depth; --jj)
+      for (int i = -w; i <= w; ++i) {
+        const double r = std::hypot(0.0 - i, j - jj);
+        ny += (colour(i, jj) - ai) * k.f(r) * (j - jj);
+      }
+    if (std::abs(ny) > zeta) integral += std::abs(ny);  // times d0 = 1
+  }
+  return integral;
+}
+
 void surface_stress_pass(ParticleArrays& P, const NeighbourList& nl, const ModelParams& mp) {
   const double zeta = 0.01 / mp.h;  // |n| threshold of MODEL.md section 2
 #pragma omp parallel for schedule(static)
@@ -28,8 +54,15 @@ void surface_stress_pass(ParticleArrays& P, const NeighbourList& nl, const Model
       ny += s * nl.gy[q];
     }
     const double n = std::hypot(nx, ny);
+    if (mp.surface_csf) {
+      const bool ok = n > zeta;
+      P.nx[i] = ok ? nx / n : 0.0;
+      P.ny[i] = ok ? ny / n : 0.0;
+      P.nmag[i] = ok ? mp.surface_scale * n : 0.0;
+      continue;
+    }
     if (n > zeta) {
-      const double ex = nx / n, ey = ny / n, k = mp.sigma * n;  // phi = sigma |n| (I - n^ n^)
+      const double ex = nx / n, ey = ny / n, k = mp.sigma * mp.surface_scale * n;  // phi = sigma |n| (I - n^ n^)
       P.sxx[i] = k * (1.0 - ex * ex);
       P.sxy[i] = -k * ex * ey;
       P.syy[i] = k * (1.0 - ey * ey);
@@ -37,7 +70,25 @@ void surface_stress_pass(ParticleArrays& P, const NeighbourList& nl, const Model
       P.sxx[i] = P.sxy[i] = P.syy[i] = 0.0;
     }
   }
-  for (std::size_t i = P.nf; i < P.nf + P.nw; ++i) P.sxx[i] = P.sxy[i] = P.syy[i] = 0.0;
+  for (std::size_t i = P.nf; i < P.nf + P.nw; ++i) P.sxx[i] = P.sxy[i] = P.syy[i] = P.nx[i] = P.ny[i] = P.nmag[i] = 0.0;
+}
+
+void curvature_pass(ParticleArrays& P, const NeighbourList& nl) {
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < P.nf; ++i) {
+    if (P.nmag[i] == 0.0) {
+      P.kappa[i] = 0.0;
+      continue;
+    }
+    double div = 0, norm = 0;
+    for (std::uint32_t q = nl.offset[i]; q < nl.offset[i + 1]; ++q) {
+      const std::uint32_t j = nl.j[q];
+      if (P.nmag[j] == 0.0) continue;
+      div += P.vol[j] * ((P.nx[j] - P.nx[i]) * nl.gx[q] + (P.ny[j] - P.ny[i]) * nl.gy[q]);
+      norm += P.vol[j] * nl.w[q];
+    }
+    P.kappa[i] = norm > 0 ? -div / norm : 0.0;
+  }
 }
 
 }  // namespace crownsph

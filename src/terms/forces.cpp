@@ -94,9 +94,20 @@ constexpr auto kKernels = make_table(std::make_integer_sequence<unsigned, 32>{})
 
 ForceInfo force_pass(const ParticleArrays& P, const NeighbourList& nl, const ModelParams& mp, double* ydot) {
   const unsigned mask = (mp.pressure ? kPressure : 0) | (mp.viscosity ? kViscous : 0) |
-                        (mp.artificial_viscosity ? kArtVisc : 0) | (mp.surface_tension ? kSurface : 0) |
+                        (mp.artificial_viscosity ? kArtVisc : 0) |
+                        (mp.surface_tension && !mp.surface_csf ? kSurface : 0) |
                         (mp.xsph ? kXsph : 0);
-  return kKernels[mask](P, nl, mp, ydot);
+  ForceInfo info = kKernels[mask](P, nl, mp, ydot);
+  if (mp.surface_tension && mp.surface_csf) {  // a_i += sigma kappa_i n_i / rho_i (per particle)
+    const std::size_t nf = P.nf;
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < nf; ++i) {
+      const double k = mp.sigma * P.kappa[i] * P.nmag[i] / P.rho[i];
+      ydot[2 * nf + i] += k * P.nx[i];
+      ydot[3 * nf + i] += k * P.ny[i];
+    }
+  }
+  return info;
 }
 
 }  // namespace crownsph
