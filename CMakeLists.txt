@@ -50,6 +50,9 @@ add_library(crownsph_lib
   src/terms/mls.cpp
   src/rhs/rhs.cpp
   src/integrators/predictor_corrector.cpp
+  src/integrators/sundials.cpp
+  src/integrators/arkode_erk.cpp
+  src/integrators/cvode_adams.cpp
   src/integrators/factory.cpp
   src/io/hdf5.cpp
   src/io/output.cpp

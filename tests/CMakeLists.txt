@@ -9,6 +9,7 @@ add_executable(crownsph_tests
   test_rhs.cpp
   test_mls.cpp
   test_cli.cpp
+  test_integrators.cpp
   test_validation.cpp
 )
 target_link_libraries(crownsph_tests PRIVATE crownsph_lib GTest::gtest_main)

@@ -161,3 +161,13 @@ TEST(Validation, DropImpactCoarse) {
   EXPECT_EQ(count_fluid(f), count_fluid(c.frames.front()));
   expect_no_wall_crossing(c);
 }
+
+TEST(Validation, DropImpactRunsWithEveryIntegrator) {
+  for (const char* method : {"arkode-erk", "cvode-adams"}) {
+    const auto c = run_case("paper_case2_coarse", {std::string("integrator.method=") + method, "output.end_time=2e-4",
+                                                   "output.interval=1e-4"});
+    EXPECT_EQ(c.result.status, "finished") << method << ": " << c.result.message;
+    EXPECT_GT(c.result.stats.steps, 0) << method;
+    expect_no_wall_crossing(c);
+  }
+}

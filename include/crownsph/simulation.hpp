@@ -46,6 +46,10 @@ class Simulation {
   std::unique_ptr<RightHandSide> rhs_;
 };
 
+// Throws InputError when the scene names an integrator setting that does not exist (an
+// unknown ARKODE table).
+void check_integrator_choice(const Scene& scene);
+
 // The integrator a scene asks for, on a problem and an initial state.
 std::unique_ptr<Integrator> make_integrator(const Scene& scene, OdeProblem problem, const double* y0, double t0);
 

@@ -120,11 +120,7 @@ int cmd_run(const Args& a) {
   const Scene s = load_scene(a.scene, a.sets);
   const std::string out = a.out.empty() ? "runs/" + s.name : a.out;
   Simulation sim(s);  // builds the layout: input errors surface before anything is written
-  {
-    OdeProblem probe;  // the integrator choice is input too
-    probe.size = 0;
-    (void)make_integrator(s, probe, nullptr, 0.0);
-  }
+  check_integrator_choice(s);  // the integrator choice is input too
   print_scene(s, sim.layout());
   if (fs::exists(out / fs::path("summary.json")) && !a.overwrite)
     throw InputError(out, 0, "--out", "folder holds an earlier run; pass --overwrite to replace it");

@@ -1,15 +1,43 @@
+#include <stdexcept>
+
 #include "crownsph/error.hpp"
+#include "crownsph/integrators/arkode_erk.hpp"
+#include "crownsph/integrators/cvode_adams.hpp"
 #include "crownsph/integrators/predictor_corrector.hpp"
 #include "crownsph/simulation.hpp"
 
 namespace crownsph {
 
+void check_integrator_choice(const Scene& s) {
+  const auto& in = s.integrator;
+  if (in.method != "arkode-erk") return;
+  try {
+    erk_table_name(in.table);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(s.file, 0, "integrator.table", e.what());
+  }
+}
+
 std::unique_ptr<Integrator> make_integrator(const Scene& s, OdeProblem problem, const double* y0, double t0) {
   const auto& in = s.integrator;
+  check_integrator_choice(s);
   if (in.method == "pc") return std::make_unique<PredictorCorrector>(std::move(problem), y0, t0, in.dt);
-  // arkode-erk and cvode-adams are accepted by the scene reader but not built yet.
-  throw InputError(s.file, 0, "integrator.method",
-                   "'" + in.method + "' is not available in this build yet; use \"pc\"");
+  if (in.method == "arkode-erk") {
+    ErkOptions o;
+    o.table = in.table;
+    o.rtol = in.rtol;
+    o.atol_scale = in.atol_scale;
+    o.dt_fixed = in.dt;
+    o.controller = in.controller;
+    o.stability_limit = in.stability_limit;
+    o.reset_mode = in.mls_mode == "reset";
+    return std::make_unique<ArkodeErk>(std::move(problem), y0, t0, o);
+  }
+  CvodeOptions o;
+  o.rtol = in.rtol;
+  o.atol_scale = in.atol_scale;
+  o.max_order = in.max_order;
+  return std::make_unique<CvodeAdams>(std::move(problem), y0, t0, o);
 }
 
 }  // namespace crownsph

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <iomanip>
 #include <sstream>
 
@@ -66,6 +67,16 @@ RunResult Simulation::run(const RunOptions& opt) {
   pb.stable_dt = [this, &ig]() {
     return rhs_->bounds(ig.cfl, ig.force_coeff, ig.viscous_coeff, ig.capillary_coeff).min();
   };
+  pb.cfl = ig.cfl;
+  pb.scale.resize(pb.size);
+  const double U = scene_.derived.U > 0 ? scene_.derived.U : 1.0;
+  for (std::size_t k = 0; k < pb.size; ++k) pb.scale[k] = k < 2 * nf ? layout_.d0 : k < 4 * nf ? U : rho0;
+  std::ofstream step_log;
+  if (ig.step_log) {
+    step_log.open(opt.out_dir + "/steps.csv");
+    step_log << "t [s],dt [s],error_estimate [-]\n" << std::setprecision(12);
+    pb.step_log = [&](double t, double dt, double err) { step_log << t << ',' << dt << ',' << err << '\n'; };
+  }
   pb.after_step = [&](double t, double* y, long step) {
     if (auto bad = find_blow_up(layout_, y, rho0, scene_.limits.max_density_deviation)) {
       std::ostringstream s;
@@ -103,6 +114,12 @@ RunResult Simulation::run(const RunOptions& opt) {
   } catch (const RunError& e) {
     result.status = "unstable";
     result.message = e.what();
+    if (result.message.rfind("unstable at", 0) != 0) {  // an integrator failure: say when
+      std::ostringstream s;
+      s << "integrator " << integrator->name() << " failed at t = " << std::setprecision(6) << integrator->time()
+        << " s, step " << integrator->stats().steps << ": " << e.what();
+      result.message = s.str();
+    }
     result.exit_code = 3;
     // The last state is kept as a final frame when it is still finite enough to write.
     const double* y = integrator->state();

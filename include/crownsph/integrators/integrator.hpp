@@ -5,6 +5,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <vector>
 
 namespace crownsph {
 
@@ -17,6 +18,12 @@ struct OdeProblem {
   // After every accepted step: may edit y in place (returns true if it did; the MLS
   // re-initialisation) and may throw RunError to stop the run.
   std::function<bool(double t, double* y, long step)> after_step;
+  // Typical size of each component (d0 for positions, U for velocities, rho0 for densities):
+  // absolute tolerances are rtol * atol_scale * scale.
+  std::vector<double> scale;
+  double cfl = 0.3;  // the Courant number inside stable_dt
+  // Optional per-step record: time, step size, local error estimate (WRMS norm; -1 if none).
+  std::function<void(double t, double dt, double err)> step_log;
 };
 
 struct IntegratorStats {

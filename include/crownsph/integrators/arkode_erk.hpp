@@ -1,0 +1,57 @@
+#pragma once
+// ARKODE's explicit Runge-Kutta stepper (ERKStep) with any built-in table.
+#include <string>
+
+#include "crownsph/integrators/integrator.hpp"
+#include "crownsph/integrators/sundials.hpp"
+
+namespace crownsph {
+
+struct ErkOptions {
+  std::string table = "ARKODE_DORMAND_PRINCE_7_4_5";
+  double rtol = 1e-4, atol_scale = 1.0;
+  double dt_fixed = 0.0;             // > 0: fixed step, no error control
+  std::string controller = "PID";    // PID | PI | I | Gustafsson
+  bool stability_limit = true;       // ERKStepSetStabilityFn with the CFL bound
+  bool reset_mode = false;           // MLS edits by ARK_ONE_STEP + ERKStepReset
+  // In reset mode, still set a post-processing function for the tables of LLNL/sundials#311.
+  // Only a test turns this off, to show the defect it avoids.
+  bool sundials_311_workaround = true;
+};
+
+// The ARKODE name of a table given as "DORMAND_PRINCE_7_4_5" or "ARKODE_DORMAND_PRINCE_7_4_5";
+// throws std::invalid_argument for an unknown one.
+std::string erk_table_name(const std::string& name);
+
+// True for tables whose last node is 1 but whose last stage is not the solution (not truly
+// first-same-as-last): ARKODE 6.4.1 reuses that stage as f(y_{n+1}) (LLNL/sundials#311)
+// unless a post-processing function is set.
+bool erk_table_needs_fresh_evaluation(const std::string& name);
+
+class ArkodeErk final : public Integrator {
+ public:
+  ArkodeErk(OdeProblem problem, const double* y0, double t0, const ErkOptions& options);
+  ~ArkodeErk() override;
+  std::string name() const override { return "arkode-erk"; }
+  void advance_to(double t_stop) override;
+  double time() const override { return t_; }
+  const double* state() const override { return y_.data(); }
+
+  // Callbacks (public for the C trampolines).
+  int rhs(double t, N_Vector y, N_Vector ydot);
+  int stability(N_Vector y, double* dt);
+  int post_step(double t, N_Vector y);
+
+ private:
+  void record_step(double t_new);
+  OdeProblem pb_;
+  ErkOptions opt_;
+  sun::Context ctx_;
+  sun::Vector y_, atol_;
+  void* mem_ = nullptr;
+  double t_, t_last_step_;
+  bool fresh_evaluation_ = false;  // the post-processing function is set in reset mode too
+  sun::ParkedError parked_;
+};
+
+}  // namespace crownsph

@@ -1,0 +1,69 @@
+#pragma once
+// RAII for SUNDIALS handles, and one place where return codes are checked.
+#include <nvector/nvector_openmp.h>
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
+
+#include <cstddef>
+#include <exception>
+#include <string>
+
+namespace crownsph::sun {
+
+class Context {
+ public:
+  Context();
+  ~Context() { SUNContext_Free(&ctx_); }
+  Context(const Context&) = delete;
+  Context& operator=(const Context&) = delete;
+  SUNContext get() const { return ctx_; }
+
+ private:
+  SUNContext ctx_ = nullptr;
+};
+
+// The state vector: serial for one thread, OpenMP with the run's thread count otherwise.
+// Layout (rhs.hpp): five blocks of nf doubles, x | y | u | v | rho.
+class Vector {
+ public:
+  Vector(std::size_t n, const Context& ctx);
+  ~Vector() {
+    if (v_) N_VDestroy(v_);
+  }
+  Vector(const Vector&) = delete;
+  Vector& operator=(const Vector&) = delete;
+  N_Vector get() const { return v_; }
+  double* data() const { return N_VGetArrayPointer(v_); }
+  std::size_t size() const { return n_; }
+
+ private:
+  N_Vector v_ = nullptr;
+  std::size_t n_;
+};
+
+// Throws RunError naming the call and the flag's name when flag < 0.
+void check(int flag, const char* call, char* (*flag_name)(long int));
+
+// Exceptions cannot cross SUNDIALS' C frames: callbacks park them here and return -1; the
+// integrator rethrows after the SUNDIALS call returns.
+struct ParkedError {
+  std::exception_ptr error;
+  template <class F>
+  int guard(F&& f) noexcept {
+    try {
+      return f();
+    } catch (...) {
+      error = std::current_exception();
+      return -1;
+    }
+  }
+  void rethrow() {
+    if (error) {
+      auto e = error;
+      error = nullptr;
+      std::rethrow_exception(e);
+    }
+  }
+};
+
+}  // namespace crownsph::sun

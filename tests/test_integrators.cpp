@@ -1,0 +1,243 @@
+// Integrators behind one interface: convergence orders, tolerances, agreement, step hooks.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+
+#include "crownsph/integrators/arkode_erk.hpp"
+#include "crownsph/integrators/cvode_adams.hpp"
+#include "crownsph/integrators/predictor_corrector.hpp"
+#include "crownsph/rhs.hpp"
+#include "crownsph/simulation.hpp"
+
+using namespace crownsph;
+
+namespace {
+
+// The elliptical drop, coarse (d0 = 0.2: 76 particles), no MLS: a smooth problem whose
+// right-hand side changes only through the positions in the kernel.
+struct Drop {
+  Scene scene;
+  Layout layout;
+  std::unique_ptr<RightHandSide> f;
+  std::vector<double> y0;
+  explicit Drop(std::vector<std::string> sets = {}) {
+    sets.insert(sets.begin(), {"resolution.d0=0.2", "physics.mls=false"});
+    scene = load_scene(std::string(CROWNSPH_SOURCE_DIR) + "/cases/elliptical_drop.toml", sets);
+    layout = make_layout(scene);
+    f = std::make_unique<RightHandSide>(model_params(scene, layout), layout);
+    y0.resize(f->state_size());
+    pack_initial_state(layout.fluid, y0.data());
+  }
+  OdeProblem problem(std::function<bool(double, double*, long)> hook = {}) {
+    OdeProblem pb;
+    pb.size = y0.size();
+    pb.rhs = [this](double t, const double* y, double* yd) { f->evaluate(t, y, yd); };
+    pb.cfl = 0.3;
+    pb.stable_dt = [this] { return f->bounds(0.3, 0.25, 0.125, 0.25).min(); };
+    pb.after_step = std::move(hook);
+    const std::size_t n = layout.fluid.size();
+    pb.scale.resize(pb.size);
+    for (std::size_t k = 0; k < pb.size; ++k) pb.scale[k] = k < 2 * n ? scene.d0 : k < 4 * n ? 100.0 : 1000.0;
+    return pb;
+  }
+};
+
+constexpr double kT = 5e-4;  // [s]: particles move ~d0/4, a few pairs cross kernel breakpoints
+
+// Max over positions of |y - ref| / d0.
+double position_error(const double* y, const std::vector<double>& ref, std::size_t n, double d0) {
+  double e = 0;
+  for (std::size_t k = 0; k < 2 * n; ++k) e = std::max(e, std::abs(y[k] - ref[k]) / d0);
+  return e;
+}
+
+std::vector<double> reference(Drop& d) {
+  // Verner 6(5) at 2000 fixed steps: its error (< 1e-13 d0) is far below every error measured.
+  ErkOptions o;
+  o.table = "VERNER_8_5_6";
+  o.dt_fixed = kT / 2000;
+  ArkodeErk ref(d.problem(), d.y0.data(), 0.0, o);
+  ref.advance_to(kT);
+  return {ref.state(), ref.state() + d.y0.size()};
+}
+
+double observed_order(const std::function<std::unique_ptr<Integrator>(double dt)>& make, Drop& d,
+                      const std::vector<double>& ref, int n_coarse) {
+  double e[2];
+  for (int k = 0; k < 2; ++k) {
+    auto in = make(kT / (n_coarse << k));
+    in->advance_to(kT);
+    e[k] = position_error(in->state(), ref, d.layout.fluid.size(), d.scene.d0);
+  }
+  std::printf("  errors %.3e %.3e\n", e[0], e[1]);
+  return std::log2(e[0] / e[1]);
+}
+
+}  // namespace
+
+TEST(Integrators, PredictorCorrectorIsSecondOrder) {
+  Drop d;
+  const auto ref = reference(d);
+  const double p = observed_order(
+      [&](double dt) { return std::make_unique<PredictorCorrector>(d.problem(), d.y0.data(), 0.0, dt); }, d, ref, 8);
+  EXPECT_NEAR(p, 2.0, 0.2);
+}
+
+struct TableCase {
+  const char* name;
+  int order;
+  int n = 8;  // coarse step count: the pair (n, 2n) must sit between the asymptotic regime and
+              // the reference's error floor (~1e-13 d0)
+};
+
+class ErkOrder : public ::testing::TestWithParam<TableCase> {};
+
+TEST_P(ErkOrder, FixedStepConvergesAtDesignOrder) {
+  const auto tc = GetParam();
+  Drop d;
+  const auto ref = reference(d);
+  ErkOptions o;
+  o.table = tc.name;
+  const double p = observed_order(
+      [&](double dt) {
+        o.dt_fixed = dt;
+        return std::make_unique<ArkodeErk>(d.problem(), d.y0.data(), 0.0, o);
+      },
+      d, ref, tc.n);
+  std::printf("%s: observed order %.2f (design %d)\n", tc.name, p, tc.order);
+  // Within 0.3 of the design order. Fehlberg 7(8) reaches the reference's 1e-13 floor after 8
+  // steps, so it is measured at 2 and 4 steps, still short of its asymptote: 7.2, bound 7.
+  EXPECT_GT(p, tc.order == 8 ? 7.0 : tc.order - 0.3);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Tables, ErkOrder,
+    ::testing::Values(TableCase{"HEUN_EULER_2_1_2", 2}, TableCase{"BOGACKI_SHAMPINE_4_2_3", 3},
+                      TableCase{"ARK324L2SA_ERK_4_2_3", 3}, TableCase{"ZONNEVELD_5_3_4", 4},
+                      TableCase{"ARK436L2SA_ERK_6_3_4", 4}, TableCase{"SAYFY_ABURUB_6_3_4", 4, 16},
+                      TableCase{"ARK437L2SA_ERK_7_3_4", 4}, TableCase{"CASH_KARP_6_4_5", 5},
+                      TableCase{"FEHLBERG_6_4_5", 5}, TableCase{"DORMAND_PRINCE_7_4_5", 5},
+                      TableCase{"ARK548L2SA_ERK_8_4_5", 5}, TableCase{"VERNER_8_5_6", 6},
+                      TableCase{"FEHLBERG_13_7_8", 8, 2}, TableCase{"KNOTH_WOLKE_3_3", 3}),
+    [](const auto& info) { return std::string(info.param.name); });
+
+TEST(Integrators, Sundials311WorkaroundRestoresTheOrder) {
+  // Tables whose last node is 1 but whose last stage is not the solution: stepped without a
+  // post-processing function, ARKODE 6.4.1 reuses that stage as f(y_{n+1}) (one evaluation per
+  // step too few) and ARK324 drops from order 3 to ~2, Verner 6(5) from 6 to ~3. crownsph sets
+  // a post-processing function for them and gets the design order back.
+  Drop d;
+  const auto ref = reference(d);
+  EXPECT_TRUE(erk_table_needs_fresh_evaluation("HEUN_EULER_2_1_2"));
+  EXPECT_FALSE(erk_table_needs_fresh_evaluation("DORMAND_PRINCE_7_4_5"));  // truly FSAL
+  EXPECT_FALSE(erk_table_needs_fresh_evaluation("BOGACKI_SHAMPINE_4_2_3"));
+  EXPECT_FALSE(erk_table_needs_fresh_evaluation("CASH_KARP_6_4_5"));  // last node < 1
+  for (const TableCase tc : {TableCase{"ARK324L2SA_ERK_4_2_3", 3}, TableCase{"VERNER_8_5_6", 6}}) {
+    ASSERT_TRUE(erk_table_needs_fresh_evaluation(tc.name));
+    double p[2];
+    for (int fix = 0; fix < 2; ++fix) {
+      ErkOptions o;
+      o.table = tc.name;
+      o.reset_mode = true;  // the mode that would leave the post-processing function unset
+      o.sundials_311_workaround = fix == 1;
+      p[fix] = observed_order(
+          [&](double dt) {
+            o.dt_fixed = dt;
+            return std::make_unique<ArkodeErk>(d.problem(), d.y0.data(), 0.0, o);
+          },
+          d, ref, 8);
+    }
+    std::printf("%s order without / with the workaround: %.2f / %.2f\n", tc.name, p[0], p[1]);
+    EXPECT_LT(p[0], tc.order - 0.8);
+    EXPECT_GT(p[1], tc.order - 0.3);
+  }
+  // Heun-Euler keeps order 2 either way, but the defect shows in the evaluation count.
+  for (int fix = 0; fix < 2; ++fix) {
+    ErkOptions o;
+    o.table = "HEUN_EULER_2_1_2";
+    o.reset_mode = true;
+    o.sundials_311_workaround = fix == 1;
+    o.dt_fixed = kT / 10;
+    ArkodeErk e(d.problem(), d.y0.data(), 0.0, o);
+    e.advance_to(kT);
+    EXPECT_EQ(e.stats().rhs_evals, (fix ? 2 : 1) * e.stats().steps + 1) << "workaround " << fix;
+  }
+}
+
+TEST(Integrators, AdaptiveRunsMeetTheirTolerance) {
+  Drop d;
+  const auto ref = reference(d);
+  const std::size_t n = d.layout.fluid.size();
+  for (double rtol : {1e-6, 1e-8}) {
+    ErkOptions o;
+    o.rtol = rtol;
+    o.stability_limit = false;  // error control alone sets the step here
+    ArkodeErk erk(d.problem(), d.y0.data(), 0.0, o);
+    erk.advance_to(kT);
+    CvodeOptions c;
+    c.rtol = rtol;
+    CvodeAdams cv(d.problem(), d.y0.data(), 0.0, c);
+    cv.advance_to(kT);
+    const double e_erk = position_error(erk.state(), ref, n, d.scene.d0);
+    const double e_cv = position_error(cv.state(), ref, n, d.scene.d0);
+    std::printf("rtol %.0e: Dormand-Prince error %.2e d0 (%ld steps), CVODE Adams %.2e d0 (%ld steps)\n", rtol, e_erk,
+                erk.stats().steps, e_cv, cv.stats().steps);
+    // Local error control: the global error in units of the tolerance scale (d0) stays within
+    // a small multiple of rtol over these ~20-200 steps. 10x is the customary allowance.
+    EXPECT_LT(e_erk, 10 * rtol);
+    EXPECT_LT(e_cv, 10 * rtol);
+    EXPECT_GT(erk.stats().steps, 0);
+  }
+}
+
+TEST(Integrators, AllMethodsAgreeOnTheSameState) {
+  Drop d;
+  const auto ref = reference(d);
+  const std::size_t n = d.layout.fluid.size();
+  PredictorCorrector pc(d.problem(), d.y0.data(), 0.0, kT / 400);
+  pc.advance_to(kT);
+  ErkOptions o;
+  o.rtol = 1e-9;
+  ArkodeErk erk(d.problem(), d.y0.data(), 0.0, o);
+  erk.advance_to(kT);
+  CvodeOptions c;
+  c.rtol = 1e-9;
+  CvodeAdams cv(d.problem(), d.y0.data(), 0.0, c);
+  cv.advance_to(kT);
+  // pc at dt = 1.25e-6 s: second-order error ~ (dt c/h)^2 * displacement ~ 1e-6 d0.
+  EXPECT_LT(position_error(pc.state(), ref, n, d.scene.d0), 1e-5);
+  EXPECT_LT(position_error(erk.state(), ref, n, d.scene.d0), 1e-7);
+  EXPECT_LT(position_error(cv.state(), ref, n, d.scene.d0), 1e-7);
+}
+
+TEST(Integrators, StepHookFiresOnEveryAcceptedStep) {
+  // The hook sees steps 1, 2, 3, ... exactly once each; editing the state every K = 3 steps
+  // (as MLS does) restarts CVODE and resets ERKStep in reset mode, and does not break the count.
+  for (const std::string method : {"pc", "erk-hook", "erk-reset", "cvode"}) {
+    Drop d;
+    std::vector<long> seen;
+    long edits = 0;
+    auto hook = [&](double, double* y, long step) {
+      seen.push_back(step);
+      if (step % 3 != 0) return false;
+      y[4 * d.layout.fluid.size()] += 1e-9;  // a tiny edit, as a re-initialisation would make
+      ++edits;
+      return true;
+    };
+    std::unique_ptr<Integrator> in;
+    ErkOptions o;
+    o.rtol = 1e-6;
+    o.reset_mode = method == "erk-reset";
+    if (method == "pc") in = std::make_unique<PredictorCorrector>(d.problem(hook), d.y0.data(), 0.0, kT / 20);
+    else if (method == "cvode") in = std::make_unique<CvodeAdams>(d.problem(hook), d.y0.data(), 0.0, CvodeOptions{});
+    else in = std::make_unique<ArkodeErk>(d.problem(hook), d.y0.data(), 0.0, o);
+    in->advance_to(kT / 2);
+    in->advance_to(kT);
+    std::printf("%s: %ld steps, %zu hook calls, %ld edits\n", method.c_str(), in->stats().steps, seen.size(), edits);
+    ASSERT_EQ(static_cast<long>(seen.size()), in->stats().steps) << method;
+    for (std::size_t k = 0; k < seen.size(); ++k) EXPECT_EQ(seen[k], static_cast<long>(k + 1)) << method;
+    EXPECT_EQ(edits, in->stats().steps / 3) << method;
+    EXPECT_DOUBLE_EQ(in->time(), kT) << method;
+  }
+}
