@@ -26,7 +26,9 @@ Result run(const std::string& args) {
   return {WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, out};
 }
 
-std::string src(const std::string& rel) { return std::string(CROWNSPH_SOURCE_DIR) + "/" + rel; }
+std::string src(const std::string& rel) {
+  return std::string(CROWNSPH_SOURCE_DIR) + "/" + rel;
+}
 
 }  // namespace
 
@@ -43,7 +45,9 @@ TEST(Cli, BadSceneExitsWithStatusTwoAndWritesNothing) {
   const Result r = run("run " + scene.string() + " --out " + out.string());
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.output.find("bad.toml:"), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find(": drop.diameter: must be a positive number, got -0.0042"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(": drop.diameter: must be a positive number, got -0.0042"),
+            std::string::npos)
+      << r.output;
   EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << "one line: " << r.output;
   EXPECT_FALSE(fs::exists(out));
   fs::remove_all(dir);
@@ -52,7 +56,8 @@ TEST(Cli, BadSceneExitsWithStatusTwoAndWritesNothing) {
 TEST(Cli, BadOverrideAndUsage) {
   Result r = run("info " + src("cases/paper_case2_coarse.toml") + " --set integrator.method=rk99");
   EXPECT_EQ(r.status, 2);
-  EXPECT_NE(r.output.find("--set[1]:1: integrator.method: 'rk99' is not one of: pc, arkode-erk, cvode-adams"),
+  EXPECT_NE(r.output.find(
+                "--set[1]:1: integrator.method: 'rk99' is not one of: pc, arkode-erk, cvode-adams"),
             std::string::npos)
       << r.output;
   EXPECT_EQ(run("frobnicate x.toml").status, 1);
@@ -64,16 +69,17 @@ TEST(Cli, BadOverrideAndUsage) {
 TEST(Cli, InfoPrintsCountsAndDerivedValues) {
   const Result r = run("info " + src("cases/paper_case2.toml"));
   ASSERT_EQ(r.status, 0) << r.output;
-  for (const char* what : {"particles  ", " fluid, ", "U = sqrt(We sigma/(rho0 D)) = 5.099 m/s", "H = H* D = 0.0021 m",
-                           "c = 20 U = 102 m/s", "h = ", "dt = ", "estimate   "})
+  for (const char* what :
+       {"particles  ", " fluid, ", "U = sqrt(We sigma/(rho0 D)) = 5.099 m/s", "H = H* D = 0.0021 m",
+        "c = 20 U = 102 m/s", "h = ", "dt = ", "estimate   "})
     EXPECT_NE(r.output.find(what), std::string::npos) << what << "\n" << r.output;
 }
 
 TEST(Cli, RefusesToOverwriteAnEarlierRun) {
   const fs::path out = fs::temp_directory_path() / "crownsph_cli_rerun";
   fs::remove_all(out);
-  const std::string base = "run " + src("cases/paper_case2_coarse.toml") + " --out " + out.string() +
-                           " --set output.end_time=2e-5 --set output.interval=1e-5";
+  const std::string base = "run " + src("cases/paper_case2_coarse.toml") + " --out " +
+                           out.string() + " --set output.end_time=2e-5 --set output.interval=1e-5";
   ASSERT_EQ(run(base).status, 0);
   const Result again = run(base);
   EXPECT_EQ(again.status, 2);

@@ -38,7 +38,8 @@ struct Drop {
     pb.after_step = std::move(hook);
     const std::size_t n = layout.fluid.size();
     pb.scale.resize(pb.size);
-    for (std::size_t k = 0; k < pb.size; ++k) pb.scale[k] = k < 2 * n ? scene.d0 : k < 4 * n ? 100.0 : 1000.0;
+    for (std::size_t k = 0; k < pb.size; ++k)
+      pb.scale[k] = k < 2 * n ? scene.d0 : k < 4 * n ? 100.0 : 1000.0;
     return pb;
   }
 };
@@ -80,7 +81,10 @@ TEST(Integrators, PredictorCorrectorIsSecondOrder) {
   Drop d;
   const auto ref = reference(d);
   const double p = observed_order(
-      [&](double dt) { return std::make_unique<PredictorCorrector>(d.problem(), d.y0.data(), 0.0, dt); }, d, ref, 8);
+      [&](double dt) {
+        return std::make_unique<PredictorCorrector>(d.problem(), d.y0.data(), 0.0, dt);
+      },
+      d, ref, 8);
   EXPECT_NEAR(p, 2.0, 0.2);
 }
 
@@ -181,8 +185,9 @@ TEST(Integrators, AdaptiveRunsMeetTheirTolerance) {
     cv.advance_to(kT);
     const double e_erk = position_error(erk.state(), ref, n, d.scene.d0);
     const double e_cv = position_error(cv.state(), ref, n, d.scene.d0);
-    std::printf("rtol %.0e: Dormand-Prince error %.2e d0 (%ld steps), CVODE Adams %.2e d0 (%ld steps)\n", rtol, e_erk,
-                erk.stats().steps, e_cv, cv.stats().steps);
+    std::printf(
+        "rtol %.0e: Dormand-Prince error %.2e d0 (%ld steps), CVODE Adams %.2e d0 (%ld steps)\n",
+        rtol, e_erk, erk.stats().steps, e_cv, cv.stats().steps);
     // Local error control: the global error in units of the tolerance scale (d0) stays within
     // a small multiple of rtol over these ~20-200 steps. 10x is the customary allowance.
     EXPECT_LT(e_erk, 10 * rtol);
@@ -229,14 +234,19 @@ TEST(Integrators, StepHookFiresOnEveryAcceptedStep) {
     ErkOptions o;
     o.rtol = 1e-6;
     o.reset_mode = method == "erk-reset";
-    if (method == "pc") in = std::make_unique<PredictorCorrector>(d.problem(hook), d.y0.data(), 0.0, kT / 20);
-    else if (method == "cvode") in = std::make_unique<CvodeAdams>(d.problem(hook), d.y0.data(), 0.0, CvodeOptions{});
-    else in = std::make_unique<ArkodeErk>(d.problem(hook), d.y0.data(), 0.0, o);
+    if (method == "pc")
+      in = std::make_unique<PredictorCorrector>(d.problem(hook), d.y0.data(), 0.0, kT / 20);
+    else if (method == "cvode")
+      in = std::make_unique<CvodeAdams>(d.problem(hook), d.y0.data(), 0.0, CvodeOptions{});
+    else
+      in = std::make_unique<ArkodeErk>(d.problem(hook), d.y0.data(), 0.0, o);
     in->advance_to(kT / 2);
     in->advance_to(kT);
-    std::printf("%s: %ld steps, %zu hook calls, %ld edits\n", method.c_str(), in->stats().steps, seen.size(), edits);
+    std::printf("%s: %ld steps, %zu hook calls, %ld edits\n", method.c_str(), in->stats().steps,
+                seen.size(), edits);
     ASSERT_EQ(static_cast<long>(seen.size()), in->stats().steps) << method;
-    for (std::size_t k = 0; k < seen.size(); ++k) EXPECT_EQ(seen[k], static_cast<long>(k + 1)) << method;
+    for (std::size_t k = 0; k < seen.size(); ++k)
+      EXPECT_EQ(seen[k], static_cast<long>(k + 1)) << method;
     EXPECT_EQ(edits, in->stats().steps / 3) << method;
     EXPECT_DOUBLE_EQ(in->time(), kT) << method;
   }

@@ -28,9 +28,11 @@ d0 = 0.005
 end_time = 0.1
 )";
 
-std::set<std::pair<long, long>> lattice_keys(const std::vector<double>& x, const std::vector<double>& y, double d0) {
+std::set<std::pair<long, long>> lattice_keys(const std::vector<double>& x,
+                                             const std::vector<double>& y, double d0) {
   std::set<std::pair<long, long>> s;
-  for (std::size_t i = 0; i < x.size(); ++i) s.insert({std::lround(x[i] / d0 - 0.5), std::lround(y[i] / d0)});
+  for (std::size_t i = 0; i < x.size(); ++i)
+    s.insert({std::lround(x[i] / d0 - 0.5), std::lround(y[i] / d0)});
   return s;
 }
 }  // namespace
@@ -62,7 +64,8 @@ TEST(Layout, WallRowsReachTheSupportWithNoGapAtCorners) {
   // (y <= 0.1 + 3 d0) is taken exactly once, or is in the open fluid region.
   auto walls = lattice_keys(L.walls.x, L.walls.y, d0);
   EXPECT_EQ(walls.size(), L.walls.size()) << "no double wall particles";
-  const long left = std::lround(L.lines.left / d0 - 0.5), right = std::lround(L.lines.right / d0 - 0.5);
+  const long left = std::lround(L.lines.left / d0 - 0.5),
+             right = std::lround(L.lines.right / d0 - 0.5);
   for (long j = -3; j <= 20; ++j) {
     for (long i = left - 3; i <= right + 3; ++i) {
       const bool behind = j <= 0 || i <= left || i >= right;
@@ -75,7 +78,8 @@ TEST(Layout, WallRowsReachTheSupportWithNoGapAtCorners) {
     const int r = L.walls.foot[k];
     ASSERT_EQ(L.walls.kind[r], Kind::WallR);
     const double dI = std::hypot(L.walls.x[k] - L.walls.x[r], L.walls.y[k] - L.walls.y[r]);
-    const double dF = std::hypot(L.walls.probe_x[k] - L.walls.x[r], L.walls.probe_y[k] - L.walls.y[r]);
+    const double dF =
+        std::hypot(L.walls.probe_x[k] - L.walls.x[r], L.walls.probe_y[k] - L.walls.y[r]);
     EXPECT_NEAR(dI / d0, L.walls.ratio[k], 1e-9);
     EXPECT_NEAR(dF, d0, 1e-12);
     EXPECT_LE(dI, 3 * std::sqrt(2.0) * d0 + 1e-12);

@@ -29,7 +29,9 @@ end_time = 1e-3
 )";
 
 // Particles at least 2h from the block's edges see a full support.
-bool interior(double x, double y, double h) { return x > 2 * h && x < 0.02 - 2 * h && y > 2 * h && y < 0.02 - 2 * h; }
+bool interior(double x, double y, double h) {
+  return x > 2 * h && x < 0.02 - 2 * h && y > 2 * h && y < 0.02 - 2 * h;
+}
 }  // namespace
 
 class MlsLinearField : public ::testing::TestWithParam<double> {};
@@ -48,7 +50,9 @@ TEST_P(MlsLinearField, ReproducesALinearDensityExactly) {
     y[i] += jitter * L.d0 * U(rng);
     y[n + i] += jitter * L.d0 * U(rng);
   }
-  auto rho_exact = [](double x, double yy) { return 1000.0 * (1.0 + 2.0 * x - 3.0 * yy); };  // +-6% over the block
+  auto rho_exact = [](double x, double yy) {
+    return 1000.0 * (1.0 + 2.0 * x - 3.0 * yy);
+  };  // +-6% over the block
   for (std::size_t i = 0; i < n; ++i) y[4 * n + i] = rho_exact(y[i], y[n + i]);
   const auto stats = f.reinitialise_density(y.data());
   std::size_t checked = 0;

@@ -11,8 +11,9 @@ using namespace crownsph;
 
 namespace {
 
-std::set<std::pair<std::uint32_t, std::uint32_t>> brute(const std::vector<double>& x, const std::vector<double>& y,
-                                                        double reach, const Box& box) {
+std::set<std::pair<std::uint32_t, std::uint32_t>> brute(const std::vector<double>& x,
+                                                        const std::vector<double>& y, double reach,
+                                                        const Box& box) {
   std::set<std::pair<std::uint32_t, std::uint32_t>> s;
   for (std::uint32_t i = 0; i < x.size(); ++i) {
     if (!box.contains(x[i], y[i])) continue;
@@ -25,8 +26,10 @@ std::set<std::pair<std::uint32_t, std::uint32_t>> brute(const std::vector<double
   return s;
 }
 
-std::set<std::pair<std::uint32_t, std::uint32_t>> listed(const NeighbourList& nl, const std::vector<double>& x,
-                                                         const std::vector<double>& y, const Box& box) {
+std::set<std::pair<std::uint32_t, std::uint32_t>> listed(const NeighbourList& nl,
+                                                         const std::vector<double>& x,
+                                                         const std::vector<double>& y,
+                                                         const Box& box) {
   std::set<std::pair<std::uint32_t, std::uint32_t>> s;
   for (std::uint32_t i = 0; i + 1 < nl.offset.size(); ++i) {
     if (!box.contains(x[i], y[i])) continue;

@@ -61,7 +61,8 @@ TEST(Rhs, ConservesMomentumWithEveryTermOn) {
   const Scene s = load_scene_text(kFreeDrop, "drop.toml");
   const Layout L = make_layout(s);
   RightHandSide f(model_params(s, L), L);
-  ASSERT_TRUE(f.params().viscosity && f.params().surface_tension && f.params().artificial_viscosity);
+  ASSERT_TRUE(f.params().viscosity && f.params().surface_tension &&
+              f.params().artificial_viscosity);
   const std::size_t n = L.fluid.size();
   const auto y = disordered_state(L, 1);
   std::vector<double> yd(5 * n);
@@ -132,19 +133,22 @@ end_time = 1e-3
 x_max = 0.006
 y_max = 0.01
 )";
-  const Scene half = load_scene_text(base + "symmetry_plane = true\nx_min = 0.0\nwalls = [\"bottom\", \"right\"]\n", "half.toml");
+  const Scene half = load_scene_text(
+      base + "symmetry_plane = true\nx_min = 0.0\nwalls = [\"bottom\", \"right\"]\n", "half.toml");
   const Scene full = load_scene_text(base + "x_min = -0.006\nwalls = [\"tank\"]\n", "full.toml");
   const Layout Lh = make_layout(half), Lf = make_layout(full);
   ASSERT_EQ(2 * Lh.fluid.size(), Lf.fluid.size());
   RightHandSide fh(model_params(half, Lh), Lh), ff(model_params(full, Lf), Lf);
-  std::vector<double> yh(fh.state_size()), yf(ff.state_size()), dh(fh.state_size()), df(ff.state_size());
+  std::vector<double> yh(fh.state_size()), yf(ff.state_size()), dh(fh.state_size()),
+      df(ff.state_size());
   pack_initial_state(Lh.fluid, yh.data());
   pack_initial_state(Lf.fluid, yf.data());
   fh.evaluate(0, yh.data(), dh.data());
   ff.evaluate(0, yf.data(), df.data());
   const std::size_t nh = Lh.fluid.size(), nf = Lf.fluid.size();
   std::map<std::pair<long, long>, std::size_t> at;
-  for (std::size_t i = 0; i < nf; ++i) at[{std::lround(yf[i] * 1e7), std::lround(yf[nf + i] * 1e7)}] = i;
+  for (std::size_t i = 0; i < nf; ++i)
+    at[{std::lround(yf[i] * 1e7), std::lround(yf[nf + i] * 1e7)}] = i;
   double worst = 0, scale = 0;
   for (std::size_t i = 0; i < nh; ++i) {
     const auto it = at.find({std::lround(yh[i] * 1e7), std::lround(yh[nh + i] * 1e7)});

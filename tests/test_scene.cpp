@@ -62,12 +62,15 @@ TEST(Scene, BaseSceneLoadsWithDerivedValues) {
 TEST(Scene, UnknownKey) {
   EXPECT_EQ(error_of(replace(kBase, "c = 50.0\n", "c = 50.0\ncolour = 3\n")),
             "t.toml:4: fluid.colour: unknown key (see docs/scene-format.md)");
-  EXPECT_EQ(error_of(kBase + "[bogus]\nx = 1\n"), "t.toml:19: bogus: unknown key (see docs/scene-format.md)");
+  EXPECT_EQ(error_of(kBase + "[bogus]\nx = 1\n"),
+            "t.toml:19: bogus: unknown key (see docs/scene-format.md)");
 }
 
 TEST(Scene, MissingKey) {
-  EXPECT_EQ(error_of(replace(kBase, "diameter = 0.01\n", "")), "t.toml:4: drop.diameter: missing required key");
-  EXPECT_EQ(error_of(replace(kBase, "end_time = 0.01\n", "")), "t.toml:16: output.end_time: missing required key");
+  EXPECT_EQ(error_of(replace(kBase, "diameter = 0.01\n", "")),
+            "t.toml:4: drop.diameter: missing required key");
+  EXPECT_EQ(error_of(replace(kBase, "end_time = 0.01\n", "")),
+            "t.toml:16: output.end_time: missing required key");
 }
 
 TEST(Scene, WrongType) {
@@ -93,8 +96,9 @@ TEST(Scene, DropOverlapsFilmOrWall) {
 }
 
 TEST(Scene, FilmThinnerThanOneSpacing) {
-  EXPECT_EQ(error_of(replace(kBase, "thickness = 0.004", "thickness = 0.0005")),
-            "t.toml:8: film.thickness: film 0.0005 m is thinner than one particle spacing d0 = 0.001 m");
+  EXPECT_EQ(
+      error_of(replace(kBase, "thickness = 0.004", "thickness = 0.0005")),
+      "t.toml:8: film.thickness: film 0.0005 m is thinner than one particle spacing d0 = 0.001 m");
 }
 
 TEST(Scene, EndTimeBeforeFirstOutput) {
@@ -114,20 +118,24 @@ TEST(Scene, SuspiciousValuesWarnOnce) {
   const Scene s = load_scene_text(replace(kBase, "c = 50.0", "c = 5.0"), "t.toml");
   ASSERT_EQ(s.warnings.size(), 1u);
   EXPECT_NE(s.warnings[0].find("under 10x the reference speed"), std::string::npos);
-  const Scene t = load_scene_text(replace(kBase, "thickness = 0.004", "thickness = 0.003"), "t.toml");
+  const Scene t =
+      load_scene_text(replace(kBase, "thickness = 0.004", "thickness = 0.003"), "t.toml");
   ASSERT_EQ(t.warnings.size(), 1u);
   EXPECT_EQ(t.warnings[0], "film has only 3 particle rows (fewer than 4)");
 }
 
 TEST(Scene, OverridesFromTheCommandLine) {
-  const Scene s = load_scene_text(kBase, "t.toml",
-                                  {"integrator.rtol=1e-6", "integrator.method=pc", "resolution.d0=5e-4"});
+  const Scene s = load_scene_text(
+      kBase, "t.toml", {"integrator.rtol=1e-6", "integrator.method=pc", "resolution.d0=5e-4"});
   EXPECT_DOUBLE_EQ(s.integrator.rtol, 1e-6);
   EXPECT_EQ(s.integrator.method, "pc");
   EXPECT_DOUBLE_EQ(s.d0, 5e-4);
-  EXPECT_EQ(error_of(kBase, {"fluid.rho0=dense"}), "--set[1]:1: fluid.rho0: expected a number, got \"dense\"");
-  EXPECT_EQ(error_of(kBase, {"fluid.rhoo=1000"}), "--set[1]:1: fluid.rhoo: unknown key (see docs/scene-format.md)");
-  EXPECT_EQ(error_of(kBase, {"noequals"}), "--set[1]:1: noequals: expected KEY=VALUE, e.g. integrator.rtol=1e-6");
+  EXPECT_EQ(error_of(kBase, {"fluid.rho0=dense"}),
+            "--set[1]:1: fluid.rho0: expected a number, got \"dense\"");
+  EXPECT_EQ(error_of(kBase, {"fluid.rhoo=1000"}),
+            "--set[1]:1: fluid.rhoo: unknown key (see docs/scene-format.md)");
+  EXPECT_EQ(error_of(kBase, {"noequals"}),
+            "--set[1]:1: noequals: expected KEY=VALUE, e.g. integrator.rtol=1e-6");
 }
 
 TEST(Scene, PaperGroupsGiveDimensionalValues) {

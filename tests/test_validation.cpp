@@ -12,7 +12,9 @@ using namespace crownsph;
 using namespace crownsph::testing;
 
 namespace {
-std::size_t count_fluid(const Frame& f) { return static_cast<std::size_t>(std::count(f.kind.begin(), f.kind.end(), 0)); }
+std::size_t count_fluid(const Frame& f) {
+  return static_cast<std::size_t>(std::count(f.kind.begin(), f.kind.end(), 0));
+}
 
 void expect_no_wall_crossing(const CaseRun& c) {
   // MODEL.md section 3: no fluid particle ever crosses a wall. The frames hold every particle;
@@ -22,14 +24,16 @@ void expect_no_wall_crossing(const CaseRun& c) {
     std::size_t past = 0;
     for (std::size_t i = 0; i < f.size(); ++i)
       if (f.kind[i] == 0)
-        past += f.x[i] < L.lines.left || f.x[i] > L.lines.right || f.y[i] < L.lines.bottom || f.y[i] > L.lines.top;
+        past += f.x[i] < L.lines.left || f.x[i] > L.lines.right || f.y[i] < L.lines.bottom ||
+                f.y[i] > L.lines.top;
     EXPECT_EQ(past, 0u) << "at t = " << f.time;
   }
 }
 }  // namespace
 
 TEST(Validation, HydrostaticTank) {
-  const auto c = run_case("hydrostatic_tank", {"resolution.d0=0.01", "output.end_time=1.0", "output.interval=0.05"});
+  const auto c = run_case("hydrostatic_tank",
+                          {"resolution.d0=0.01", "output.end_time=1.0", "output.interval=0.05"});
   ASSERT_EQ(c.result.status, "finished") << c.result.message;
   const double g = 9.81, H = 0.2, rho0 = 1000;  // block top row at y = H
   auto rms_speed = [](const Frame& f) {
@@ -103,12 +107,15 @@ struct Ellipse {
 // dA/dt = A^2 (a^4 - 1)/(a^4 + 1), da/dt = -a A by RK4 at 1e-7 s (error << 1e-8).
 Ellipse ellipse_at(double t_end) {
   Ellipse s{100.0, 1.0};
-  auto F = [](Ellipse e) { return Ellipse{e.A * e.A * (std::pow(e.a, 4) - 1) / (std::pow(e.a, 4) + 1), -e.a * e.A}; };
+  auto F = [](Ellipse e) {
+    return Ellipse{e.A * e.A * (std::pow(e.a, 4) - 1) / (std::pow(e.a, 4) + 1), -e.a * e.A};
+  };
   const int n = static_cast<int>(std::ceil(t_end / 1e-7));
   const double dt = t_end / n;
   for (int k = 0; k < n; ++k) {
     const Ellipse k1 = F(s), k2 = F({s.A + 0.5 * dt * k1.A, s.a + 0.5 * dt * k1.a});
-    const Ellipse k3 = F({s.A + 0.5 * dt * k2.A, s.a + 0.5 * dt * k2.a}), k4 = F({s.A + dt * k3.A, s.a + dt * k3.a});
+    const Ellipse k3 = F({s.A + 0.5 * dt * k2.A, s.a + 0.5 * dt * k2.a}),
+                  k4 = F({s.A + dt * k3.A, s.a + dt * k3.a});
     s.A += dt / 6 * (k1.A + 2 * k2.A + 2 * k3.A + k4.A);
     s.a += dt / 6 * (k1.a + 2 * k2.a + 2 * k3.a + k4.a);
   }
@@ -137,7 +144,8 @@ TEST(Validation, EllipticalDrop) {
     EXPECT_NEAR(b / b_exact, 1.0, 0.01) << "t = " << f.time;
     const double dA = e.A * e.A * (std::pow(e.a, 4) - 1) / (std::pow(e.a, 4) + 1);
     mean_p_exact += 0.5 * 1000.0 * e.a * e.a * (e.A * e.A - dA);
-    const auto centre = fluid_where(f, [&](std::size_t i) { return std::hypot(f.x[i] / e.a, f.y[i] * e.a) < 0.2; });
+    const auto centre =
+        fluid_where(f, [&](std::size_t i) { return std::hypot(f.x[i] / e.a, f.y[i] * e.a) < 0.2; });
     double p = 0;
     for (auto i : centre) p += f.p[i];
     mean_p += p / static_cast<double>(centre.size());
@@ -164,8 +172,8 @@ TEST(Validation, DropImpactCoarse) {
 
 TEST(Validation, DropImpactRunsWithEveryIntegrator) {
   for (const char* method : {"arkode-erk", "cvode-adams"}) {
-    const auto c = run_case("paper_case2_coarse", {std::string("integrator.method=") + method, "output.end_time=2e-4",
-                                                   "output.interval=1e-4"});
+    const auto c = run_case("paper_case2_coarse", {std::string("integrator.method=") + method,
+                                                   "output.end_time=2e-4", "output.interval=1e-4"});
     EXPECT_EQ(c.result.status, "finished") << method << ": " << c.result.message;
     EXPECT_GT(c.result.stats.steps, 0) << method;
     expect_no_wall_crossing(c);

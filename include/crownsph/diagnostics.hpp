@@ -12,6 +12,7 @@ DiagnosticsRow diagnose(const Layout& layout, const double* y, double rho0, doub
 
 // The first thing wrong with the state, or nothing: a non-finite value, a density deviation
 // beyond max_dev, or a fluid particle outside the domain. Names the particle and its place.
-std::optional<std::string> find_blow_up(const Layout& layout, const double* y, double rho0, double max_dev);
+std::optional<std::string> find_blow_up(const Layout& layout, const double* y, double rho0,
+                                        double max_dev);
 
 }  // namespace crownsph

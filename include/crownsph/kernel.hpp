@@ -7,7 +7,8 @@ namespace crownsph {
 
 class CubicSpline {
  public:
-  explicit CubicSpline(double h) : h_(h), inv_h_(1.0 / h), norm_(15.0 / (7.0 * std::numbers::pi * h * h)) {}
+  explicit CubicSpline(double h)
+      : h_(h), inv_h_(1.0 / h), norm_(15.0 / (7.0 * std::numbers::pi * h * h)) {}
 
   double h() const { return h_; }
   double support() const { return 2.0 * h_; }

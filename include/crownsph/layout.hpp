@@ -12,7 +12,9 @@ enum class Kind : std::uint8_t { Fluid = 0, WallR = 1, WallI = 2 };
 
 struct Box {
   double x_min, x_max, y_min, y_max;
-  bool contains(double x, double y) const { return x >= x_min && x <= x_max && y >= y_min && y <= y_max; }
+  bool contains(double x, double y) const {
+    return x >= x_min && x <= x_max && y >= y_min && y <= y_max;
+  }
 };
 
 // Initial fluid state, structure of arrays. Mass per particle m = rho0 d0^2 (per unit depth).
@@ -27,7 +29,7 @@ struct FluidSet {
 struct WallSet {
   std::vector<double> x, y;
   std::vector<Kind> kind;
-  std::vector<int> foot;          // R index (into this set) for I-particles, own index for R
+  std::vector<int> foot;  // R index (into this set) for I-particles, own index for R
   std::vector<double> probe_x, probe_y, ratio;  // ratio = d_I/d_F
   double mass = 0.0;
   std::size_t size() const { return x.size(); }

@@ -38,7 +38,9 @@ class CellList {
   }
 
  private:
-  long cell_of(double v, double lo) const { return static_cast<long>(std::floor((v - lo) * inv_cell_)); }
+  long cell_of(double v, double lo) const {
+    return static_cast<long>(std::floor((v - lo) * inv_cell_));
+  }
 
   Box box_{};
   double inv_cell_ = 0.0;
@@ -58,7 +60,7 @@ struct NeighbourList {
 
 // Builds `out` for targets 0..n_targets-1 over all n particles, deterministic and independent
 // of the number of threads (each target gathers its own list in cell order).
-void build_neighbours(const CellList& cells, const CubicSpline& kernel, const double* x, const double* y,
-                      std::size_t n_targets, NeighbourList& out);
+void build_neighbours(const CellList& cells, const CubicSpline& kernel, const double* x,
+                      const double* y, std::size_t n_targets, NeighbourList& out);
 
 }  // namespace crownsph

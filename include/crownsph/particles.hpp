@@ -30,7 +30,7 @@ struct ModelParams {
   bool pressure, viscosity, artificial_viscosity, surface_tension, gravity_on, xsph, mls;
   bool surface_csf;  // curvature form instead of the stress form (7)
   double p_of_rho(double rho) const { return c * c * (rho - rho0); }  // (1)
-  double rho_of_p(double p) const { return rho0 + p / (c * c); }       // inverse of (1)
+  double rho_of_p(double p) const { return rho0 + p / (c * c); }      // inverse of (1)
 };
 
 // Mirror images across x = 0: x and the x-components of vectors change sign, and so do the

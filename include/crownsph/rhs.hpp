@@ -15,13 +15,22 @@
 
 namespace crownsph {
 
-enum Pass : int { kPassSetup, kPassNeighbours, kPassWalls, kPassColour, kPassNormals, kPassGradients,
-                  kPassForces, kPassMls, kPassCount };
+enum Pass : int {
+  kPassSetup,
+  kPassNeighbours,
+  kPassWalls,
+  kPassColour,
+  kPassNormals,
+  kPassGradients,
+  kPassForces,
+  kPassMls,
+  kPassCount
+};
 inline constexpr std::array<const char*, kPassCount> kPassNames{
     "setup", "neighbours", "walls", "colour", "normals", "gradients", "forces", "mls"};
 
 struct PassStats {
-  std::array<long, kPassCount> runs{};      // how often each pass ran
+  std::array<long, kPassCount> runs{};       // how often each pass ran
   std::array<double, kPassCount> seconds{};  // wall time inside each
 };
 

@@ -7,19 +7,19 @@
 namespace crownsph {
 
 struct FluidProps {
-  double rho0 = 1000.0;   // reference density [kg/m^3]
-  double mu = 0.0;        // dynamic viscosity [Pa s]
-  double sigma = 0.0;     // surface tension coefficient [N/m]
-  double c = 0.0;         // speed of sound of the equation of state (1) [m/s]
-  double gravity = -9.81; // vertical gravitational acceleration [m/s^2]
+  double rho0 = 1000.0;    // reference density [kg/m^3]
+  double mu = 0.0;         // dynamic viscosity [Pa s]
+  double sigma = 0.0;      // surface tension coefficient [N/m]
+  double c = 0.0;          // speed of sound of the equation of state (1) [m/s]
+  double gravity = -9.81;  // vertical gravitational acceleration [m/s^2]
 };
 
 struct DropSpec {
   bool present = false;
-  double diameter = 0.0;                 // [m]
-  std::array<double, 2> center{0, 0};    // [m]; y is derived (one d0 above the film) unless given
+  double diameter = 0.0;               // [m]
+  std::array<double, 2> center{0, 0};  // [m]; y is derived (one d0 above the film) unless given
   bool center_y_given = false;
-  std::array<double, 2> velocity{0, 0};  // uniform velocity [m/s]
+  std::array<double, 2> velocity{0, 0};                 // uniform velocity [m/s]
   std::array<double, 4> velocity_gradient{0, 0, 0, 0};  // du/dx, du/dy, dv/dx, dv/dy [1/s]
   double center_pressure = 0.0;  // initial p = p_c (1 - r^2/R^2), set through the density [Pa]
 };
@@ -46,10 +46,10 @@ struct DomainSpec {
 struct PhysicsSpec {
   bool pressure = true, viscosity = true, artificial_viscosity = true, surface_tension = true,
        gravity = true, xsph = true, mls = true;
-  int mls_every = 20;                 // steps between MLS re-initialisations (10)
-  double deviatoric = 1.0 / 3.0;      // trace factor of the strain rate: 1/3 (paper) or 1/2
+  int mls_every = 20;                    // steps between MLS re-initialisations (10)
+  double deviatoric = 1.0 / 3.0;         // trace factor of the strain rate: 1/3 (paper) or 1/2
   double alpha_pi = 1.0, beta_pi = 1.0;  // artificial viscosity (6)
-  double xsph_epsilon = 0.5;          // XSPH (9)
+  double xsph_epsilon = 0.5;             // XSPH (9)
   // Free-surface delta correction of the surface stress (docs/model.md): "none" (the model as
   // written) or "flat" (divide |n| by its band integral on a flat lattice surface).
   std::string surface_delta = "none";
@@ -62,19 +62,19 @@ struct IntegratorSpec {
   std::string table = "DORMAND_PRINCE_7_4_5";
   std::string controller = "PID";
   double rtol = 1e-4;
-  double atol_scale = 1.0;   // absolute tolerances = atol_scale * rtol * (d0, U, rho0)
-  double dt = 0.0;           // fixed step [s]; 0 = adaptive
-  double cfl = 0.3;          // acoustic Courant number
+  double atol_scale = 1.0;  // absolute tolerances = atol_scale * rtol * (d0, U, rho0)
+  double dt = 0.0;          // fixed step [s]; 0 = adaptive
+  double cfl = 0.3;         // acoustic Courant number
   double force_coeff = 0.25, viscous_coeff = 0.125, capillary_coeff = 0.25;
-  bool stability_limit = true;  // give ARKODE the explicit stability bound
-  int max_order = 12;        // CVODE Adams
+  bool stability_limit = true;    // give ARKODE the explicit stability bound
+  int max_order = 12;             // CVODE Adams
   std::string mls_mode = "hook";  // hook | reset (ARKODE only)
   bool step_log = false;
 };
 
 struct OutputSpec {
-  double end_time = 0.0;            // [s]
-  std::vector<double> times;        // output times [s], ascending, the last one is end_time
+  double end_time = 0.0;      // [s]
+  std::vector<double> times;  // output times [s], ascending, the last one is end_time
 };
 
 struct LimitsSpec {
@@ -82,16 +82,16 @@ struct LimitsSpec {
   long max_particles = 5'000'000;
 };
 
-struct Derived {  // printed at start and echoed in summary.json
-  double U = 0.0;       // impact / reference speed [m/s]
+struct Derived {   // printed at start and echoed in summary.json
+  double U = 0.0;  // impact / reference speed [m/s]
   double We = 0.0, Oh = 0.0, H_star = 0.0;
-  double h = 0.0;       // smoothing length [m]
+  double h = 0.0;  // smoothing length [m]
 };
 
 struct Scene {
-  std::string file;      // where it came from
-  std::string name;      // file stem
-  std::string source;    // the merged TOML text (file plus overrides)
+  std::string file;    // where it came from
+  std::string name;    // file stem
+  std::string source;  // the merged TOML text (file plus overrides)
   FluidProps fluid;
   DropSpec drop;
   FilmSpec film;

@@ -26,7 +26,7 @@ struct RunOptions {
 struct RunResult {
   std::string status;  // "finished" | "unstable" | "failed"
   std::string message;
-  int exit_code = 0;   // 0, 3 unstable, 4 system error
+  int exit_code = 0;  // 0, 3 unstable, 4 system error
   IntegratorStats stats;
   double wall_seconds = 0, rhs_seconds = 0;
   long mls_applications = 0;
@@ -51,9 +51,11 @@ class Simulation {
 void check_integrator_choice(const Scene& scene);
 
 // The integrator a scene asks for, on a problem and an initial state.
-std::unique_ptr<Integrator> make_integrator(const Scene& scene, OdeProblem problem, const double* y0, double t0);
+std::unique_ptr<Integrator> make_integrator(const Scene& scene, OdeProblem problem,
+                                            const double* y0, double t0);
 
 // Writes summary.json for a run (status "running" while it runs).
-void write_summary(const std::string& dir, const Scene& scene, const Layout& layout, const RunResult& r);
+void write_summary(const std::string& dir, const Scene& scene, const Layout& layout,
+                   const RunResult& r);
 
 }  // namespace crownsph

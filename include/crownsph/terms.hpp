@@ -35,7 +35,8 @@ struct ForceInfo {
 
 // Continuity (4), momentum (8) with the enabled terms, and XSPH (9): writes dy/dt of the
 // fluid particles in the state layout (x, y, u, v, rho blocks of nf).
-ForceInfo force_pass(const ParticleArrays& P, const NeighbourList& nl, const ModelParams& mp, double* ydot);
+ForceInfo force_pass(const ParticleArrays& P, const NeighbourList& nl, const ModelParams& mp,
+                     double* ydot);
 
 struct MlsStats {
   std::size_t shepard_fallbacks = 0;
@@ -43,6 +44,7 @@ struct MlsStats {
 
 // First-order MLS density (10) for the fluid particles, Shepard where the 3x3 moment matrix
 // is ill-conditioned. Writes nf densities.
-MlsStats mls_density(const ParticleArrays& P, const NeighbourList& nl, const CubicSpline& kernel, double* rho_out);
+MlsStats mls_density(const ParticleArrays& P, const NeighbourList& nl, const CubicSpline& kernel,
+                     double* rho_out);
 
 }  // namespace crownsph

@@ -7,7 +7,7 @@
 
 namespace crownsph {
 
-void update_walls(ParticleArrays& P, const WallSet& walls, const NeighbourList& nl, const CellList& cells,
-                  const CubicSpline& kernel, const ModelParams& mp);
+void update_walls(ParticleArrays& P, const WallSet& walls, const NeighbourList& nl,
+                  const CellList& cells, const CubicSpline& kernel, const ModelParams& mp);
 
 }  // namespace crownsph

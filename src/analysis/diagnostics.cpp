@@ -26,7 +26,8 @@ DiagnosticsRow diagnose(const Layout& L, const double* y, double rho0, double gr
   return r;
 }
 
-std::optional<std::string> find_blow_up(const Layout& L, const double* y, double rho0, double max_dev) {
+std::optional<std::string> find_blow_up(const Layout& L, const double* y, double rho0,
+                                        double max_dev) {
   const std::size_t n = L.fluid.size();
   auto where = [&](std::size_t i) {
     std::ostringstream s;
@@ -45,8 +46,8 @@ std::optional<std::string> find_blow_up(const Layout& L, const double* y, double
     const double d = std::abs(y[4 * n + i] / rho0 - 1.0);
     if (d > max_dev) {
       std::ostringstream s;
-      s << where(i) << ": density deviation |rho/rho0 - 1| = " << d << " exceeds limits.max_density_deviation = "
-        << max_dev;
+      s << where(i) << ": density deviation |rho/rho0 - 1| = " << d
+        << " exceeds limits.max_density_deviation = " << max_dev;
       return s.str();
     }
   }

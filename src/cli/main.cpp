@@ -53,13 +53,20 @@ Args parse_args(int argc, char** argv) {
       if (k + 1 >= argc) throw std::invalid_argument(s + " needs a value");
       return argv[++k];
     };
-    if (s == "--out") a.out = value();
-    else if (s == "--set") a.sets.push_back(value());
-    else if (s.rfind("--set=", 0) == 0) a.sets.push_back(s.substr(6));
-    else if (s == "--overwrite") a.overwrite = true;
-    else if (!s.empty() && s[0] == '-') throw std::invalid_argument("unknown option " + s);
-    else if (a.scene.empty()) a.scene = s;
-    else throw std::invalid_argument("unexpected argument " + s);
+    if (s == "--out")
+      a.out = value();
+    else if (s == "--set")
+      a.sets.push_back(value());
+    else if (s.rfind("--set=", 0) == 0)
+      a.sets.push_back(s.substr(6));
+    else if (s == "--overwrite")
+      a.overwrite = true;
+    else if (!s.empty() && s[0] == '-')
+      throw std::invalid_argument("unknown option " + s);
+    else if (a.scene.empty())
+      a.scene = s;
+    else
+      throw std::invalid_argument("unexpected argument " + s);
   }
   if (a.scene.empty()) throw std::invalid_argument(a.command + " needs a scene file");
   return a;
@@ -70,19 +77,24 @@ void print_scene(const Scene& s, const Layout& L) {
   for (auto k : L.walls.kind) nr += (k == Kind::WallR);
   std::printf("scene      %s\n", s.file.c_str());
   for (const auto& n : s.notes) std::printf("derived    %s\n", n.c_str());
-  std::printf("particles  %zu fluid, %zu wall R, %zu wall I%s\n", L.fluid.size(), nr, L.walls.size() - nr,
+  std::printf("particles  %zu fluid, %zu wall R, %zu wall I%s\n", L.fluid.size(), nr,
+              L.walls.size() - nr,
               L.symmetry_plane ? " (half domain, symmetry plane at x = 0)" : "");
   std::printf("lattice    d0 = %.4g m, h = %.4g m (h/d0 = %.3g)\n", s.d0, L.h, s.h_over_d0);
-  std::printf("fluid      rho0 = %.6g kg/m^3, mu = %.4g Pa s, sigma = %.4g N/m, c = %.4g m/s\n", s.fluid.rho0,
-              s.fluid.mu, s.fluid.sigma, s.fluid.c);
+  std::printf("fluid      rho0 = %.6g kg/m^3, mu = %.4g Pa s, sigma = %.4g N/m, c = %.4g m/s\n",
+              s.fluid.rho0, s.fluid.mu, s.fluid.sigma, s.fluid.c);
   if (s.drop.present)
     std::printf("drop       D = %.4g m, U = %.4g m/s, centre (%.4g, %.4g) m\n", s.drop.diameter,
-                std::hypot(s.drop.velocity[0], s.drop.velocity[1]), s.drop.center[0], s.drop.center[1]);
+                std::hypot(s.drop.velocity[0], s.drop.velocity[1]), s.drop.center[0],
+                s.drop.center[1]);
   if (s.film.present)
-    std::printf("film       H = %.4g m (%ld rows)\n", s.film.thickness, std::lround(s.film.thickness / s.d0));
+    std::printf("film       H = %.4g m (%ld rows)\n", s.film.thickness,
+                std::lround(s.film.thickness / s.d0));
   if (s.derived.We > 0)
-    std::printf("groups     We = %.4g, Oh = %.4g, H* = %.4g\n", s.derived.We, s.derived.Oh, s.derived.H_star);
-  std::printf("reference  U = %.4g m/s, c/U = %.3g\n", s.derived.U, s.derived.U > 0 ? s.fluid.c / s.derived.U : 0.0);
+    std::printf("groups     We = %.4g, Oh = %.4g, H* = %.4g\n", s.derived.We, s.derived.Oh,
+                s.derived.H_star);
+  std::printf("reference  U = %.4g m/s, c/U = %.3g\n", s.derived.U,
+              s.derived.U > 0 ? s.fluid.c / s.derived.U : 0.0);
   for (const auto& w : s.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
 }
 
@@ -105,25 +117,31 @@ int cmd_info(const Args& a) {
   const auto& ig = s.integrator;
   const auto b = sim.rhs().bounds(ig.cfl, ig.force_coeff, ig.viscous_coeff, ig.capillary_coeff);
   const double dt = ig.dt > 0 ? ig.dt : b.min();
-  std::printf("step       dt = %.4g s  (bounds: acoustic %.3g, force %.3g, viscous %.3g, capillary %.3g s)\n", dt,
-              b.acoustic, b.force, b.viscous, b.capillary);
+  std::printf(
+      "step       dt = %.4g s  (bounds: acoustic %.3g, force %.3g, viscous %.3g, capillary %.3g "
+      "s)\n",
+      dt, b.acoustic, b.force, b.viscous, b.capillary);
   const double steps = std::ceil(s.output.end_time / dt);
-  std::printf("estimate   %.0f steps to t = %.4g s, %.0f evaluations (pc), ~%.0f s at %.3g ms per evaluation"
-              " on %d threads\n",
-              steps, s.output.end_time, 2 * steps, 2 * steps * eval, 1e3 * eval, omp_get_max_threads());
+  std::printf(
+      "estimate   %.0f steps to t = %.4g s, %.0f evaluations (pc), ~%.0f s at %.3g ms per "
+      "evaluation"
+      " on %d threads\n",
+      steps, s.output.end_time, 2 * steps, 2 * steps * eval, 1e3 * eval, omp_get_max_threads());
   std::printf("neighbours %.1f per particle\n",
-              static_cast<double>(sim.rhs().neighbours().pairs()) / static_cast<double>(nf + sim.layout().walls.size()));
+              static_cast<double>(sim.rhs().neighbours().pairs()) /
+                  static_cast<double>(nf + sim.layout().walls.size()));
   return 0;
 }
 
 int cmd_run(const Args& a) {
   const Scene s = load_scene(a.scene, a.sets);
   const std::string out = a.out.empty() ? "runs/" + s.name : a.out;
-  Simulation sim(s);  // builds the layout: input errors surface before anything is written
+  Simulation sim(s);           // builds the layout: input errors surface before anything is written
   check_integrator_choice(s);  // the integrator choice is input too
   print_scene(s, sim.layout());
   if (fs::exists(out / fs::path("summary.json")) && !a.overwrite)
-    throw InputError(out, 0, "--out", "folder holds an earlier run; pass --overwrite to replace it");
+    throw InputError(out, 0, "--out",
+                     "folder holds an earlier run; pass --overwrite to replace it");
   std::error_code ec;
   fs::create_directories(out, ec);
   if (ec) throw SystemError("cannot create " + out + ": " + ec.message());
@@ -138,12 +156,13 @@ int cmd_run(const Args& a) {
   const auto& st = r.stats;
   std::printf("status     %s\n", r.status.c_str());
   if (!r.message.empty()) std::fprintf(stderr, "error: %s\n", r.message.c_str());
-  std::printf("steps      %ld (%ld stability-limited), %ld rhs evaluations, %ld rejected\n", st.steps,
-              st.stability_limited_steps, st.rhs_evals, st.error_test_failures);
+  std::printf("steps      %ld (%ld stability-limited), %ld rhs evaluations, %ld rejected\n",
+              st.steps, st.stability_limited_steps, st.rhs_evals, st.error_test_failures);
   std::printf("dt         min %.4g, mean %.4g, max %.4g s\n", st.dt_min, st.dt_mean(), st.dt_max);
   std::printf("wall time  %.2f s (%.2f s in the right-hand side, %.2f s elsewhere) on %d threads\n",
               r.wall_seconds, r.rhs_seconds, r.wall_seconds - r.rhs_seconds, omp_get_max_threads());
-  std::printf("results    %s/particles.h5, particles.xdmf, diagnostics.csv, summary.json\n", out.c_str());
+  std::printf("results    %s/particles.h5, particles.xdmf, diagnostics.csv, summary.json\n",
+              out.c_str());
   return r.exit_code;
 }
 
@@ -161,7 +180,8 @@ int main(int argc, char** argv) {
   Args a;
   try {
     a = parse_args(argc, argv);
-    if (a.command != "run" && a.command != "info") throw std::invalid_argument("unknown command " + a.command);
+    if (a.command != "run" && a.command != "info")
+      throw std::invalid_argument("unknown command " + a.command);
   } catch (const std::invalid_argument& e) {
     std::fprintf(stderr, "crownsph: %s\n\n%s", e.what(), kUsage);
     return 1;

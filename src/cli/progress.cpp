@@ -18,11 +18,14 @@ void ProgressDisplay::update(const Progress& p) {
   if (tty_) {
     constexpr int kWidth = 30;
     const int filled = static_cast<int>(frac * kWidth);
-    std::fprintf(stderr, "\r[%-*.*s] %5.1f%%  t = %.4g / %.4g s  %ld steps  %.0f steps/s  ETA %.0f s   ", kWidth,
-                 filled, "##############################", 100 * frac, p.t, p.end_time, p.steps, rate, eta);
+    std::fprintf(stderr,
+                 "\r[%-*.*s] %5.1f%%  t = %.4g / %.4g s  %ld steps  %.0f steps/s  ETA %.0f s   ",
+                 kWidth, filled, "##############################", 100 * frac, p.t, p.end_time,
+                 p.steps, rate, eta);
   } else {
-    std::fprintf(stderr, "progress: %5.1f%%  t = %.4g / %.4g s  %ld steps  %.0f steps/s  ETA %.0f s\n", 100 * frac,
-                 p.t, p.end_time, p.steps, rate, eta);
+    std::fprintf(stderr,
+                 "progress: %5.1f%%  t = %.4g / %.4g s  %ld steps  %.0f steps/s  ETA %.0f s\n",
+                 100 * frac, p.t, p.end_time, p.steps, rate, eta);
   }
   printed_ = true;
 }

@@ -12,13 +12,19 @@ namespace crownsph {
 
 namespace {
 
-void check(int flag, const char* call) { sun::check(flag, call, ERKStepGetReturnFlagName); }
+void check(int flag, const char* call) {
+  sun::check(flag, call, ERKStepGetReturnFlagName);
+}
 
-int rhs_tramp(double t, N_Vector y, N_Vector yd, void* self) { return static_cast<ArkodeErk*>(self)->rhs(t, y, yd); }
+int rhs_tramp(double t, N_Vector y, N_Vector yd, void* self) {
+  return static_cast<ArkodeErk*>(self)->rhs(t, y, yd);
+}
 int stab_tramp(N_Vector y, double /*t*/, double* dt, void* self) {
   return static_cast<ArkodeErk*>(self)->stability(y, dt);
 }
-int post_tramp(double t, N_Vector y, void* self) { return static_cast<ArkodeErk*>(self)->post_step(t, y); }
+int post_tramp(double t, N_Vector y, void* self) {
+  return static_cast<ArkodeErk*>(self)->post_step(t, y);
+}
 
 int controller_id(const std::string& c) {
   if (c == "PID") return 0;
@@ -48,7 +54,12 @@ bool erk_table_needs_fresh_evaluation(const std::string& name) {
 }
 
 ArkodeErk::ArkodeErk(OdeProblem problem, const double* y0, double t0, const ErkOptions& options)
-    : pb_(std::move(problem)), opt_(options), y_(pb_.size, ctx_), atol_(pb_.size, ctx_), t_(t0), t_last_step_(t0) {
+    : pb_(std::move(problem)),
+      opt_(options),
+      y_(pb_.size, ctx_),
+      atol_(pb_.size, ctx_),
+      t_(t0),
+      t_last_step_(t0) {
   std::copy(y0, y0 + pb_.size, y_.data());
   mem_ = ERKStepCreate(rhs_tramp, t0, y_.get(), ctx_.get());
   if (!mem_) throw SystemError("ERKStepCreate failed");
@@ -58,7 +69,8 @@ ArkodeErk::ArkodeErk(OdeProblem problem, const double* y0, double t0, const ErkO
   if (opt_.dt_fixed > 0) {
     check(ERKStepSetFixedStep(mem_, opt_.dt_fixed), "ERKStepSetFixedStep");
   } else {
-    for (std::size_t k = 0; k < pb_.size; ++k) atol_.data()[k] = opt_.rtol * opt_.atol_scale * pb_.scale[k];
+    for (std::size_t k = 0; k < pb_.size; ++k)
+      atol_.data()[k] = opt_.rtol * opt_.atol_scale * pb_.scale[k];
     check(ERKStepSVtolerances(mem_, opt_.rtol, atol_.get()), "ERKStepSVtolerances");
     check(ERKStepSetAdaptivityMethod(mem_, controller_id(opt_.controller), 1, 0, nullptr),
           "ERKStepSetAdaptivityMethod");
@@ -80,7 +92,9 @@ ArkodeErk::ArkodeErk(OdeProblem problem, const double* y0, double t0, const ErkO
     check(ERKStepSetPostprocessStepFn(mem_, post_tramp), "ERKStepSetPostprocessStepFn");
 }
 
-ArkodeErk::~ArkodeErk() { ERKStepFree(&mem_); }
+ArkodeErk::~ArkodeErk() {
+  ERKStepFree(&mem_);
+}
 
 int ArkodeErk::rhs(double t, N_Vector y, N_Vector ydot) {
   return parked_.guard([&] {
@@ -132,7 +146,8 @@ void ArkodeErk::advance_to(double t_stop) {
   check(ERKStepSetStopTime(mem_, t_stop), "ERKStepSetStopTime");
   while (t_ < t_stop) {
     double t_reached = t_;
-    const int flag = ERKStepEvolve(mem_, t_stop, y_.get(), &t_reached, opt_.reset_mode ? ARK_ONE_STEP : ARK_NORMAL);
+    const int flag = ERKStepEvolve(mem_, t_stop, y_.get(), &t_reached,
+                                   opt_.reset_mode ? ARK_ONE_STEP : ARK_NORMAL);
     parked_.rethrow();  // a blow-up found by a hook, or an exception of f
     check(flag, "ERKStepEvolve");
     t_ = t_reached;

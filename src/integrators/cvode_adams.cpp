@@ -8,8 +8,12 @@
 namespace crownsph {
 
 namespace {
-void check(int flag, const char* call) { sun::check(flag, call, CVodeGetReturnFlagName); }
-int rhs_tramp(double t, N_Vector y, N_Vector yd, void* self) { return static_cast<CvodeAdams*>(self)->rhs(t, y, yd); }
+void check(int flag, const char* call) {
+  sun::check(flag, call, CVodeGetReturnFlagName);
+}
+int rhs_tramp(double t, N_Vector y, N_Vector yd, void* self) {
+  return static_cast<CvodeAdams*>(self)->rhs(t, y, yd);
+}
 }  // namespace
 
 CvodeAdams::CvodeAdams(OdeProblem problem, const double* y0, double t0, const CvodeOptions& options)
@@ -19,7 +23,8 @@ CvodeAdams::CvodeAdams(OdeProblem problem, const double* y0, double t0, const Cv
   if (!mem_) throw SystemError("CVodeCreate failed");
   check(CVodeInit(mem_, rhs_tramp, t0, y_.get()), "CVodeInit");
   check(CVodeSetUserData(mem_, this), "CVodeSetUserData");
-  for (std::size_t k = 0; k < pb_.size; ++k) atol_.data()[k] = opt_.rtol * opt_.atol_scale * pb_.scale[k];
+  for (std::size_t k = 0; k < pb_.size; ++k)
+    atol_.data()[k] = opt_.rtol * opt_.atol_scale * pb_.scale[k];
   check(CVodeSVtolerances(mem_, opt_.rtol, atol_.get()), "CVodeSVtolerances");
   nls_ = SUNNonlinSol_FixedPoint(y_.get(), 0, ctx_.get());
   if (!nls_) throw SystemError("SUNNonlinSol_FixedPoint failed");

@@ -18,10 +18,12 @@ void check_integrator_choice(const Scene& s) {
   }
 }
 
-std::unique_ptr<Integrator> make_integrator(const Scene& s, OdeProblem problem, const double* y0, double t0) {
+std::unique_ptr<Integrator> make_integrator(const Scene& s, OdeProblem problem, const double* y0,
+                                            double t0) {
   const auto& in = s.integrator;
   check_integrator_choice(s);
-  if (in.method == "pc") return std::make_unique<PredictorCorrector>(std::move(problem), y0, t0, in.dt);
+  if (in.method == "pc")
+    return std::make_unique<PredictorCorrector>(std::move(problem), y0, t0, in.dt);
   if (in.method == "arkode-erk") {
     ErkOptions o;
     o.table = in.table;

@@ -7,8 +7,14 @@
 
 namespace crownsph {
 
-PredictorCorrector::PredictorCorrector(OdeProblem problem, const double* y0, double t0, double dt_fixed)
-    : pb_(std::move(problem)), t_(t0), dt_fixed_(dt_fixed), y_(y0, y0 + pb_.size), yh_(pb_.size), f_(pb_.size) {}
+PredictorCorrector::PredictorCorrector(OdeProblem problem, const double* y0, double t0,
+                                       double dt_fixed)
+    : pb_(std::move(problem)),
+      t_(t0),
+      dt_fixed_(dt_fixed),
+      y_(y0, y0 + pb_.size),
+      yh_(pb_.size),
+      f_(pb_.size) {}
 
 void PredictorCorrector::advance_to(double t_stop) {
   const std::size_t n = pb_.size;
@@ -17,11 +23,14 @@ void PredictorCorrector::advance_to(double t_stop) {
     double dt = dt_fixed_ > 0 ? dt_fixed_ : pb_.stable_dt();
     const bool limited = dt_fixed_ <= 0;
     if (!(dt > 0) || !std::isfinite(dt))
-      throw RunError("t = " + std::to_string(t_) + " s: predictor-corrector step size is " + std::to_string(dt));
+      throw RunError("t = " + std::to_string(t_) + " s: predictor-corrector step size is " +
+                     std::to_string(dt));
     // Land exactly on t_stop; avoid a sliver of a last step by splitting the remainder.
     const double rest = t_stop - t_;
-    if (dt >= rest * (1 - 1e-10)) dt = rest;
-    else if (dt > 0.5 * rest) dt = 0.5 * rest;
+    if (dt >= rest * (1 - 1e-10))
+      dt = rest;
+    else if (dt > 0.5 * rest)
+      dt = 0.5 * rest;
     const double half = 0.5 * dt;
     for (std::size_t k = 0; k < n; ++k) yh_[k] = y_[k] + half * f_[k];  // predictor
     pb_.rhs(t_ + half, yh_.data(), f_.data());

@@ -20,7 +20,8 @@ Vector::Vector(std::size_t n, const Context& ctx) : n_(n) {
 void check(int flag, const char* call, char* (*flag_name)(long int)) {
   if (flag >= 0) return;
   const char* name = flag_name ? flag_name(flag) : nullptr;
-  std::string msg = std::string(call) + " failed with " + (name ? name : "flag") + " (" + std::to_string(flag) + ")";
+  std::string msg = std::string(call) + " failed with " + (name ? name : "flag") + " (" +
+                    std::to_string(flag) + ")";
   // SUNDIALS allocates the name with malloc.
   if (name) free(const_cast<char*>(name));
   throw RunError(msg);

@@ -35,10 +35,12 @@ template <class T>
 void write_array(hid_t group, const std::string& name, const std::vector<T>& data, hid_t type) {
   const hsize_t n = data.size();
   Handle space(check(H5Screate_simple(1, &n, nullptr), "dataspace for " + name), H5Sclose);
-  Handle set(check(H5Dcreate2(group, name.c_str(), type, space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+  Handle set(check(H5Dcreate2(group, name.c_str(), type, space.get(), H5P_DEFAULT, H5P_DEFAULT,
+                              H5P_DEFAULT),
                    "create dataset " + name),
              H5Dclose);
-  if (n > 0) check(H5Dwrite(set.get(), type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()), "write " + name);
+  if (n > 0)
+    check(H5Dwrite(set.get(), type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()), "write " + name);
 }
 
 template <class T>
@@ -50,14 +52,16 @@ std::vector<T> read_array(hid_t group, const std::string& name, hid_t type) {
   hsize_t n = 0;
   H5Sget_simple_extent_dims(space.get(), &n, nullptr);
   std::vector<T> out(n);
-  if (n > 0) check(H5Dread(set.get(), type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()), "read " + name);
+  if (n > 0)
+    check(H5Dread(set.get(), type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()), "read " + name);
   return out;
 }
 
 template <class T>
 void write_attr(hid_t obj, const std::string& name, const T& value, hid_t type) {
   Handle space(check(H5Screate(H5S_SCALAR), "scalar dataspace"), H5Sclose);
-  Handle a(check(H5Acreate2(obj, name.c_str(), type, space.get(), H5P_DEFAULT, H5P_DEFAULT), "create attribute " + name),
+  Handle a(check(H5Acreate2(obj, name.c_str(), type, space.get(), H5P_DEFAULT, H5P_DEFAULT),
+                 "create attribute " + name),
            H5Aclose);
   check(H5Awrite(a.get(), type, &value), "write attribute " + name);
 }
@@ -72,16 +76,20 @@ T read_attr(hid_t obj, const std::string& name, hid_t type) {
 }  // namespace
 
 Handle create_file(const std::string& path) {
-  return Handle(check(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), "create " + path), H5Fclose);
+  return Handle(
+      check(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), "create " + path),
+      H5Fclose);
 }
 
 Handle open_file(const std::string& path, bool writable) {
-  return Handle(check(H5Fopen(path.c_str(), writable ? H5F_ACC_RDWR : H5F_ACC_RDONLY, H5P_DEFAULT), "open " + path),
+  return Handle(check(H5Fopen(path.c_str(), writable ? H5F_ACC_RDWR : H5F_ACC_RDONLY, H5P_DEFAULT),
+                      "open " + path),
                 H5Fclose);
 }
 
 Handle create_group(hid_t parent, const std::string& name) {
-  return Handle(check(H5Gcreate2(parent, name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "create group " + name),
+  return Handle(check(H5Gcreate2(parent, name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+                      "create group " + name),
                 H5Gclose);
 }
 
@@ -89,23 +97,28 @@ Handle open_group(hid_t parent, const std::string& name) {
   return Handle(check(H5Gopen2(parent, name.c_str(), H5P_DEFAULT), "open group " + name), H5Gclose);
 }
 
-bool exists(hid_t parent, const std::string& name) { return H5Lexists(parent, name.c_str(), H5P_DEFAULT) > 0; }
+bool exists(hid_t parent, const std::string& name) {
+  return H5Lexists(parent, name.c_str(), H5P_DEFAULT) > 0;
+}
 
 std::vector<std::string> children(hid_t group) {
   H5G_info_t info;
   check(H5Gget_info(group, &info), "group info");
   std::vector<std::string> out;
   for (hsize_t k = 0; k < info.nlinks; ++k) {
-    const ssize_t len = H5Lget_name_by_idx(group, ".", H5_INDEX_NAME, H5_ITER_INC, k, nullptr, 0, H5P_DEFAULT);
+    const ssize_t len =
+        H5Lget_name_by_idx(group, ".", H5_INDEX_NAME, H5_ITER_INC, k, nullptr, 0, H5P_DEFAULT);
     check(static_cast<hid_t>(len), "link name");
     std::string name(static_cast<std::size_t>(len), '\0');
-    H5Lget_name_by_idx(group, ".", H5_INDEX_NAME, H5_ITER_INC, k, name.data(), name.size() + 1, H5P_DEFAULT);
+    H5Lget_name_by_idx(group, ".", H5_INDEX_NAME, H5_ITER_INC, k, name.data(), name.size() + 1,
+                       H5P_DEFAULT);
     out.push_back(name);
   }
   return out;
 }
 
-void write(hid_t g, const std::string& name, const std::vector<double>& data, const std::string& unit) {
+void write(hid_t g, const std::string& name, const std::vector<double>& data,
+           const std::string& unit) {
   write_array(g, name, data, H5T_NATIVE_DOUBLE);
   Handle set(check(H5Dopen2(g, name.c_str(), H5P_DEFAULT), "open dataset " + name), H5Dclose);
   attr(set.get(), "unit", unit);
@@ -117,26 +130,37 @@ void write(hid_t g, const std::string& name, const std::vector<std::uint8_t>& da
   write_array(g, name, data, H5T_NATIVE_UINT8);
 }
 
-void attr(hid_t obj, const std::string& name, double value) { write_attr(obj, name, value, H5T_NATIVE_DOUBLE); }
-void attr(hid_t obj, const std::string& name, std::int64_t value) { write_attr(obj, name, value, H5T_NATIVE_INT64); }
+void attr(hid_t obj, const std::string& name, double value) {
+  write_attr(obj, name, value, H5T_NATIVE_DOUBLE);
+}
+void attr(hid_t obj, const std::string& name, std::int64_t value) {
+  write_attr(obj, name, value, H5T_NATIVE_INT64);
+}
 void attr(hid_t obj, const std::string& name, const std::string& value) {
   Handle type(check(H5Tcopy(H5T_C_S1), "string type"), H5Tclose);
   check(H5Tset_size(type.get(), value.size() + 1), "string size");
   Handle space(check(H5Screate(H5S_SCALAR), "scalar dataspace"), H5Sclose);
-  Handle a(check(H5Acreate2(obj, name.c_str(), type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT), "attribute " + name),
+  Handle a(check(H5Acreate2(obj, name.c_str(), type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT),
+                 "attribute " + name),
            H5Aclose);
   check(H5Awrite(a.get(), type.get(), value.c_str()), "write attribute " + name);
 }
 
-std::vector<double> read_doubles(hid_t g, const std::string& n) { return read_array<double>(g, n, H5T_NATIVE_DOUBLE); }
+std::vector<double> read_doubles(hid_t g, const std::string& n) {
+  return read_array<double>(g, n, H5T_NATIVE_DOUBLE);
+}
 std::vector<std::int64_t> read_ints(hid_t g, const std::string& n) {
   return read_array<std::int64_t>(g, n, H5T_NATIVE_INT64);
 }
 std::vector<std::uint8_t> read_bytes(hid_t g, const std::string& n) {
   return read_array<std::uint8_t>(g, n, H5T_NATIVE_UINT8);
 }
-double read_attr_double(hid_t o, const std::string& n) { return read_attr<double>(o, n, H5T_NATIVE_DOUBLE); }
-std::int64_t read_attr_int(hid_t o, const std::string& n) { return read_attr<std::int64_t>(o, n, H5T_NATIVE_INT64); }
+double read_attr_double(hid_t o, const std::string& n) {
+  return read_attr<double>(o, n, H5T_NATIVE_DOUBLE);
+}
+std::int64_t read_attr_int(hid_t o, const std::string& n) {
+  return read_attr<std::int64_t>(o, n, H5T_NATIVE_INT64);
+}
 std::string read_attr_string(hid_t o, const std::string& n) {
   Handle a(check(H5Aopen(o, n.c_str(), H5P_DEFAULT), "open attribute " + n), H5Aclose);
   Handle type(check(H5Aget_type(a.get()), "attribute type"), H5Tclose);
@@ -145,6 +169,8 @@ std::string read_attr_string(hid_t o, const std::string& n) {
   return s.substr(0, s.find('\0'));
 }
 
-void flush(hid_t file) { check(H5Fflush(file, H5F_SCOPE_GLOBAL), "flush"); }
+void flush(hid_t file) {
+  check(H5Fflush(file, H5F_SCOPE_GLOBAL), "flush");
+}
 
 }  // namespace crownsph::h5

@@ -51,12 +51,14 @@ void OutputWriter::write_frame(const Frame& f) {
   write_xdmf();
 }
 
-void OutputWriter::attribute(const std::string& name, double value) { h5::attr(file_.get(), name, value); }
+void OutputWriter::attribute(const std::string& name, double value) {
+  h5::attr(file_.get(), name, value);
+}
 
 void OutputWriter::write_diagnostics(const DiagnosticsRow& r) {
-  csv_ << std::setprecision(10) << r.t << ',' << r.step << ',' << r.dt << ',' << r.n_fluid << ',' << r.mass << ','
-       << r.kinetic << ',' << r.potential << ',' << r.max_density_dev << ',' << r.past_walls << ',' << r.wall_time
-       << '\n';
+  csv_ << std::setprecision(10) << r.t << ',' << r.step << ',' << r.dt << ',' << r.n_fluid << ','
+       << r.mass << ',' << r.kinetic << ',' << r.potential << ',' << r.max_density_dev << ','
+       << r.past_walls << ',' << r.wall_time << '\n';
   csv_.flush();
 }
 
@@ -71,8 +73,9 @@ void OutputWriter::write_xdmf() const {
       x << "<DataItem Dimensions=\"" << n << "\" NumberType=\"" << type << "\" Precision=\"" << prec
         << "\" Format=\"HDF\">" << path << name << "</DataItem>\n";
     };
-    x << "<Grid Name=\"frame" << k << "\" GridType=\"Uniform\">\n<Time Value=\"" << std::setprecision(12)
-      << times_[k] << "\"/>\n<Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << n << "\"/>\n"
+    x << "<Grid Name=\"frame" << k << "\" GridType=\"Uniform\">\n<Time Value=\""
+      << std::setprecision(12) << times_[k]
+      << "\"/>\n<Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << n << "\"/>\n"
       << "<Geometry GeometryType=\"X_Y\">\n";
     item("x", "Float", 8);
     item("y", "Float", 8);
@@ -113,7 +116,8 @@ Frame read_frame(const std::string& path, std::size_t index) {
   h5::Handle f = h5::open_file(path, false);
   h5::Handle frames = h5::open_group(f.get(), "frames");
   const std::string name = frame_name(index);
-  if (!h5::exists(frames.get(), name)) throw SystemError(path + ": no frame " + std::to_string(index));
+  if (!h5::exists(frames.get(), name))
+    throw SystemError(path + ": no frame " + std::to_string(index));
   h5::Handle g = h5::open_group(frames.get(), name);
   Frame fr;
   fr.time = h5::read_attr_double(g.get(), "time");

@@ -20,8 +20,12 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-double column(long i, double d0) { return (static_cast<double>(i) + 0.5) * d0; }
-long column_index(double x, double d0) { return std::lround(x / d0 - 0.5); }
+double column(long i, double d0) {
+  return (static_cast<double>(i) + 0.5) * d0;
+}
+long column_index(double x, double d0) {
+  return std::lround(x / d0 - 0.5);
+}
 
 WallLines snap_walls(const Scene& s) {
   const auto& d = s.domain;
@@ -36,7 +40,8 @@ WallLines snap_walls(const Scene& s) {
 // True when (x, y) lies at least d0 (less rounding) inside every wall.
 bool clear_of_walls(const WallLines& w, double x, double y, double d0) {
   const double e = 1e-9 * d0;
-  return x >= w.left + d0 - e && x <= w.right - d0 + e && y >= w.bottom + d0 - e && y <= w.top - d0 + e;
+  return x >= w.left + d0 - e && x <= w.right - d0 + e && y >= w.bottom + d0 - e &&
+         y <= w.top - d0 + e;
 }
 
 struct LatticeFill {  // lattice points taken by film and blocks, to reject overlaps
@@ -53,9 +58,11 @@ void add_fluid(FluidSet& f, double x, double y, double u, double v, double rho) 
 
 // Lattice points of the rectangle (x0, x1) x (y0, y1] that are clear of walls.
 template <class Emit>
-void for_lattice_rect(const Scene& s, const WallLines& w, double x0, double x1, double y0, double y1, Emit&& emit) {
+void for_lattice_rect(const Scene& s, const WallLines& w, double x0, double x1, double y0,
+                      double y1, Emit&& emit) {
   const double d0 = s.d0, e = 1e-9 * d0;
-  const long i0 = static_cast<long>(std::floor(x0 / d0 - 0.5)), i1 = static_cast<long>(std::ceil(x1 / d0));
+  const long i0 = static_cast<long>(std::floor(x0 / d0 - 0.5)),
+             i1 = static_cast<long>(std::ceil(x1 / d0));
   const long j0 = static_cast<long>(std::floor((y0 - s.domain.y_min) / d0));
   const long j1 = static_cast<long>(std::ceil((y1 - s.domain.y_min) / d0));
   for (long j = j0; j <= j1; ++j) {
@@ -76,7 +83,9 @@ double hydrostatic_rho(const Scene& s, double surface, double y) {
   return f.rho0 + f.rho0 * std::abs(f.gravity) * (surface - y) / (f.c * f.c);  // MODEL.md section 5
 }
 
-double fluid_x_lo(const Scene& s) { return s.domain.symmetry_plane ? 0.0 : s.domain.x_min; }
+double fluid_x_lo(const Scene& s) {
+  return s.domain.symmetry_plane ? 0.0 : s.domain.x_min;
+}
 
 void make_film(const Scene& s, const WallLines& w, FluidSet& f, LatticeFill& fill) {
   if (!s.film.present) return;
@@ -97,10 +106,12 @@ void make_blocks(const Scene& s, const WallLines& w, FluidSet& f, LatticeFill& f
     for_lattice_rect(s, w, x0, x1, y0, y1, [&](long i, long j, double x, double y) {
       if (!fill.taken.insert({i, j}).second)
         throw InputError(s.file, b.line, "block", "block overlaps the film or another block");
-      add_fluid(f, x, y, b.velocity[0], b.velocity[1], b.hydrostatic ? hydrostatic_rho(s, y1, y) : s.fluid.rho0);
+      add_fluid(f, x, y, b.velocity[0], b.velocity[1],
+                b.hydrostatic ? hydrostatic_rho(s, y1, y) : s.fluid.rho0);
       ++added;
     });
-    if (added == 0) throw InputError(s.file, b.line, "block", "block holds no lattice point (smaller than d0?)");
+    if (added == 0)
+      throw InputError(s.file, b.line, "block", "block holds no lattice point (smaller than d0?)");
   }
 }
 
@@ -113,13 +124,14 @@ void make_drop(const Scene& s, FluidSet& f) {
   const auto& g = d.velocity_gradient;
   for (long j = -n; j < n; ++j) {
     for (long i = -n; i < n; ++i) {
-      const double dx = (static_cast<double>(i) + 0.5) * d0, dy = (static_cast<double>(j) + 0.5) * d0;
+      const double dx = (static_cast<double>(i) + 0.5) * d0,
+                   dy = (static_cast<double>(j) + 0.5) * d0;
       if (dx * dx + dy * dy >= R * R) continue;
       const double x = d.center[0] + dx, y = d.center[1] + dy;
       if (s.domain.symmetry_plane && x < 0) continue;
       const double p = d.center_pressure * (1.0 - (dx * dx + dy * dy) / (R * R));
-      add_fluid(f, x, y, d.velocity[0] + g[0] * dx + g[1] * dy, d.velocity[1] + g[2] * dx + g[3] * dy,
-                s.fluid.rho0 + p / (s.fluid.c * s.fluid.c));
+      add_fluid(f, x, y, d.velocity[0] + g[0] * dx + g[1] * dy,
+                d.velocity[1] + g[2] * dx + g[3] * dy, s.fluid.rho0 + p / (s.fluid.c * s.fluid.c));
     }
   }
 }
@@ -141,14 +153,16 @@ void make_walls(const Scene& s, const WallLines& w, int rows, WallSet& ws) {
   };
   std::vector<Pending> behind;
   const long i0 = column_index(x_lo, d0) - 1, i1 = column_index(x_hi, d0) + 1;
-  const long j0 = std::lround((y_lo - d.y_min) / d0) - 1, j1 = std::lround((y_hi - d.y_min) / d0) + 1;
+  const long j0 = std::lround((y_lo - d.y_min) / d0) - 1,
+             j1 = std::lround((y_hi - d.y_min) / d0) + 1;
   for (long j = j0; j <= j1; ++j) {
     const double y = d.y_min + static_cast<double>(j) * d0;
     if (y < y_lo - e || y > y_hi + e) continue;
     for (long i = i0; i <= i1; ++i) {
       const double x = column(i, d0);
       if (x < x_lo - e || x > x_hi + e || (d.symmetry_plane && x < 0)) continue;
-      const bool is_wall = y <= w.bottom + e || y >= w.top - e || x <= w.left + e || x >= w.right - e;
+      const bool is_wall =
+          y <= w.bottom + e || y >= w.top - e || x <= w.left + e || x >= w.right - e;
       if (!is_wall) continue;
       const double fx = std::clamp(x, w.left, w.right), fy = std::clamp(y, w.bottom, w.top);
       if (std::abs(fx - x) < e && std::abs(fy - y) < e) {
@@ -200,7 +214,8 @@ Layout make_layout(const Scene& s) {
   // crosses into the wall rows is counted (count_past_walls), one beyond them is lost.
   const double depth = L.wall_rows * s.d0;
   L.domain = {d.wall_left ? L.lines.left - depth : (L.symmetry_plane ? -d.x_max : d.x_min),
-              d.wall_right ? L.lines.right + depth : d.x_max, d.wall_bottom ? L.lines.bottom - depth : d.y_min,
+              d.wall_right ? L.lines.right + depth : d.x_max,
+              d.wall_bottom ? L.lines.bottom - depth : d.y_min,
               d.wall_top ? L.lines.top + depth : d.y_max};
   const double margin = (L.wall_rows + 1) * s.d0 + 2.0 * L.h;
   L.search_box = {L.domain.x_min - margin, L.domain.x_max + margin, L.domain.y_min - margin,
@@ -208,7 +223,8 @@ Layout make_layout(const Scene& s) {
   const auto total = static_cast<long>(L.fluid.size() + L.walls.size());
   if (total > s.limits.max_particles)
     throw InputError(s.file, 0, "limits.max_particles",
-                     std::to_string(total) + " particles exceed the limit " + std::to_string(s.limits.max_particles));
+                     std::to_string(total) + " particles exceed the limit " +
+                         std::to_string(s.limits.max_particles));
   return L;
 }
 

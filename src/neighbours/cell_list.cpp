@@ -31,8 +31,8 @@ void CellList::build(const double* x, const double* y, std::size_t n, const Box&
     if (cell_id_[i] != kOut) sorted_[fill[cell_id_[i]]++] = static_cast<std::uint32_t>(i);
 }
 
-void build_neighbours(const CellList& cells, const CubicSpline& kernel, const double* x, const double* y,
-                      std::size_t n_targets, NeighbourList& out) {
+void build_neighbours(const CellList& cells, const CubicSpline& kernel, const double* x,
+                      const double* y, std::size_t n_targets, NeighbourList& out) {
   const double r2max = kernel.support() * kernel.support();
   out.offset.assign(n_targets + 1, 0);
 #pragma omp parallel for schedule(static)

@@ -31,10 +31,27 @@ class PassTimer {  // adds the wall time of one pass to the statistics
 
 ModelParams model_params(const Scene& s, const Layout& L) {
   const auto& ph = s.physics;
-  const double scale = ph.surface_delta == "flat" ? 1.0 / flat_surface_band_integral(s.h_over_d0) : 1.0;
-  return {s.fluid.rho0, s.fluid.c, s.fluid.mu, s.fluid.sigma, s.fluid.gravity, ph.alpha_pi, ph.beta_pi,
-          ph.xsph_epsilon, ph.deviatoric, L.h, L.d0, scale, ph.pressure, ph.viscosity && s.fluid.mu > 0,
-          ph.artificial_viscosity, ph.surface_tension && s.fluid.sigma > 0, ph.gravity, ph.xsph, ph.mls,
+  const double scale =
+      ph.surface_delta == "flat" ? 1.0 / flat_surface_band_integral(s.h_over_d0) : 1.0;
+  return {s.fluid.rho0,
+          s.fluid.c,
+          s.fluid.mu,
+          s.fluid.sigma,
+          s.fluid.gravity,
+          ph.alpha_pi,
+          ph.beta_pi,
+          ph.xsph_epsilon,
+          ph.deviatoric,
+          L.h,
+          L.d0,
+          scale,
+          ph.pressure,
+          ph.viscosity && s.fluid.mu > 0,
+          ph.artificial_viscosity,
+          ph.surface_tension && s.fluid.sigma > 0,
+          ph.gravity,
+          ph.xsph,
+          ph.mls,
           ph.surface_form == "csf"};
 }
 
@@ -55,8 +72,8 @@ RightHandSide::RightHandSide(const ModelParams& params, const Layout& layout)
   const std::size_t base = nf_ + P_.nw;
   // Room for the largest possible ghost set (every particle mirrored): no allocation later.
   const std::size_t cap = layout.symmetry_plane ? 2 * base : base;
-  for (auto* a : {&P_.x, &P_.y, &P_.u, &P_.v, &P_.rho, &P_.p, &P_.m, &P_.vol, &P_.colour, &P_.sxx, &P_.sxy,
-                  &P_.syy, &P_.txx, &P_.txy, &P_.tyy, &P_.nx, &P_.ny, &P_.nmag, &P_.kappa})
+  for (auto* a : {&P_.x, &P_.y, &P_.u, &P_.v, &P_.rho, &P_.p, &P_.m, &P_.vol, &P_.colour, &P_.sxx,
+                  &P_.sxy, &P_.syy, &P_.txx, &P_.txy, &P_.tyy, &P_.nx, &P_.ny, &P_.nmag, &P_.kappa})
     a->assign(cap, 0.0);
   P_.kind.assign(cap, Kind::Fluid);
   P_.ghost_source.reserve(base);
@@ -152,7 +169,9 @@ MlsStats RightHandSide::reinitialise_density(double* y) {
   return mls_density(P_, nl_, kernel_, y + 4 * nf_);
 }
 
-double RightHandSide::Bounds::min() const { return std::min({acoustic, force, viscous, capillary}); }
+double RightHandSide::Bounds::min() const {
+  return std::min({acoustic, force, viscous, capillary});
+}
 
 RightHandSide::Bounds RightHandSide::bounds(double cfl, double force_coeff, double viscous_coeff,
                                             double capillary_coeff) const {
@@ -163,7 +182,8 @@ RightHandSide::Bounds RightHandSide::bounds(double cfl, double force_coeff, doub
   if (info_.max_accel > 0) b.force = force_coeff * std::sqrt(h / info_.max_accel);
   if (mp_.viscosity) b.viscous = viscous_coeff * mp_.rho0 * h * h / mp_.mu;
   if (mp_.surface_tension)
-    b.capillary = capillary_coeff * std::sqrt(mp_.rho0 * h * h * h / (2.0 * std::numbers::pi * mp_.sigma));
+    b.capillary =
+        capillary_coeff * std::sqrt(mp_.rho0 * h * h * h / (2.0 * std::numbers::pi * mp_.sigma));
   return b;
 }
 

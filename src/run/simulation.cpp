@@ -53,7 +53,8 @@ RunResult Simulation::run(const RunOptions& opt) {
   out.attribute("symmetry_plane", layout_.symmetry_plane ? 1.0 : 0.0);
   out.attribute("rho0 [kg/m^3]", scene_.fluid.rho0);
   out.attribute("c [m/s]", scene_.fluid.c);
-  out.attribute("film_top [m]", scene_.film.present ? scene_.domain.y_min + scene_.film.thickness : scene_.domain.y_min);
+  out.attribute("film_top [m]", scene_.film.present ? scene_.domain.y_min + scene_.film.thickness
+                                                    : scene_.domain.y_min);
   const std::size_t nf = layout_.fluid.size();
   std::vector<double> y0(5 * nf);
   pack_initial_state(layout_.fluid, y0.data());
@@ -70,12 +71,15 @@ RunResult Simulation::run(const RunOptions& opt) {
   pb.cfl = ig.cfl;
   pb.scale.resize(pb.size);
   const double U = scene_.derived.U > 0 ? scene_.derived.U : 1.0;
-  for (std::size_t k = 0; k < pb.size; ++k) pb.scale[k] = k < 2 * nf ? layout_.d0 : k < 4 * nf ? U : rho0;
+  for (std::size_t k = 0; k < pb.size; ++k)
+    pb.scale[k] = k < 2 * nf ? layout_.d0 : k < 4 * nf ? U : rho0;
   std::ofstream step_log;
   if (ig.step_log) {
     step_log.open(opt.out_dir + "/steps.csv");
     step_log << "t [s],dt [s],error_estimate [-]\n" << std::setprecision(12);
-    pb.step_log = [&](double t, double dt, double err) { step_log << t << ',' << dt << ',' << err << '\n'; };
+    pb.step_log = [&](double t, double dt, double err) {
+      step_log << t << ',' << dt << ',' << err << '\n';
+    };
   }
   pb.after_step = [&](double t, double* y, long step) {
     if (auto bad = find_blow_up(layout_, y, rho0, scene_.limits.max_density_deviation)) {
@@ -89,7 +93,8 @@ RunResult Simulation::run(const RunOptions& opt) {
       ++result.mls_applications;
       edited = true;
     }
-    if (opt.on_progress) opt.on_progress({t, scene_.output.end_time, step, omp_get_wtime() - t_start});
+    if (opt.on_progress)
+      opt.on_progress({t, scene_.output.end_time, step, omp_get_wtime() - t_start});
     return edited;
   };
 
@@ -108,7 +113,8 @@ RunResult Simulation::run(const RunOptions& opt) {
   try {
     for (double t_out : scene_.output.times) {
       integrator->advance_to(t_out);
-      frame_out(integrator->state(), integrator->time(), integrator->stats().steps, integrator->stats().last_dt);
+      frame_out(integrator->state(), integrator->time(), integrator->stats().steps,
+                integrator->stats().last_dt);
     }
     result.status = "finished";
   } catch (const RunError& e) {
@@ -116,8 +122,8 @@ RunResult Simulation::run(const RunOptions& opt) {
     result.message = e.what();
     if (result.message.rfind("unstable at", 0) != 0) {  // an integrator failure: say when
       std::ostringstream s;
-      s << "integrator " << integrator->name() << " failed at t = " << std::setprecision(6) << integrator->time()
-        << " s, step " << integrator->stats().steps << ": " << e.what();
+      s << "integrator " << integrator->name() << " failed at t = " << std::setprecision(6)
+        << integrator->time() << " s, step " << integrator->stats().steps << ": " << e.what();
       result.message = s.str();
     }
     result.exit_code = 3;
@@ -125,7 +131,8 @@ RunResult Simulation::run(const RunOptions& opt) {
     const double* y = integrator->state();
     bool finite = true;
     for (std::size_t k = 0; k < 2 * nf && finite; ++k) finite = std::isfinite(y[k]);
-    if (finite) frame_out(y, integrator->time(), integrator->stats().steps, integrator->stats().last_dt);
+    if (finite)
+      frame_out(y, integrator->time(), integrator->stats().steps, integrator->stats().last_dt);
   }
   result.stats = integrator->stats();
   result.wall_seconds = omp_get_wtime() - t_start;
@@ -140,10 +147,14 @@ namespace {
 std::string json_str(const std::string& s) {
   std::string o = "\"";
   for (char c : s) {
-    if (c == '"' || c == '\\') o += '\\', o += c;
-    else if (c == '\n') o += "\\n";
-    else if (static_cast<unsigned char>(c) < 0x20) o += ' ';
-    else o += c;
+    if (c == '"' || c == '\\')
+      o += '\\', o += c;
+    else if (c == '\n')
+      o += "\\n";
+    else if (static_cast<unsigned char>(c) < 0x20)
+      o += ' ';
+    else
+      o += c;
   }
   return o + "\"";
 }
@@ -160,22 +171,28 @@ void write_summary(const std::string& dir, const Scene& s, const Layout& L, cons
   const auto& st = r.stats;
   std::size_t n_r = 0;
   for (auto k : L.walls.kind) n_r += (k == Kind::WallR);
-  j << "{\n  \"crownsph_version\": " << json_str(kVersion) << ",\n  \"git_commit\": " << json_str(kGitCommit)
+  j << "{\n  \"crownsph_version\": " << json_str(kVersion)
+    << ",\n  \"git_commit\": " << json_str(kGitCommit)
     << ",\n  \"scene_file\": " << json_str(s.file) << ",\n  \"status\": " << json_str(r.status)
     << ",\n  \"message\": " << json_str(r.message) << ",\n  \"exit_code\": " << r.exit_code
     << ",\n  \"particles\": {\"fluid\": " << L.fluid.size() << ", \"wall_R\": " << n_r
-    << ", \"wall_I\": " << L.walls.size() - n_r << "},\n  \"derived\": {\"U [m/s]\": " << num(s.derived.U)
-    << ", \"We\": " << num(s.derived.We) << ", \"Oh\": " << num(s.derived.Oh) << ", \"H_star\": "
-    << num(s.derived.H_star) << ", \"h [m]\": " << num(L.h) << ", \"c [m/s]\": " << num(s.fluid.c)
-    << ", \"mu [Pa s]\": " << num(s.fluid.mu) << ", \"film_thickness [m]\": " << num(s.film.thickness)
-    << ", \"drop_center [m]\": [" << num(s.drop.center[0]) << ", " << num(s.drop.center[1]) << "]"
-    << "},\n  \"integrator\": " << json_str(s.integrator.method) << ",\n  \"threads\": " << omp_get_max_threads()
-    << ",\n  \"steps\": " << st.steps << ",\n  \"rhs_evals\": " << st.rhs_evals
-    << ",\n  \"error_test_failures\": " << st.error_test_failures << ",\n  \"stability_limited_steps\": "
-    << st.stability_limited_steps << ",\n  \"dt_min\": " << num(st.dt_min) << ",\n  \"dt_mean\": "
-    << num(st.dt_mean()) << ",\n  \"dt_max\": " << num(st.dt_max) << ",\n  \"mls_applications\": "
-    << r.mls_applications << ",\n  \"wall_time_s\": " << num(r.wall_seconds) << ",\n  \"rhs_time_s\": "
-    << num(r.rhs_seconds) << ",\n  \"scene\": " << json_str(s.source) << "\n}\n";
+    << ", \"wall_I\": " << L.walls.size() - n_r
+    << "},\n  \"derived\": {\"U [m/s]\": " << num(s.derived.U) << ", \"We\": " << num(s.derived.We)
+    << ", \"Oh\": " << num(s.derived.Oh) << ", \"H_star\": " << num(s.derived.H_star)
+    << ", \"h [m]\": " << num(L.h) << ", \"c [m/s]\": " << num(s.fluid.c)
+    << ", \"mu [Pa s]\": " << num(s.fluid.mu)
+    << ", \"film_thickness [m]\": " << num(s.film.thickness) << ", \"drop_center [m]\": ["
+    << num(s.drop.center[0]) << ", " << num(s.drop.center[1]) << "]"
+    << "},\n  \"integrator\": " << json_str(s.integrator.method)
+    << ",\n  \"threads\": " << omp_get_max_threads() << ",\n  \"steps\": " << st.steps
+    << ",\n  \"rhs_evals\": " << st.rhs_evals
+    << ",\n  \"error_test_failures\": " << st.error_test_failures
+    << ",\n  \"stability_limited_steps\": " << st.stability_limited_steps
+    << ",\n  \"dt_min\": " << num(st.dt_min) << ",\n  \"dt_mean\": " << num(st.dt_mean())
+    << ",\n  \"dt_max\": " << num(st.dt_max) << ",\n  \"mls_applications\": " << r.mls_applications
+    << ",\n  \"wall_time_s\": " << num(r.wall_seconds)
+    << ",\n  \"rhs_time_s\": " << num(r.rhs_seconds) << ",\n  \"scene\": " << json_str(s.source)
+    << "\n}\n";
   write_file_atomically(dir + "/summary.json", j.str());
 }
 

@@ -106,7 +106,8 @@ void read_film(TableReader& t, Scene& s, const Paper& paper, TableReader& paper_
     return;
   }
   if (paper.H_star > 0) {
-    if (t.has("thickness")) paper_t.fail("H_star", "give either paper.H_star or film.thickness, not both");
+    if (t.has("thickness"))
+      paper_t.fail("H_star", "give either paper.H_star or film.thickness, not both");
     return;
   }
   s.film.thickness = t.number("thickness");
@@ -136,12 +137,18 @@ void read_domain(TableReader& t, Scene& s) {
   if (!(d.x_max > d.x_min)) t.fail("x_max", "must be greater than x_min");
   if (!(d.y_max > d.y_min)) t.fail("y_max", "must be greater than y_min");
   for (const auto& w : t.strings("walls")) {
-    if (w == "bottom") d.wall_bottom = true;
-    else if (w == "left") d.wall_left = true;
-    else if (w == "right") d.wall_right = true;
-    else if (w == "top") d.wall_top = true;
-    else if (w == "tank") d.wall_bottom = d.wall_left = d.wall_right = true;
-    else t.fail("walls", "'" + w + "' is not one of: bottom, left, right, top, tank");
+    if (w == "bottom")
+      d.wall_bottom = true;
+    else if (w == "left")
+      d.wall_left = true;
+    else if (w == "right")
+      d.wall_right = true;
+    else if (w == "top")
+      d.wall_top = true;
+    else if (w == "tank")
+      d.wall_bottom = d.wall_left = d.wall_right = true;
+    else
+      t.fail("walls", "'" + w + "' is not one of: bottom, left, right, top, tank");
   }
   d.symmetry_plane = t.boolean("symmetry_plane", false);
   if (d.symmetry_plane) {
@@ -218,12 +225,14 @@ void read_output(TableReader& t, Scene& s) {
   auto& o = s.output;
   o.end_time = t.number("end_time");
   positive(t, "end_time", o.end_time);
-  if (t.has("times") && t.has("interval")) t.fail("interval", "give either output.times or output.interval");
+  if (t.has("times") && t.has("interval"))
+    t.fail("interval", "give either output.times or output.interval");
   if (t.has("times")) {
     o.times = t.numbers("times");
     if (o.times.empty()) t.fail("times", "must hold at least one time");
     for (std::size_t k = 0; k < o.times.size(); ++k) {
-      if (!(o.times[k] > 0)) t.fail("times", "output times must be positive (t = 0 is always written)");
+      if (!(o.times[k] > 0))
+        t.fail("times", "output times must be positive (t = 0 is always written)");
       if (k > 0 && !(o.times[k] > o.times[k - 1])) t.fail("times", "output times must increase");
     }
     if (o.times.front() > o.end_time)
@@ -235,7 +244,8 @@ void read_output(TableReader& t, Scene& s) {
     const double dt = t.number("interval", o.end_time);
     positive(t, "interval", dt);
     if (dt > o.end_time * (1 + 1e-12))
-      t.fail("end_time", "end time " + fmt(o.end_time) + " s is before the first output " + fmt(dt) + " s");
+      t.fail("end_time",
+             "end time " + fmt(o.end_time) + " s is before the first output " + fmt(dt) + " s");
     const auto n = static_cast<long>(std::floor(o.end_time / dt * (1 + 1e-12)));
     if (n > 100000) t.fail("interval", "more than 100000 output frames");
     for (long k = 1; k <= n; ++k) o.times.push_back(std::min(k * dt, o.end_time));
@@ -245,7 +255,8 @@ void read_output(TableReader& t, Scene& s) {
 }
 
 void read_limits(TableReader& t, Scene& s) {
-  s.limits.max_density_deviation = t.number("max_density_deviation", s.limits.max_density_deviation);
+  s.limits.max_density_deviation =
+      t.number("max_density_deviation", s.limits.max_density_deviation);
   positive(t, "max_density_deviation", s.limits.max_density_deviation);
   const double mp = t.number("max_particles", static_cast<double>(s.limits.max_particles));
   positive(t, "max_particles", mp);
@@ -314,8 +325,8 @@ void derive(Scene& s, const Paper& paper, TableReader& fluid_t) {
     s.notes.push_back("c = " + fmt(k) + " U = " + fmt(f.c) + " m/s");
   }
   if (U > 0 && f.c < 10.0 * U)
-    s.warnings.push_back("fluid.c = " + fmt(f.c) + " m/s is under 10x the reference speed " + fmt(U) +
-                         " m/s: density errors ~ Mach^2 may exceed 1%");
+    s.warnings.push_back("fluid.c = " + fmt(f.c) + " m/s is under 10x the reference speed " +
+                         fmt(U) + " m/s: density errors ~ Mach^2 may exceed 1%");
 }
 
 void check_geometry(Scene& s, TableReader& drop_t, TableReader& film_t, TableReader& root) {
@@ -324,8 +335,9 @@ void check_geometry(Scene& s, TableReader& drop_t, TableReader& film_t, TableRea
   if (s.film.present) {
     if (!d.wall_bottom) film_t.fail("thickness", "a film needs a bottom wall (domain.walls)");
     if (s.film.thickness < s.d0 - eps)
-      film_t.fail("thickness", "film " + fmt(s.film.thickness) + " m is thinner than one particle spacing d0 = " +
-                                   fmt(s.d0) + " m");
+      film_t.fail("thickness", "film " + fmt(s.film.thickness) +
+                                   " m is thinner than one particle spacing d0 = " + fmt(s.d0) +
+                                   " m");
     const double rows = std::round(s.film.thickness / s.d0);
     if (rows < 4)
       s.warnings.push_back("film has only " + fmt(rows) + " particle rows (fewer than 4)");
@@ -339,9 +351,11 @@ void check_geometry(Scene& s, TableReader& drop_t, TableReader& film_t, TableRea
                           (d.wall_top && cy + R > d.y_max - 0.5 * s.d0) ||
                           (d.wall_left && cx - R < d.x_min + 0.5 * s.d0) ||
                           (d.wall_right && cx + R > d.x_max - 0.5 * s.d0);
-    if (wall_hit) drop_t.fail(drop_t.has("center") ? "center" : "diameter", "the drop overlaps a wall");
+    if (wall_hit)
+      drop_t.fail(drop_t.has("center") ? "center" : "diameter", "the drop overlaps a wall");
     if (cx - R < xlo || cx + R > d.x_max || cy - R < d.y_min || cy + R > d.y_max)
-      drop_t.fail(drop_t.has("center") ? "center" : "diameter", "the drop does not fit inside the domain");
+      drop_t.fail(drop_t.has("center") ? "center" : "diameter",
+                  "the drop does not fit inside the domain");
     if (s.domain.symmetry_plane && cx != 0.0 && cx - R < 0.0)
       drop_t.fail("center", "with a symmetry plane the drop must sit on x = 0 or wholly in x > 0");
   }
@@ -389,7 +403,8 @@ Scene build(const toml::value& root_value, const std::string& file, const std::s
   return s;
 }
 
-Scene load_from_stream(std::istream& in, const std::string& file, const std::vector<std::string>& overrides) {
+Scene load_from_stream(std::istream& in, const std::string& file,
+                       const std::vector<std::string>& overrides) {
   toml::value root;
   try {
     root = toml::parse(in, file);

@@ -180,9 +180,11 @@ void apply_override(toml::value& root, const std::string& assignment, int index)
   std::size_t start = 0;
   while (true) {
     const auto dot = key.find('.', start);
-    const std::string part = key.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
+    const std::string part =
+        key.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
     if (part.empty()) throw InputError(origin, 1, key, "empty key component");
-    if (!node->is_table()) throw InputError(origin, 1, key, "'" + part + "' is inside a value that is not a table");
+    if (!node->is_table())
+      throw InputError(origin, 1, key, "'" + part + "' is inside a value that is not a table");
     auto& tbl = node->as_table();
     if (dot == std::string::npos) {
       tbl[part] = parsed;

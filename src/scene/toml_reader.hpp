@@ -22,7 +22,7 @@ class TableReader {
   bool boolean(const std::string& key, bool fallback);
   std::string string(const std::string& key, const std::string& fallback);
   std::array<double, 2> pair(const std::string& key, std::array<double, 2> fallback);
-  std::vector<double> numbers(const std::string& key);  // required array of numbers
+  std::vector<double> numbers(const std::string& key);       // required array of numbers
   std::vector<std::string> strings(const std::string& key);  // optional array of strings
   std::array<double, 4> matrix2(const std::string& key, std::array<double, 4> fallback);
 
@@ -37,7 +37,9 @@ class TableReader {
   // An error about `key` at the line where it stands (or the table's line when absent).
   [[noreturn]] void fail(const std::string& key, const std::string& what) const;
   int line_of(const std::string& key) const;
-  std::string dotted(const std::string& key) const { return prefix_.empty() ? key : prefix_ + "." + key; }
+  std::string dotted(const std::string& key) const {
+    return prefix_.empty() ? key : prefix_ + "." + key;
+  }
   bool present() const { return table_ != nullptr; }
 
  private:

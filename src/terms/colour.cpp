@@ -62,7 +62,8 @@ void surface_stress_pass(ParticleArrays& P, const NeighbourList& nl, const Model
       continue;
     }
     if (n > zeta) {
-      const double ex = nx / n, ey = ny / n, k = mp.sigma * mp.surface_scale * n;  // phi = sigma |n| (I - n^ n^)
+      const double ex = nx / n, ey = ny / n,
+                   k = mp.sigma * mp.surface_scale * n;  // phi = sigma |n| (I - n^ n^)
       P.sxx[i] = k * (1.0 - ex * ex);
       P.sxy[i] = -k * ex * ey;
       P.syy[i] = k * (1.0 - ey * ey);
@@ -70,7 +71,8 @@ void surface_stress_pass(ParticleArrays& P, const NeighbourList& nl, const Model
       P.sxx[i] = P.sxy[i] = P.syy[i] = 0.0;
     }
   }
-  for (std::size_t i = P.nf; i < P.nf + P.nw; ++i) P.sxx[i] = P.sxy[i] = P.syy[i] = P.nx[i] = P.ny[i] = P.nmag[i] = 0.0;
+  for (std::size_t i = P.nf; i < P.nf + P.nw; ++i)
+    P.sxx[i] = P.sxy[i] = P.syy[i] = P.nx[i] = P.ny[i] = P.nmag[i] = 0.0;
 }
 
 void curvature_pass(ParticleArrays& P, const NeighbourList& nl) {

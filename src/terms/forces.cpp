@@ -14,7 +14,8 @@ namespace {
 constexpr unsigned kPressure = 1, kViscous = 2, kArtVisc = 4, kSurface = 8, kXsph = 16;
 
 template <unsigned Mask>
-ForceInfo force_kernel(const ParticleArrays& P, const NeighbourList& nl, const ModelParams& mp, double* ydot) {
+ForceInfo force_kernel(const ParticleArrays& P, const NeighbourList& nl, const ModelParams& mp,
+                       double* ydot) {
   const std::size_t nf = P.nf;
   double* dx = ydot;
   double* dy = ydot + nf;
@@ -29,9 +30,11 @@ ForceInfo force_kernel(const ParticleArrays& P, const NeighbourList& nl, const M
     const double inv_ri2 = 1.0 / (ri * ri);
     const double pi = P.p[i] * inv_ri2;
     double txxi = 0, txyi = 0, tyyi = 0;
-    if constexpr ((Mask & kViscous) != 0) txxi = P.txx[i] * inv_ri2, txyi = P.txy[i] * inv_ri2, tyyi = P.tyy[i] * inv_ri2;
+    if constexpr ((Mask & kViscous) != 0)
+      txxi = P.txx[i] * inv_ri2, txyi = P.txy[i] * inv_ri2, tyyi = P.tyy[i] * inv_ri2;
     double sxxi = 0, sxyi = 0, syyi = 0;
-    if constexpr ((Mask & kSurface) != 0) sxxi = P.sxx[i] * inv_ri2, sxyi = P.sxy[i] * inv_ri2, syyi = P.syy[i] * inv_ri2;
+    if constexpr ((Mask & kSurface) != 0)
+      sxxi = P.sxx[i] * inv_ri2, sxyi = P.sxy[i] * inv_ri2, syyi = P.syy[i] * inv_ri2;
     double ax = 0, ay = 0, cont = 0, xu = 0, xv = 0;
     for (std::uint32_t q = nl.offset[i]; q < nl.offset[i + 1]; ++q) {
       const std::uint32_t j = nl.j[q];
@@ -53,12 +56,14 @@ ForceInfo force_kernel(const ParticleArrays& P, const NeighbourList& nl, const M
       }
       double fx = iso * gx, fy = iso * gyw;
       if constexpr ((Mask & kViscous) != 0) {
-        const double txx = txxi + P.txx[j] * inv_rj2, txy = txyi + P.txy[j] * inv_rj2, tyy = tyyi + P.tyy[j] * inv_rj2;
+        const double txx = txxi + P.txx[j] * inv_rj2, txy = txyi + P.txy[j] * inv_rj2,
+                     tyy = tyyi + P.tyy[j] * inv_rj2;
         fx += txx * gx + txy * gyw;
         fy += txy * gx + tyy * gyw;
       }
       if constexpr ((Mask & kSurface) != 0) {
-        const double sxx = sxxi + P.sxx[j] * inv_rj2, sxy = sxyi + P.sxy[j] * inv_rj2, syy = syyi + P.syy[j] * inv_rj2;
+        const double sxx = sxxi + P.sxx[j] * inv_rj2, sxy = sxyi + P.sxy[j] * inv_rj2,
+                     syy = syyi + P.syy[j] * inv_rj2;
         fx += sxx * gx + sxy * gyw;
         fy += sxy * gx + syy * gyw;
       }
@@ -81,7 +86,8 @@ ForceInfo force_kernel(const ParticleArrays& P, const NeighbourList& nl, const M
   return {max_phi, max_acc};
 }
 
-using Kernel = ForceInfo (*)(const ParticleArrays&, const NeighbourList&, const ModelParams&, double*);
+using Kernel = ForceInfo (*)(const ParticleArrays&, const NeighbourList&, const ModelParams&,
+                             double*);
 
 template <unsigned... M>
 constexpr std::array<Kernel, sizeof...(M)> make_table(std::integer_sequence<unsigned, M...>) {
@@ -92,7 +98,8 @@ constexpr auto kKernels = make_table(std::make_integer_sequence<unsigned, 32>{})
 
 }  // namespace
 
-ForceInfo force_pass(const ParticleArrays& P, const NeighbourList& nl, const ModelParams& mp, double* ydot) {
+ForceInfo force_pass(const ParticleArrays& P, const NeighbourList& nl, const ModelParams& mp,
+                     double* ydot) {
   const unsigned mask = (mp.pressure ? kPressure : 0) | (mp.viscosity ? kViscous : 0) |
                         (mp.artificial_viscosity ? kArtVisc : 0) |
                         (mp.surface_tension && !mp.surface_csf ? kSurface : 0) |

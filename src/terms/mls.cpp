@@ -13,7 +13,8 @@ namespace {
 constexpr double kMinRcond = 1e-3;
 }  // namespace
 
-MlsStats mls_density(const ParticleArrays& P, const NeighbourList& nl, const CubicSpline& kernel, double* rho_out) {
+MlsStats mls_density(const ParticleArrays& P, const NeighbourList& nl, const CubicSpline& kernel,
+                     double* rho_out) {
   const double inv_h = 1.0 / kernel.h();
   std::size_t fallbacks = 0;
 #pragma omp parallel for schedule(static) reduction(+ : fallbacks)
@@ -39,7 +40,8 @@ MlsStats mls_density(const ParticleArrays& P, const NeighbourList& nl, const Cub
     double rho = 0;
     for (std::uint32_t q = nl.offset[i]; q < nl.offset[i + 1]; ++q) {
       const std::uint32_t j = nl.j[q];
-      const double wm = beta(0) + beta(1) * (P.x[i] - P.x[j]) * inv_h + beta(2) * (P.y[i] - P.y[j]) * inv_h;
+      const double wm =
+          beta(0) + beta(1) * (P.x[i] - P.x[j]) * inv_h + beta(2) * (P.y[i] - P.y[j]) * inv_h;
       rho += P.m[j] * wm * nl.w[q];
     }
     rho_out[i] = rho;

@@ -31,8 +31,8 @@ Shepard shepard(const ParticleArrays& P, ForEach&& for_each) {
 
 }  // namespace
 
-void update_walls(ParticleArrays& P, const WallSet& walls, const NeighbourList& nl, const CellList& cells,
-                  const CubicSpline& kernel, const ModelParams& mp) {
+void update_walls(ParticleArrays& P, const WallSet& walls, const NeighbourList& nl,
+                  const CellList& cells, const CubicSpline& kernel, const ModelParams& mp) {
   const std::size_t nf = P.nf, nw = P.nw;
   // R-particles first: the I-particles extrapolate through them.
 #pragma omp parallel for schedule(static)

@@ -10,10 +10,10 @@ namespace crownsph {
 struct ErkOptions {
   std::string table = "ARKODE_DORMAND_PRINCE_7_4_5";
   double rtol = 1e-4, atol_scale = 1.0;
-  double dt_fixed = 0.0;             // > 0: fixed step, no error control
-  std::string controller = "PID";    // PID | PI | I | Gustafsson
-  bool stability_limit = true;       // ERKStepSetStabilityFn with the CFL bound
-  bool reset_mode = false;           // MLS edits by ARK_ONE_STEP + ERKStepReset
+  double dt_fixed = 0.0;           // > 0: fixed step, no error control
+  std::string controller = "PID";  // PID | PI | I | Gustafsson
+  bool stability_limit = true;     // ERKStepSetStabilityFn with the CFL bound
+  bool reset_mode = false;         // MLS edits by ARK_ONE_STEP + ERKStepReset
   // In reset mode, still set a post-processing function for the tables of LLNL/sundials#311.
   // Only a test turns this off, to show the defect it avoids.
   bool sundials_311_workaround = true;

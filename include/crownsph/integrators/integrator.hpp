@@ -1,7 +1,7 @@
 #pragma once
 // What every integrator sees: a vector and functions. No integrator knows about SPH.
-#include <cstddef>
 #include <algorithm>
+#include <cstddef>
 #include <functional>
 #include <memory>
 #include <string>

@@ -36,7 +36,8 @@ Handle open_group(hid_t parent, const std::string& name);
 bool exists(hid_t parent, const std::string& name);
 std::vector<std::string> children(hid_t group);
 
-void write(hid_t group, const std::string& name, const std::vector<double>& data, const std::string& unit);
+void write(hid_t group, const std::string& name, const std::vector<double>& data,
+           const std::string& unit);
 void write(hid_t group, const std::string& name, const std::vector<std::int64_t>& data);
 void write(hid_t group, const std::string& name, const std::vector<std::uint8_t>& data);
 void attr(hid_t obj, const std::string& name, double value);

@@ -1,0 +1,45 @@
+"""Shared helpers for the compare/ scripts: running crownsph with caching, reading results."""
+import hashlib
+import json
+import os
+import subprocess
+import sys
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+BINARY = os.path.join(ROOT, "build", "crownsph")
+
+
+def run(scene, out, sets=(), threads=None, force=False, quiet=True):
+    """Runs `crownsph run` unless `out` already holds a finished run of the same command.
+
+    The cache key is the scene text, the overrides and the binary's modification time; a run
+    that ended unstable is cached too (its status is part of the result)."""
+    scene_path = os.path.join(ROOT, "cases", scene + ".toml")
+    key = hashlib.sha1()
+    key.update(open(scene_path, "rb").read())
+    key.update(repr(list(sets)).encode())
+    key.update(str(os.path.getmtime(BINARY)).encode())
+    stamp = os.path.join(out, "cache_key")
+    summary = os.path.join(out, "summary.json")
+    if not force and os.path.exists(stamp) and os.path.exists(summary):
+        if open(stamp).read() == key.hexdigest() and json.load(open(summary))["status"] != "running":
+            return json.load(open(summary))
+    cmd = [BINARY, "run", scene_path, "--out", out, "--overwrite"]
+    for s in sets:
+        cmd += ["--set", s]
+    env = dict(os.environ)
+    if threads:
+        env["OMP_NUM_THREADS"] = str(threads)
+    print("running:", " ".join(os.path.relpath(c, ROOT) if c.startswith(ROOT) else c for c in cmd), flush=True)
+    res = subprocess.run(cmd, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    if res.returncode not in (0, 3):
+        sys.exit(f"crownsph failed ({res.returncode}):\n{res.stdout}")
+    with open(stamp, "w") as f:
+        f.write(key.hexdigest())
+    return json.load(open(summary))
+
+
+def figures_dir():
+    d = os.path.join(ROOT, "docs", "figures")
+    os.makedirs(d, exist_ok=True)
+    return d
