@@ -44,8 +44,10 @@ def main():
     size = max(0.2, (0.75 * 8.5 * 72 * d0 * scale / (xlim[1] - xlim[0])) ** 2)
     ax.scatter(fr["x"][wall] * scale, fr["y"][wall] * scale, s=size, c="0.6", marker="s", linewidths=0)
     vals = field_values(fr, a.field)[fluid]
-    sc = ax.scatter(fr["x"][fluid] * scale, fr["y"][fluid] * scale, s=size, c=vals, cmap="viridis", linewidths=0)
-    fig.colorbar(sc, ax=ax, label=f"{a.field} [{UNITS[a.field]}]")
+    lo, hi = np.percentile(vals, [1, 99])  # a few impact outliers would wash out the scale
+    sc = ax.scatter(fr["x"][fluid] * scale, fr["y"][fluid] * scale, s=size, c=vals, cmap="viridis", linewidths=0,
+                    vmin=lo, vmax=hi)
+    fig.colorbar(sc, ax=ax, label=f"{a.field} [{UNITS[a.field]}] (1-99 percentile)", extend="both")
     ax.set_aspect("equal")
     ax.set_xlabel("x [mm]")
     ax.set_ylabel("y [mm]")
