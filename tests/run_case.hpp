@@ -2,6 +2,8 @@
 // Test helper: run a scene of cases/ (with overrides) into a fresh temporary folder.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -25,7 +27,12 @@ inline std::string case_path(const std::string& name) {
 inline CaseRun run_case(const std::string& name, const std::vector<std::string>& overrides) {
   CaseRun c;
   c.scene = load_scene(case_path(name), overrides);
-  c.dir = (std::filesystem::temp_directory_path() / ("crownsph_test_" + name)).string();
+  // One folder per test and process: ctest runs tests in parallel.
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  c.dir = (std::filesystem::temp_directory_path() /
+           ("crownsph_" + std::string(info->test_suite_name()) + "_" + info->name() + "_" + name + "_" +
+            std::to_string(::getpid())))
+              .string();
   std::filesystem::remove_all(c.dir);
   std::filesystem::create_directories(c.dir);
   Simulation sim(c.scene);
@@ -34,6 +41,7 @@ inline CaseRun run_case(const std::string& name, const std::vector<std::string>&
   c.result = sim.run(opt);
   const std::string h5 = c.dir + "/particles.h5";
   for (std::size_t k = 0, n = count_frames(h5); k < n; ++k) c.frames.push_back(read_frame(h5, k));
+  std::filesystem::remove_all(c.dir);
   return c;
 }
 
