@@ -13,6 +13,7 @@ endif()
 option(CROWNSPH_WERROR "Treat compiler warnings as errors" OFF)
 option(CROWNSPH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(CROWNSPH_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(CROWNSPH_BUILD_BENCHMARKS "Build the Google Benchmark executable (bench/)" ON)
 
 find_package(SUNDIALS 6.4 REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -67,6 +68,10 @@ target_link_libraries(crownsph_lib PUBLIC
 
 add_executable(crownsph src/cli/main.cpp src/cli/progress.cpp)
 target_link_libraries(crownsph PRIVATE crownsph_lib)
+
+if(CROWNSPH_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()
 
 if(CROWNSPH_BUILD_TESTS)
   enable_testing()
