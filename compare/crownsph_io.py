@@ -1,19 +1,31 @@
 """Reading crownsph output (particles.h5) from Python. Run with Debian's /usr/bin/python3."""
+import os
+
 import h5py
 import numpy as np
 
 
 class Run:
-    """All frames of one particles.h5, with the file's root attributes."""
+    """All complete frames of one run. `path`: the output folder or its particles.h5.
+
+    particles.h5 holds the run's attributes and links to frames/NNNNNN.h5, one file per frame
+    (docs/running.md); frames are read from their files."""
 
     def __init__(self, path):
-        self.path = path
-        with h5py.File(path, "r") as f:
+        self.dir = path if os.path.isdir(path) else os.path.dirname(path)
+        with h5py.File(os.path.join(self.dir, "particles.h5"), "r") as f:
             self.attrs = {k: f.attrs[k] for k in f.attrs}
-            names = sorted(f["frames"].keys())
-            # A frame without the 'complete' attribute was torn by a kill: skip it.
-            self.names = [n for n in names if "complete" in f["frames"][n].attrs]
-            self.times = np.array([f["frames"][n].attrs["time"] for n in self.names])
+        self.files = []
+        names = sorted(n for n in os.listdir(os.path.join(self.dir, "frames")) if n.endswith(".h5"))
+        times = []
+        for n in names:
+            p = os.path.join(self.dir, "frames", n)
+            with h5py.File(p, "r") as g:
+                if "complete" not in g.attrs:
+                    break
+                times.append(g.attrs["time"])
+            self.files.append(p)
+        self.times = np.array(times)
 
     @property
     def symmetric(self):
@@ -24,9 +36,8 @@ class Run:
         if time is not None:
             index = int(np.argmin(np.abs(self.times - time)))
         if index is None:
-            index = len(self.names) - 1
-        with h5py.File(self.path, "r") as f:
-            g = f["frames"][self.names[index]]
+            index = len(self.files) - 1
+        with h5py.File(self.files[index], "r") as g:
             out = {k: g[k][()] for k in g.keys()}
             out.update({k: g.attrs[k] for k in g.attrs})
         return out

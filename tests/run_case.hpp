@@ -1,7 +1,6 @@
 #pragma once
 // Test helper: run a scene of cases/ (with overrides) into a fresh temporary folder.
 #include <gtest/gtest.h>
-
 #include <unistd.h>
 
 #include <filesystem>
@@ -30,8 +29,8 @@ inline CaseRun run_case(const std::string& name, const std::vector<std::string>&
   // One folder per test and process: ctest runs tests in parallel.
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
   c.dir = (std::filesystem::temp_directory_path() /
-           ("crownsph_" + std::string(info->test_suite_name()) + "_" + info->name() + "_" + name + "_" +
-            std::to_string(::getpid())))
+           ("crownsph_" + std::string(info->test_suite_name()) + "_" + info->name() + "_" + name +
+            "_" + std::to_string(::getpid())))
               .string();
   std::filesystem::remove_all(c.dir);
   std::filesystem::create_directories(c.dir);

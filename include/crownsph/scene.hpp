@@ -80,6 +80,7 @@ struct OutputSpec {
 struct LimitsSpec {
   double max_density_deviation = 0.1;  // stop when max |rho/rho0 - 1| exceeds it
   long max_particles = 5'000'000;
+  double max_memory_gb = 16.0;  // refuse a run whose memory estimate exceeds it [GB]
 };
 
 struct Derived {   // printed at start and echoed in summary.json
@@ -109,6 +110,9 @@ struct Scene {
 
 // Reads, overrides (each "a.b.c=value") and validates. Throws InputError.
 Scene load_scene(const std::string& path, const std::vector<std::string>& overrides = {});
+// The dotted keys whose values differ between two scene texts (TOML), e.g. for --resume.
+std::vector<std::string> scene_differences(const std::string& a, const std::string& b);
+
 Scene load_scene_text(const std::string& text, const std::string& name,
                       const std::vector<std::string>& overrides = {});
 

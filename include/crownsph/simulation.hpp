@@ -1,5 +1,6 @@
 #pragma once
 // Runs a Scene: layout -> right-hand side -> integrator -> observers at output times.
+#include <atomic>
 #include <functional>
 #include <memory>
 #include <string>
@@ -20,13 +21,18 @@ struct Progress {
 
 struct RunOptions {
   std::string out_dir;
+  bool resume = false;  // continue from the last complete frame in out_dir
   std::function<void(const Progress&)> on_progress;  // after every step
+  // Set (to the signal number) by a signal handler: the run finishes its step, writes a frame
+  // and stops with status "interrupted" and exit code 128 + signal.
+  const std::atomic<int>* stop_signal = nullptr;
 };
 
 struct RunResult {
-  std::string status;  // "finished" | "unstable" | "failed"
+  std::string status;  // "finished" | "unstable" | "interrupted"
   std::string message;
-  int exit_code = 0;  // 0, 3 unstable, 4 system error
+  int exit_code = 0;         // 0, 3 unstable, 128 + signal interrupted
+  double resumed_from = -1;  // time of the frame a resumed run started from [s]
   IntegratorStats stats;
   double wall_seconds = 0, rhs_seconds = 0;
   long mls_applications = 0;
@@ -52,7 +58,11 @@ void check_integrator_choice(const Scene& scene);
 
 // The integrator a scene asks for, on a problem and an initial state.
 std::unique_ptr<Integrator> make_integrator(const Scene& scene, OdeProblem problem,
-                                            const double* y0, double t0);
+                                            const double* y0, const StartPoint& start = {});
+
+// Estimated peak memory of a run [bytes]: particle arrays (doubled with a symmetry plane),
+// neighbour lists (~25 pairs of 28 bytes per particle), and the integrator's state vectors.
+double estimate_memory_bytes(const Scene& scene, const Layout& layout);
 
 // Writes summary.json for a run (status "running" while it runs).
 void write_summary(const std::string& dir, const Scene& scene, const Layout& layout,

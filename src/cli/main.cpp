@@ -1,12 +1,16 @@
 // crownsph: run / info / --help. Exit status: 0 done, 1 usage, 2 bad input, 3 unstable run,
 // 4 system error (docs/running.md).
 #include <omp.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -25,22 +29,27 @@ const char* kUsage = R"(crownsph - SPH drop impact on a liquid film
 
 usage:
   crownsph run SCENE.toml [--out DIR] [--set KEY=VALUE ...] [--overwrite]
+  crownsph run --resume DIR [SCENE.toml] [--set KEY=VALUE ...] [--force]
   crownsph info SCENE.toml [--set KEY=VALUE ...]
   crownsph --help | --version
 
 run    advances the scene and writes DIR/particles.h5, particles.xdmf, diagnostics.csv,
        summary.json (DIR defaults to runs/<scene name>)
 info   prints particle counts, derived parameters, the step size and a cost estimate
+--resume  continues DIR's run from its last complete frame (bit-identical for pc); a scene
+       given with it must match the run's (--force to override)
+Ctrl-C / TERM  finishes the step, writes a frame, exits 130 / 143; a second one exits at once
 --set  overrides any scene key, e.g. --set integrator.cfl=0.2 --set resolution.d0=1e-4
 
 Threads: OMP_NUM_THREADS (default: all cores). Exit status: 0 finished, 1 usage,
-2 bad scene input, 3 the run went unstable, 4 a system error (file, HDF5).
+2 bad scene input, 3 the run went unstable, 4 a system error (file, HDF5),
+130 / 143 interrupted by Ctrl-C / TERM.
 )";
 
 struct Args {
-  std::string command, scene, out;
+  std::string command, scene, out, resume;
   std::vector<std::string> sets;
-  bool overwrite = false;
+  bool overwrite = false, force = false;
 };
 
 Args parse_args(int argc, char** argv) {
@@ -61,6 +70,10 @@ Args parse_args(int argc, char** argv) {
       a.sets.push_back(s.substr(6));
     else if (s == "--overwrite")
       a.overwrite = true;
+    else if (s == "--resume")
+      a.resume = value();
+    else if (s == "--force")
+      a.force = true;
     else if (!s.empty() && s[0] == '-')
       throw std::invalid_argument("unknown option " + s);
     else if (a.scene.empty())
@@ -68,7 +81,11 @@ Args parse_args(int argc, char** argv) {
     else
       throw std::invalid_argument("unexpected argument " + s);
   }
-  if (a.scene.empty()) throw std::invalid_argument(a.command + " needs a scene file");
+  if (a.scene.empty() && a.resume.empty())
+    throw std::invalid_argument(a.command + " needs a scene file");
+  if (!a.resume.empty() && (!a.out.empty() || a.overwrite))
+    throw std::invalid_argument(
+        "--resume DIR continues in DIR: it takes neither --out nor --overwrite");
   return a;
 }
 
@@ -133,29 +150,97 @@ int cmd_info(const Args& a) {
   return 0;
 }
 
+// First Ctrl-C or TERM: finish the step, write a frame, stop. Second: exit at once (every
+// frame already on disk stays readable: each is renamed into place when complete).
+std::atomic<int> g_stop_signal{0};
+extern "C" void on_stop_signal(int sig) {
+  if (g_stop_signal.load() != 0) _exit(128 + sig);
+  g_stop_signal.store(sig);
+}
+
+void install_signal_handlers() {
+  struct sigaction sa {};
+  sa.sa_handler = on_stop_signal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+}
+
+// The scene of a run: from the file (new run), or the one stored in the output folder
+// (resume), checked against a scene given on the command line.
+Scene scene_for_run(const Args& a, const std::string& out) {
+  if (a.resume.empty()) return load_scene(a.scene, a.sets);
+  const std::string stored = out + "/scene.toml";
+  if (!fs::exists(stored))
+    throw InputError(out, 0, "--resume", "not a crownsph output folder (no scene.toml)");
+  Scene old = load_scene(stored);
+  if (a.scene.empty() && a.sets.empty()) return old;
+  Scene now = a.scene.empty() ? load_scene(stored, a.sets) : load_scene(a.scene, a.sets);
+  const auto diff = scene_differences(old.source, now.source);
+  if (!diff.empty() && !a.force) {
+    std::string keys;
+    for (const auto& k : diff) keys += (keys.empty() ? "" : ", ") + k;
+    throw InputError(
+        a.scene.empty() ? stored : a.scene, 0, "--resume",
+        "the scene differs from the run's in " + keys + " (pass --force to resume anyway)");
+  }
+  return now;
+}
+
+bool finished_run(const std::string& out) {
+  std::ifstream in(out + "/summary.json");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  return text.find("\"status\": \"finished\"") != std::string::npos;
+}
+
 int cmd_run(const Args& a) {
-  const Scene s = load_scene(a.scene, a.sets);
-  const std::string out = a.out.empty() ? "runs/" + s.name : a.out;
+  std::string out = !a.resume.empty() ? a.resume : a.out;
+  if (!a.resume.empty() && finished_run(out)) {
+    std::printf("crownsph: %s holds a finished run; nothing to resume\n", out.c_str());
+    return 0;
+  }
+  const Scene s = scene_for_run(a, out);
+  if (out.empty()) out = "runs/" + s.name;
   Simulation sim(s);           // builds the layout: input errors surface before anything is written
   check_integrator_choice(s);  // the integrator choice is input too
   print_scene(s, sim.layout());
-  if (fs::exists(out / fs::path("summary.json")) && !a.overwrite)
-    throw InputError(out, 0, "--out",
-                     "folder holds an earlier run; pass --overwrite to replace it");
+  const double mem = estimate_memory_bytes(s, sim.layout());
+  std::printf("memory     ~%.2f GB estimated (limits.max_memory_gb = %.3g)\n", mem / 1e9,
+              s.limits.max_memory_gb);
+  if (mem > s.limits.max_memory_gb * 1e9)
+    throw InputError(s.file, 0, "limits.max_memory_gb",
+                     "the run needs ~" + std::to_string(mem / 1e9) + " GB, above the limit");
+  if (a.resume.empty() && fs::exists(out / fs::path("summary.json")) && !a.overwrite)
+    throw InputError(
+        out, 0, "--out",
+        "folder holds an earlier run; pass --overwrite to replace it or --resume to continue it");
   std::error_code ec;
   fs::create_directories(out, ec);
-  if (ec) throw SystemError("cannot create " + out + ": " + ec.message());
-  std::printf("output     %s\n", out.c_str());
+  if (ec) throw SystemError("cannot create the output folder " + out + ": " + ec.message());
+  {
+    const std::string probe = out + "/.crownsph_write_test";
+    std::ofstream t(probe);
+    if (!t) throw SystemError("cannot write into the output folder " + out);
+    t.close();
+    fs::remove(probe);
+  }
+  std::printf("output     %s%s\n", out.c_str(), a.resume.empty() ? "" : " (resuming)");
   std::fflush(stdout);
+  install_signal_handlers();
   cli::ProgressDisplay progress;
   RunOptions opt;
   opt.out_dir = out;
+  opt.resume = !a.resume.empty();
+  opt.stop_signal = &g_stop_signal;
   opt.on_progress = [&](const Progress& p) { progress.update(p); };
   const RunResult r = sim.run(opt);
   progress.finish();
   const auto& st = r.stats;
   std::printf("status     %s\n", r.status.c_str());
-  if (!r.message.empty()) std::fprintf(stderr, "error: %s\n", r.message.c_str());
+  if (!r.message.empty())
+    std::fprintf(stderr, "%s: %s\n", r.status == "interrupted" ? "note" : "error",
+                 r.message.c_str());
+  if (r.resumed_from >= 0) std::printf("resumed    from t = %.6g s\n", r.resumed_from);
   std::printf("steps      %ld (%ld stability-limited), %ld rhs evaluations, %ld rejected\n",
               st.steps, st.stability_limited_steps, st.rhs_evals, st.error_test_failures);
   std::printf("dt         min %.4g, mean %.4g, max %.4g s\n", st.dt_min, st.dt_mean(), st.dt_max);

@@ -83,6 +83,8 @@ ArkodeErk::ArkodeErk(OdeProblem problem, const double* y0, double t0, const ErkO
       ++stats_.rhs_evals;
       check(ERKStepSetInitStep(mem_, pb_.stable_dt()), "ERKStepSetInitStep");
     }
+    // A resumed run continues with the step size it had reached.
+    if (opt_.initial_dt > 0) check(ERKStepSetInitStep(mem_, opt_.initial_dt), "ERKStepSetInitStep");
   }
   // The post-processing function runs the step hooks and, being set, also makes ARKODE 6.4.1
   // evaluate f afresh after each step, which the affected tables need (header). In reset mode

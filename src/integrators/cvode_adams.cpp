@@ -31,6 +31,7 @@ CvodeAdams::CvodeAdams(OdeProblem problem, const double* y0, double t0, const Cv
   check(CVodeSetNonlinearSolver(mem_, nls_), "CVodeSetNonlinearSolver");
   check(CVodeSetMaxOrd(mem_, opt_.max_order), "CVodeSetMaxOrd");
   check(CVodeSetMaxNumSteps(mem_, 100'000'000L), "CVodeSetMaxNumSteps");
+  if (opt_.initial_dt > 0) check(CVodeSetInitStep(mem_, opt_.initial_dt), "CVodeSetInitStep");
 }
 
 CvodeAdams::~CvodeAdams() {

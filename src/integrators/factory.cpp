@@ -19,12 +19,13 @@ void check_integrator_choice(const Scene& s) {
 }
 
 std::unique_ptr<Integrator> make_integrator(const Scene& s, OdeProblem problem, const double* y0,
-                                            double t0) {
+                                            const StartPoint& start) {
   const auto& in = s.integrator;
   check_integrator_choice(s);
-  if (in.method == "pc")
-    return std::make_unique<PredictorCorrector>(std::move(problem), y0, t0, in.dt);
-  if (in.method == "arkode-erk") {
+  std::unique_ptr<Integrator> out;
+  if (in.method == "pc") {
+    out = std::make_unique<PredictorCorrector>(std::move(problem), y0, start.t, in.dt);
+  } else if (in.method == "arkode-erk") {
     ErkOptions o;
     o.table = in.table;
     o.rtol = in.rtol;
@@ -33,13 +34,18 @@ std::unique_ptr<Integrator> make_integrator(const Scene& s, OdeProblem problem, 
     o.controller = in.controller;
     o.stability_limit = in.stability_limit;
     o.reset_mode = in.mls_mode == "reset";
-    return std::make_unique<ArkodeErk>(std::move(problem), y0, t0, o);
+    o.initial_dt = start.dt;
+    out = std::make_unique<ArkodeErk>(std::move(problem), y0, start.t, o);
+  } else {
+    CvodeOptions o;
+    o.rtol = in.rtol;
+    o.atol_scale = in.atol_scale;
+    o.max_order = in.max_order;
+    o.initial_dt = start.dt;
+    out = std::make_unique<CvodeAdams>(std::move(problem), y0, start.t, o);
   }
-  CvodeOptions o;
-  o.rtol = in.rtol;
-  o.atol_scale = in.atol_scale;
-  o.max_order = in.max_order;
-  return std::make_unique<CvodeAdams>(std::move(problem), y0, t0, o);
+  out->continue_count(start.steps);
+  return out;
 }
 
 }  // namespace crownsph

@@ -15,6 +15,8 @@
 
 namespace crownsph {
 
+namespace fs = std::filesystem;
+
 Simulation::Simulation(const Scene& scene) : scene_(scene), layout_(make_layout(scene)) {
   rhs_ = std::make_unique<RightHandSide>(model_params(scene, layout_), layout_);
 }
@@ -42,12 +44,54 @@ Frame Simulation::make_frame(const double* y, double t, long step, double dt) {
   return f;
 }
 
+namespace {
+
+// Thrown by the step hook when a stop signal arrived.
+struct Interrupted {
+  int signal;
+};
+
+// The last complete frame of an output folder as a start point and fluid state.
+StartPoint load_resume_point(const std::string& dir, const Layout& layout, std::vector<double>& y) {
+  const std::size_t frames = count_frames(dir);
+  if (frames == 0) return {};  // killed before its first frame: start afresh
+  const Frame f = read_frame(dir, frames - 1);
+  const std::size_t nf = layout.fluid.size();
+  std::size_t fluid = 0;
+  for (auto k : f.kind) fluid += (k == 0);
+  if (fluid != nf || f.size() != nf + layout.walls.size())
+    throw SystemError(dir + ": the last frame holds " + std::to_string(fluid) +
+                      " fluid particles, the scene makes " + std::to_string(nf));
+  for (std::size_t i = 0; i < nf; ++i) {
+    y[i] = f.x[i];
+    y[nf + i] = f.y[i];
+    y[2 * nf + i] = f.u[i];
+    y[3 * nf + i] = f.v[i];
+    y[4 * nf + i] = f.rho[i];
+  }
+  return {f.time, f.step, f.dt};
+}
+
+}  // namespace
+
 RunResult Simulation::run(const RunOptions& opt) {
   const double t_start = omp_get_wtime();
   RunResult result;
   result.status = "running";
+  const std::size_t nf = layout_.fluid.size();
+  std::vector<double> y0(5 * nf);
+  StartPoint start;
+  const bool resume = opt.resume && fs::exists(opt.out_dir + "/particles.h5") &&
+                      (start = load_resume_point(opt.out_dir, layout_, y0)).t > 0;
+  if (resume) {
+    result.resumed_from = start.t;
+  } else {
+    start = {};
+    pack_initial_state(layout_.fluid, y0.data());
+    write_file_atomically(opt.out_dir + "/scene.toml", scene_.source);
+  }
   write_summary(opt.out_dir, scene_, layout_, result);
-  OutputWriter out(opt.out_dir);
+  OutputWriter out(opt.out_dir, resume);
   out.attribute("d0 [m]", layout_.d0);
   out.attribute("h [m]", layout_.h);
   out.attribute("symmetry_plane", layout_.symmetry_plane ? 1.0 : 0.0);
@@ -55,9 +99,6 @@ RunResult Simulation::run(const RunOptions& opt) {
   out.attribute("c [m/s]", scene_.fluid.c);
   out.attribute("film_top [m]", scene_.film.present ? scene_.domain.y_min + scene_.film.thickness
                                                     : scene_.domain.y_min);
-  const std::size_t nf = layout_.fluid.size();
-  std::vector<double> y0(5 * nf);
-  pack_initial_state(layout_.fluid, y0.data());
   const auto& ig = scene_.integrator;
   const double rho0 = scene_.fluid.rho0, g = scene_.physics.gravity ? scene_.fluid.gravity : 0.0;
   const int mls_every = scene_.physics.mls ? scene_.physics.mls_every : 0;
@@ -75,8 +116,9 @@ RunResult Simulation::run(const RunOptions& opt) {
     pb.scale[k] = k < 2 * nf ? layout_.d0 : k < 4 * nf ? U : rho0;
   std::ofstream step_log;
   if (ig.step_log) {
-    step_log.open(opt.out_dir + "/steps.csv");
-    step_log << "t [s],dt [s],error_estimate [-]\n" << std::setprecision(12);
+    step_log.open(opt.out_dir + "/steps.csv", resume ? std::ios::app : std::ios::trunc);
+    if (!resume) step_log << "t [s],dt [s],error_estimate [-]\n";
+    step_log << std::setprecision(12);
     pb.step_log = [&](double t, double dt, double err) {
       step_log << t << ',' << dt << ',' << err << '\n';
     };
@@ -95,6 +137,7 @@ RunResult Simulation::run(const RunOptions& opt) {
     }
     if (opt.on_progress)
       opt.on_progress({t, scene_.output.end_time, step, omp_get_wtime() - t_start});
+    if (opt.stop_signal && opt.stop_signal->load() != 0) throw Interrupted{opt.stop_signal->load()};
     return edited;
   };
 
@@ -107,16 +150,32 @@ RunResult Simulation::run(const RunOptions& opt) {
     row.wall_time = omp_get_wtime() - t_start;
     out.write_diagnostics(row);
   };
+  auto last_frame = [&](Integrator& in) {  // the state reached, if finite enough to write
+    const double* y = in.state();
+    bool finite = true;
+    for (std::size_t k = 0; k < 2 * nf && finite; ++k) finite = std::isfinite(y[k]);
+    if (finite) frame_out(y, in.time(), in.stats().steps, in.stats().last_dt);
+  };
 
-  auto integrator = make_integrator(scene_, pb, y0.data(), 0.0);
-  frame_out(y0.data(), 0.0, 0, 0.0);
+  auto integrator = make_integrator(scene_, pb, y0.data(), start);
+  if (!resume) frame_out(y0.data(), 0.0, 0, 0.0);
   try {
     for (double t_out : scene_.output.times) {
+      if (t_out <= start.t * (1 + 1e-12)) continue;  // written before the resume point
       integrator->advance_to(t_out);
       frame_out(integrator->state(), integrator->time(), integrator->stats().steps,
                 integrator->stats().last_dt);
     }
     result.status = "finished";
+  } catch (const Interrupted& i) {
+    std::ostringstream s;
+    s << "interrupted by signal " << i.signal << " at t = " << std::setprecision(6)
+      << integrator->time() << " s, step " << integrator->stats().steps
+      << "; continue with --resume " << opt.out_dir;
+    result.status = "interrupted";
+    result.message = s.str();
+    result.exit_code = 128 + i.signal;
+    last_frame(*integrator);
   } catch (const RunError& e) {
     result.status = "unstable";
     result.message = e.what();
@@ -127,12 +186,7 @@ RunResult Simulation::run(const RunOptions& opt) {
       result.message = s.str();
     }
     result.exit_code = 3;
-    // The last state is kept as a final frame when it is still finite enough to write.
-    const double* y = integrator->state();
-    bool finite = true;
-    for (std::size_t k = 0; k < 2 * nf && finite; ++k) finite = std::isfinite(y[k]);
-    if (finite)
-      frame_out(y, integrator->time(), integrator->stats().steps, integrator->stats().last_dt);
+    last_frame(*integrator);
   }
   result.stats = integrator->stats();
   result.wall_seconds = omp_get_wtime() - t_start;
@@ -141,6 +195,19 @@ RunResult Simulation::run(const RunOptions& opt) {
     if (p != kPassMls) result.rhs_seconds += ps.seconds[p];
   write_summary(opt.out_dir, scene_, layout_, result);
   return result;
+}
+
+double estimate_memory_bytes(const Scene& s, const Layout& L) {
+  const double nf = static_cast<double>(L.fluid.size()), nw = static_cast<double>(L.walls.size());
+  const double all = (nf + nw) * (L.symmetry_plane ? 2.0 : 1.0);
+  const double arrays = all * (19 * 8 + 1) + (nf + nw) * 12;  // ParticleArrays, cell list
+  const double pairs = (nf + nw) * 26 * (4 + 3 * 8);          // NeighbourList
+  const double layout = nf * 5 * 8 + nw * (6 * 8 + 5);
+  // State-sized vectors: pc 3 (y, y_half, f); ERK ~ stages + 4; CVODE Adams up to q + 6.
+  const double vectors = s.integrator.method == "pc"           ? 3
+                         : s.integrator.method == "arkode-erk" ? 17
+                                                               : 18;
+  return arrays + pairs + layout + vectors * 5 * 8 * nf + 64e6;  // + libraries, buffers
 }
 
 namespace {
@@ -175,6 +242,7 @@ void write_summary(const std::string& dir, const Scene& s, const Layout& L, cons
     << ",\n  \"git_commit\": " << json_str(kGitCommit)
     << ",\n  \"scene_file\": " << json_str(s.file) << ",\n  \"status\": " << json_str(r.status)
     << ",\n  \"message\": " << json_str(r.message) << ",\n  \"exit_code\": " << r.exit_code
+    << ",\n  \"resumed_from\": " << (r.resumed_from >= 0 ? num(r.resumed_from) : "null")
     << ",\n  \"particles\": {\"fluid\": " << L.fluid.size() << ", \"wall_R\": " << n_r
     << ", \"wall_I\": " << L.walls.size() - n_r
     << "},\n  \"derived\": {\"U [m/s]\": " << num(s.derived.U) << ", \"We\": " << num(s.derived.We)

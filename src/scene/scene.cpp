@@ -5,6 +5,8 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <map>
 #include <sstream>
 
 #include "crownsph/error.hpp"
@@ -261,6 +263,8 @@ void read_limits(TableReader& t, Scene& s) {
   const double mp = t.number("max_particles", static_cast<double>(s.limits.max_particles));
   positive(t, "max_particles", mp);
   s.limits.max_particles = static_cast<long>(mp);
+  s.limits.max_memory_gb = t.number("max_memory_gb", s.limits.max_memory_gb);
+  positive(t, "max_memory_gb", s.limits.max_memory_gb);
 }
 
 // Film top row y (lattice row y_min + n d0 with n = round(H/d0)).
@@ -403,11 +407,42 @@ Scene build(const toml::value& root_value, const std::string& file, const std::s
   return s;
 }
 
+// TOML files are UTF-8. toml11 3.7.1 reads past the end of its buffer on some invalid UTF-8
+// (found by fuzz/scene_fuzz.cpp), so the bytes are checked before it sees them.
+void check_utf8(const std::string& text, const std::string& file) {
+  int line = 1;
+  for (std::size_t i = 0; i < text.size();) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    if (c == '\n') ++line;
+    const int len = c < 0x80           ? 1
+                    : (c >> 5) == 0x6  ? 2
+                    : (c >> 4) == 0xE  ? 3
+                    : (c >> 3) == 0x1E ? 4
+                                       : 0;
+    bool ok = len > 0 && i + len <= text.size();
+    for (int k = 1; ok && k < len; ++k) ok = (static_cast<unsigned char>(text[i + k]) >> 6) == 0x2;
+    if (ok && len == 2) ok = c >= 0xC2;  // no overlong encodings
+    if (ok && len == 3) {
+      const auto c1 = static_cast<unsigned char>(text[i + 1]);
+      ok = !(c == 0xE0 && c1 < 0xA0) && !(c == 0xED && c1 >= 0xA0);  // overlong, surrogates
+    }
+    if (ok && len == 4) {
+      const auto c1 = static_cast<unsigned char>(text[i + 1]);
+      ok = c <= 0xF4 && !(c == 0xF0 && c1 < 0x90) && !(c == 0xF4 && c1 >= 0x90);
+    }
+    if (!ok) throw InputError(file, line, "(syntax)", "the file is not valid UTF-8");
+    i += static_cast<std::size_t>(len);
+  }
+}
+
 Scene load_from_stream(std::istream& in, const std::string& file,
                        const std::vector<std::string>& overrides) {
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  check_utf8(text, file);
   toml::value root;
   try {
-    root = toml::parse(in, file);
+    std::istringstream checked(text);
+    root = toml::parse(checked, file);
   } catch (const toml::exception& e) {
     // toml11's message spans several lines; the first names the problem.
     std::string msg = e.what();
@@ -416,12 +451,42 @@ Scene load_from_stream(std::istream& in, const std::string& file,
     if (msg.rfind("[error] ", 0) == 0) msg = msg.substr(8);
     throw InputError(file, static_cast<int>(e.location().line()), "(syntax)", msg);
   }
-  for (std::size_t k = 0; k < overrides.size(); ++k)
-    scene_detail::apply_override(root, overrides[k], static_cast<int>(k + 1));
-  return build(root, file, toml::format(root));
+  try {
+    for (std::size_t k = 0; k < overrides.size(); ++k)
+      scene_detail::apply_override(root, overrides[k], static_cast<int>(k + 1));
+    return build(root, file, toml::format(root));
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::exception& e) {  // anything else a strange file provokes: still one line
+    std::string msg = e.what();
+    msg = msg.substr(0, msg.find('\n'));
+    throw InputError(file, 0, "(scene)", msg);
+  }
+}
+
+void flatten(const toml::value& v, const std::string& prefix,
+             std::map<std::string, std::string>& out) {
+  if (v.is_table()) {
+    for (const auto& [k, e] : v.as_table()) flatten(e, prefix.empty() ? k : prefix + "." + k, out);
+  } else {
+    out[prefix] = toml::format(v);
+  }
 }
 
 }  // namespace
+
+std::vector<std::string> scene_differences(const std::string& a, const std::string& b) {
+  std::istringstream ia(a), ib(b);
+  std::map<std::string, std::string> fa, fb;
+  flatten(toml::parse(ia, "a"), "", fa);
+  flatten(toml::parse(ib, "b"), "", fb);
+  std::vector<std::string> keys;
+  for (const auto& [k, v] : fa)
+    if (!fb.count(k) || fb[k] != v) keys.push_back(k);
+  for (const auto& [k, v] : fb)
+    if (!fa.count(k)) keys.push_back(k);
+  return keys;
+}
 
 Scene load_scene(const std::string& path, const std::vector<std::string>& overrides) {
   std::ifstream in(path, std::ios::binary);

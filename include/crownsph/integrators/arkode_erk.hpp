@@ -17,6 +17,7 @@ struct ErkOptions {
   // In reset mode, still set a post-processing function for the tables of LLNL/sundials#311.
   // Only a test turns this off, to show the defect it avoids.
   bool sundials_311_workaround = true;
+  double initial_dt = 0.0;  // > 0: the first step (a resumed run continues with its step size)
 };
 
 // The ARKODE name of a table given as "DORMAND_PRINCE_7_4_5" or "ARKODE_DORMAND_PRINCE_7_4_5";

@@ -12,6 +12,7 @@ namespace crownsph {
 struct CvodeOptions {
   double rtol = 1e-4, atol_scale = 1.0;
   int max_order = 12;
+  double initial_dt = 0.0;  // > 0: the first step
 };
 
 class CvodeAdams final : public Integrator {

@@ -28,17 +28,26 @@ struct OdeProblem {
 
 struct IntegratorStats {
   long steps = 0, rhs_evals = 0, error_test_failures = 0, stability_limited_steps = 0;
+  long recorded = 0;  // steps taken by this integrator (steps may start above 0 on a resume)
   double dt_min = 0, dt_max = 0, dt_sum = 0;
   double last_dt = 0;
   void record_step(double dt, bool stability_limited) {
-    dt_min = steps == 0 ? dt : std::min(dt_min, dt);
+    dt_min = recorded++ == 0 ? dt : std::min(dt_min, dt);
     dt_max = std::max(dt_max, dt);
     dt_sum += dt;
     last_dt = dt;
     ++steps;
     stability_limited_steps += stability_limited;
   }
-  double dt_mean() const { return steps ? dt_sum / static_cast<double>(steps) : 0.0; }
+  double dt_mean() const { return recorded ? dt_sum / static_cast<double>(recorded) : 0.0; }
+};
+
+// Where an integrator starts: a fresh run (t = 0, no steps) or a resumed one, with the step
+// count (step hooks count on) and the step size it had reached.
+struct StartPoint {
+  double t = 0.0;
+  long steps = 0;
+  double dt = 0.0;  // 0: unknown
 };
 
 class Integrator {
@@ -50,6 +59,8 @@ class Integrator {
   virtual double time() const = 0;
   virtual const double* state() const = 0;
   const IntegratorStats& stats() const { return stats_; }
+  // Continue the step count of a resumed run (the integrator's own start is set at construction).
+  void continue_count(long steps) { stats_.steps = steps; }
 
  protected:
   IntegratorStats stats_;

@@ -30,28 +30,37 @@ struct DiagnosticsRow {
   double wall_time;
 };
 
+// Crash-safe layout: every frame is its own file frames/NNNNNN.h5, written under a temporary
+// name and renamed when complete; particles.h5 holds the run's attributes and external links
+// /frames/NNNNNN to those files, and is itself replaced atomically after each frame. A kill at
+// any moment leaves particles.h5 and every frame it names readable.
 class OutputWriter {
  public:
-  explicit OutputWriter(const std::string& dir);
+  // append = false: a new output in `dir`; append = true: continue after the frames that are
+  // already there (resume), dropping torn temporary files.
+  OutputWriter(const std::string& dir, bool append);
   void write_frame(const Frame& f);
   void write_diagnostics(const DiagnosticsRow& row);
-  // Root attributes describing the run (d0, h, symmetry plane, ...), for readers of the file.
+  // Root attributes of particles.h5 describing the run (d0, h, symmetry plane, ...).
   void attribute(const std::string& name, double value);
   const std::string& dir() const { return dir_; }
   std::size_t frames() const { return times_.size(); }
 
  private:
+  void write_master() const;
   void write_xdmf() const;
   std::string dir_;
-  h5::Handle file_;
   std::ofstream csv_;
+  std::vector<std::pair<std::string, double>> attributes_;
   std::vector<double> times_;
   std::vector<std::size_t> sizes_;
 };
 
-// Reads frame `index` (0-based, in time order) of a particles.h5. Throws SystemError.
-Frame read_frame(const std::string& path, std::size_t index);
+// The frames of an output folder (or of its particles.h5): how many complete ones, and one by
+// index (0-based, in time order). Throw SystemError for a folder or file that is not a
+// crownsph output.
 std::size_t count_frames(const std::string& path);
+Frame read_frame(const std::string& path, std::size_t index);
 
 // Writes `text` to `path` through a temporary file and a rename, so it is never torn.
 void write_file_atomically(const std::string& path, const std::string& text);
