@@ -9,7 +9,16 @@ namespace crownsph {
 class InputError : public std::runtime_error {
  public:
   InputError(const std::string& file, int line, const std::string& key, const std::string& what)
-      : std::runtime_error(file + ":" + std::to_string(line) + ": " + key + ": " + what) {}
+      : std::runtime_error(one_line(file + ":" + std::to_string(line) + ": " + key + ": " + what)) {}
+
+ private:
+  // One line, of bounded length, whatever the input quoted in it (found by fuzzing).
+  static std::string one_line(std::string s) {
+    for (char& c : s)
+      if (c == '\n' || c == '\r') c = ' ';
+    if (s.size() > 300) s = s.substr(0, 297) + "...";
+    return s;
+  }
 };
 
 // A run that went unstable (non-finite values, density out of bounds, particle out of the

@@ -115,6 +115,12 @@ void print_scene(const Scene& s, const Layout& L) {
   for (const auto& w : s.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
 }
 
+// Disk for all frames: per particle and frame, 6 doubles, an id and a kind, plus HDF5 headers.
+double estimate_disk_bytes(const Scene& s, const Layout& L) {
+  const double particles = static_cast<double>(L.fluid.size() + L.walls.size());
+  return static_cast<double>(s.output.times.size() + 1) * (particles * (6 * 8 + 8 + 1) + 20e3);
+}
+
 int cmd_info(const Args& a) {
   const Scene s = load_scene(a.scene, a.sets);
   Simulation sim(s);
@@ -144,6 +150,9 @@ int cmd_info(const Args& a) {
       "evaluation"
       " on %d threads\n",
       steps, s.output.end_time, 2 * steps, 2 * steps * eval, 1e3 * eval, omp_get_max_threads());
+  std::printf("memory     ~%.2f GB estimated; disk ~%.1f MB for %zu frames\n",
+              estimate_memory_bytes(s, sim.layout()) / 1e9, estimate_disk_bytes(s, sim.layout()) / 1e6,
+              s.output.times.size() + 1);
   std::printf("neighbours %.1f per particle\n",
               static_cast<double>(sim.rhs().neighbours().pairs()) /
                   static_cast<double>(nf + sim.layout().walls.size()));
@@ -205,8 +214,8 @@ int cmd_run(const Args& a) {
   check_integrator_choice(s);  // the integrator choice is input too
   print_scene(s, sim.layout());
   const double mem = estimate_memory_bytes(s, sim.layout());
-  std::printf("memory     ~%.2f GB estimated (limits.max_memory_gb = %.3g)\n", mem / 1e9,
-              s.limits.max_memory_gb);
+  std::printf("memory     ~%.2f GB estimated (limits.max_memory_gb = %.3g); disk ~%.1f MB\n", mem / 1e9,
+              s.limits.max_memory_gb, estimate_disk_bytes(s, sim.layout()) / 1e6);
   if (mem > s.limits.max_memory_gb * 1e9)
     throw InputError(s.file, 0, "limits.max_memory_gb",
                      "the run needs ~" + std::to_string(mem / 1e9) + " GB, above the limit");
