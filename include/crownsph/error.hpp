@@ -9,7 +9,8 @@ namespace crownsph {
 class InputError : public std::runtime_error {
  public:
   InputError(const std::string& file, int line, const std::string& key, const std::string& what)
-      : std::runtime_error(one_line(file + ":" + std::to_string(line) + ": " + key + ": " + what)) {}
+      : std::runtime_error(one_line(file + ":" + std::to_string(line) + ": " + key + ": " + what)) {
+  }
 
  private:
   // One line, of bounded length, whatever the input quoted in it (found by fuzzing).

@@ -248,11 +248,12 @@ void read_output(TableReader& t, Scene& s) {
     if (dt > o.end_time * (1 + 1e-12))
       t.fail("end_time",
              "end time " + fmt(o.end_time) + " s is before the first output " + fmt(dt) + " s");
-    const auto n = static_cast<long>(std::floor(o.end_time / dt * (1 + 1e-12)));
-    if (n > 100000) t.fail("interval", "more than 100000 output frames");
-    for (long k = 1; k <= n; ++k) o.times.push_back(std::min(k * dt, o.end_time));
+    const double frames = std::floor(o.end_time / dt * (1 + 1e-12));  // compared before any cast
+    if (!(frames <= 100000)) t.fail("interval", "more than 100000 output frames");
+    for (long k = 1; k <= static_cast<long>(frames); ++k)
+      o.times.push_back(std::min(k * dt, o.end_time));
   }
-  if (o.times.back() < o.end_time * (1 - 1e-12)) o.times.push_back(o.end_time);
+  if (o.times.empty() || o.times.back() < o.end_time * (1 - 1e-12)) o.times.push_back(o.end_time);
   o.times.back() = o.end_time;
 }
 
@@ -262,6 +263,7 @@ void read_limits(TableReader& t, Scene& s) {
   positive(t, "max_density_deviation", s.limits.max_density_deviation);
   const double mp = t.number("max_particles", static_cast<double>(s.limits.max_particles));
   positive(t, "max_particles", mp);
+  if (mp > 1e12) t.fail("max_particles", "must be at most 1e12");
   s.limits.max_particles = static_cast<long>(mp);
   s.limits.max_memory_gb = t.number("max_memory_gb", s.limits.max_memory_gb);
   positive(t, "max_memory_gb", s.limits.max_memory_gb);
@@ -368,6 +370,22 @@ void check_geometry(Scene& s, TableReader& drop_t, TableReader& film_t, TableRea
                         b.corner[1] >= d.y_min - eps && b.corner[1] + b.size[1] <= d.y_max + eps;
     if (!inside) throw InputError(s.file, b.line, "block", "block does not fit inside the domain");
   }
+  // Size before anything is generated: the lattice loops and the cell list scale with these.
+  const double d0 = s.d0, width = d.x_max - d.x_min, height = d.y_max - d.y_min;
+  double estimate = 0;
+  if (s.film.present) estimate += width * s.film.thickness / (d0 * d0);
+  if (s.drop.present) estimate += 0.785 * s.drop.diameter * s.drop.diameter / (d0 * d0);
+  for (const auto& b : s.blocks) estimate += b.size[0] * b.size[1] / (d0 * d0);
+  estimate += 2 * (width + height) * (2 * s.h_over_d0 + 1) / d0;  // walls
+  if (!(estimate <= static_cast<double>(s.limits.max_particles)))
+    root.fail("resolution", "the scene would make ~" + fmt(estimate) +
+                                " particles, above limits.max_particles = " +
+                                std::to_string(s.limits.max_particles));
+  const double cells = (width + 8 * d0 * s.h_over_d0) * (height + 8 * d0 * s.h_over_d0) /
+                       (4 * s.h_over_d0 * s.h_over_d0 * d0 * d0);
+  if (!(cells <= 2e8))
+    root.fail("domain", "the domain spans ~" + fmt(cells) +
+                            " neighbour-search cells at this d0 (at most 2e8)");
   if (!s.drop.present && !s.film.present && s.blocks.empty())
     root.fail("drop", "the scene has no liquid: give a [drop], a [film] or a [[block]]");
 }
