@@ -31,9 +31,9 @@ std::set<std::pair<std::uint32_t, std::uint32_t>> listed(const NeighbourList& nl
                                                          const std::vector<double>& y,
                                                          const Box& box) {
   std::set<std::pair<std::uint32_t, std::uint32_t>> s;
-  for (std::uint32_t i = 0; i + 1 < nl.offset.size(); ++i) {
+  for (std::uint32_t i = 0; i < nl.first.size(); ++i) {
     if (!box.contains(x[i], y[i])) continue;
-    for (auto q = nl.offset[i]; q < nl.offset[i + 1]; ++q) s.insert({i, nl.j[q]});
+    for (auto q = nl.first[i]; q < nl.last[i]; ++q) s.insert({i, nl.j[q]});
   }
   return s;
 }
@@ -74,7 +74,7 @@ TEST(Neighbours, LatticeAtExactlyTwoH) {
   // Interior particle (5,5): offsets with i^2 + j^2 < 9 -> 1 + 4 + 4 + 4 + 8 + 4 = 25 (self
   // included; the four at distance exactly 3 are out).
   const std::uint32_t c = 5 * 12 + 5;
-  EXPECT_EQ(nl.offset[c + 1] - nl.offset[c], 25u);
+  EXPECT_EQ(nl.count(c), 25u);
 }
 
 TEST(Neighbours, NonFiniteAndFarParticlesAreCountedNotRead) {
@@ -85,7 +85,7 @@ TEST(Neighbours, NonFiniteAndFarParticlesAreCountedNotRead) {
   EXPECT_EQ(cl.outside(), 2u);
   NeighbourList nl;
   build_neighbours(cl, k, x.data(), y.data(), x.size(), nl);
-  EXPECT_EQ(nl.offset[1] - nl.offset[0], 2u);  // itself and particle 3
-  EXPECT_EQ(nl.offset[2] - nl.offset[1], 0u);  // NaN particle: nothing
-  EXPECT_EQ(nl.offset[3] - nl.offset[2], 0u);
+  EXPECT_EQ(nl.count(0), 2u);  // itself and particle 3
+  EXPECT_EQ(nl.count(1), 0u);  // NaN particle: nothing
+  EXPECT_EQ(nl.count(2), 0u);
 }

@@ -24,6 +24,21 @@ class CubicSpline {
     return 0.0;
   }
 
+  // W(r) and F(r) together, sharing q (the neighbour build needs both for every pair).
+  void w_and_f(double r, double& w, double& f) const {
+    const double q = r * inv_h_;
+    if (q < 1.0) {
+      w = norm_ * (2.0 / 3.0 - q * q + 0.5 * q * q * q);
+      f = norm_ * (-2.0 + 1.5 * q) * inv_h_ * inv_h_;
+    } else if (q < 2.0) {
+      const double t = 2.0 - q;
+      w = norm_ * t * t * t / 6.0;
+      f = -0.5 * norm_ * t * t * inv_h_ / r;
+    } else {
+      w = f = 0.0;
+    }
+  }
+
   // F(r) = (dW/dr)/r, so that grad_i W_ij = F(|r_ij|) * r_ij. Finite at r -> 0 (F -> -2 norm/h^2).
   double f(double r) const {
     const double q = r * inv_h_;

@@ -1,6 +1,7 @@
 #pragma once
 // Cell-linked list with cells of the kernel support, and per-particle neighbour lists (CSR)
 // carrying the kernel value and gradient of each pair, so that every pass reuses them.
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -20,22 +21,33 @@ class CellList {
   std::size_t outside() const { return outside_; }
   double cell() const { return 1.0 / inv_cell_; }
 
-  // Calls f(j) for every particle j in the 3x3 cells around (px, py).
+  // Calls f(k0, k1) for the up to three contiguous ranges of sorted positions [k0, k1) that
+  // make up the 3x3 cells around (px, py): a row of three cells is one range.
   template <class F>
-  void for_each_candidate(double px, double py, F&& f) const {
+  void for_each_candidate_range(double px, double py, F&& f) const {
     if (!(px >= box_.x_min - cell() && px <= box_.x_max + cell() && py >= box_.y_min - cell() &&
           py <= box_.y_max + cell()))
       return;  // far outside (or NaN): no candidates, and no out-of-range cast
     const long ci = cell_of(px, box_.x_min), cj = cell_of(py, box_.y_min);
-    for (long b = cj - 1; b <= cj + 1; ++b) {
-      if (b < 0 || b >= ny_) continue;
-      for (long a = ci - 1; a <= ci + 1; ++a) {
-        if (a < 0 || a >= nx_) continue;
-        const std::size_t c = static_cast<std::size_t>(b * nx_ + a);
-        for (std::uint32_t k = start_[c]; k < start_[c + 1]; ++k) f(sorted_[k]);
-      }
-    }
+    const long a0 = std::max(ci - 1, 0L), a1 = std::min(ci + 1, nx_ - 1);
+    if (a0 > a1) return;
+    for (long b = std::max(cj - 1, 0L); b <= std::min(cj + 1, ny_ - 1); ++b)
+      f(start_[static_cast<std::size_t>(b * nx_ + a0)],
+        start_[static_cast<std::size_t>(b * nx_ + a1 + 1)]);
   }
+
+  // Calls f(j) for every particle j in the 3x3 cells around (px, py), in cell order.
+  template <class F>
+  void for_each_candidate(double px, double py, F&& f) const {
+    for_each_candidate_range(px, py, [&](std::uint32_t k0, std::uint32_t k1) {
+      for (std::uint32_t k = k0; k < k1; ++k) f(sorted_[k]);
+    });
+  }
+
+  // Sorted order: particle index and its position, contiguous per cell.
+  std::uint32_t sorted(std::uint32_t k) const { return sorted_[k]; }
+  const double* sorted_x() const { return xs_.data(); }
+  const double* sorted_y() const { return ys_.data(); }
 
  private:
   long cell_of(double v, double lo) const {
@@ -47,15 +59,19 @@ class CellList {
   long nx_ = 0, ny_ = 0;
   std::size_t outside_ = 0;
   std::vector<std::uint32_t> start_, sorted_, cell_id_;
+  std::vector<double> xs_, ys_;
 };
 
 // Neighbours j of each target i (targets are particles 0..n_targets-1) with |r_ij| < 2h,
-// self included. Pair data: W_ij and grad_i W_ij = F(r) r_ij.
+// self included, at slots [first[i], last[i]) (dense: last[i] = first[i + 1]). Pair data:
+// W_ij and grad_i W_ij = F(r) r_ij.
 struct NeighbourList {
-  std::vector<std::uint32_t> offset;  // n_targets + 1
+  std::vector<std::uint32_t> first, last;  // n_targets each
   std::vector<std::uint32_t> j;
   std::vector<double> w, gx, gy;
-  std::size_t pairs() const { return j.size(); }
+  std::size_t n_pairs = 0;
+  std::size_t pairs() const { return n_pairs; }
+  std::uint32_t count(std::size_t i) const { return last[i] - first[i]; }
 };
 
 // Builds `out` for targets 0..n_targets-1 over all n particles, deterministic and independent

@@ -9,7 +9,7 @@ void colour_pass(ParticleArrays& P, const NeighbourList& nl) {
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < P.nf; ++i) {
     double a = 0;
-    for (std::uint32_t q = nl.offset[i]; q < nl.offset[i + 1]; ++q) a += P.vol[nl.j[q]] * nl.w[q];
+    for (std::uint32_t q = nl.first[i]; q < nl.last[i]; ++q) a += P.vol[nl.j[q]] * nl.w[q];
     P.colour[i] = a;
   }
   for (std::size_t i = P.nf; i < P.nf + P.nw; ++i) P.colour[i] = 1.0;
@@ -47,7 +47,7 @@ void surface_stress_pass(ParticleArrays& P, const NeighbourList& nl, const Model
   for (std::size_t i = 0; i < P.nf; ++i) {
     double nx = 0, ny = 0;
     const double ai = P.colour[i];
-    for (std::uint32_t q = nl.offset[i]; q < nl.offset[i + 1]; ++q) {
+    for (std::uint32_t q = nl.first[i]; q < nl.last[i]; ++q) {
       const std::uint32_t j = nl.j[q];
       const double s = P.vol[j] * (P.colour[j] - ai);
       nx += s * nl.gx[q];
@@ -83,7 +83,7 @@ void curvature_pass(ParticleArrays& P, const NeighbourList& nl) {
       continue;
     }
     double div = 0, norm = 0;
-    for (std::uint32_t q = nl.offset[i]; q < nl.offset[i + 1]; ++q) {
+    for (std::uint32_t q = nl.first[i]; q < nl.last[i]; ++q) {
       const std::uint32_t j = nl.j[q];
       if (P.nmag[j] == 0.0) continue;
       div += P.vol[j] * ((P.nx[j] - P.nx[i]) * nl.gx[q] + (P.ny[j] - P.ny[i]) * nl.gy[q]);

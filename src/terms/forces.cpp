@@ -36,7 +36,7 @@ ForceInfo force_kernel(const ParticleArrays& P, const NeighbourList& nl, const M
     if constexpr ((Mask & kSurface) != 0)
       sxxi = P.sxx[i] * inv_ri2, sxyi = P.sxy[i] * inv_ri2, syyi = P.syy[i] * inv_ri2;
     double ax = 0, ay = 0, cont = 0, xu = 0, xv = 0;
-    for (std::uint32_t q = nl.offset[i]; q < nl.offset[i + 1]; ++q) {
+    for (std::uint32_t q = nl.first[i]; q < nl.last[i]; ++q) {
       const std::uint32_t j = nl.j[q];
       const double gx = nl.gx[q], gyw = nl.gy[q], mj = P.m[j], rj = P.rho[j];
       const double uij = ui - P.u[j], vij = vi - P.v[j];

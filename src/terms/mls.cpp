@@ -21,7 +21,7 @@ MlsStats mls_density(const ParticleArrays& P, const NeighbourList& nl, const Cub
   for (std::size_t i = 0; i < P.nf; ++i) {
     Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
     double mw = 0, vw = 0;
-    for (std::uint32_t q = nl.offset[i]; q < nl.offset[i + 1]; ++q) {
+    for (std::uint32_t q = nl.first[i]; q < nl.last[i]; ++q) {
       const std::uint32_t j = nl.j[q];
       const Eigen::Vector3d b(1.0, (P.x[i] - P.x[j]) * inv_h, (P.y[i] - P.y[j]) * inv_h);
       A.noalias() += (P.vol[j] * nl.w[q]) * (b * b.transpose());
@@ -38,7 +38,7 @@ MlsStats mls_density(const ParticleArrays& P, const NeighbourList& nl, const Cub
     }
     const Eigen::Vector3d beta = A.ldlt().solve(Eigen::Vector3d::UnitX());
     double rho = 0;
-    for (std::uint32_t q = nl.offset[i]; q < nl.offset[i + 1]; ++q) {
+    for (std::uint32_t q = nl.first[i]; q < nl.last[i]; ++q) {
       const std::uint32_t j = nl.j[q];
       const double wm =
           beta(0) + beta(1) * (P.x[i] - P.x[j]) * inv_h + beta(2) * (P.y[i] - P.y[j]) * inv_h;

@@ -9,7 +9,7 @@ void viscous_stress_pass(ParticleArrays& P, const NeighbourList& nl, const Model
   for (std::size_t i = 0; i < n; ++i) {
     double gxx = 0, gxy = 0, gyx = 0, gyy = 0;  // g_ab = d u^a / d x^b
     const double ui = P.u[i], vi = P.v[i];
-    for (std::uint32_t q = nl.offset[i]; q < nl.offset[i + 1]; ++q) {
+    for (std::uint32_t q = nl.first[i]; q < nl.last[i]; ++q) {
       const std::uint32_t j = nl.j[q];
       const double du = P.vol[j] * (P.u[j] - ui), dv = P.vol[j] * (P.v[j] - vi);
       gxx += du * nl.gx[q];

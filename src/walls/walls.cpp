@@ -40,7 +40,7 @@ void update_walls(ParticleArrays& P, const WallSet& walls, const NeighbourList& 
     if (walls.kind[k] != Kind::WallR) continue;
     const std::size_t i = nf + k;
     const Shepard s = shepard(P, [&](auto&& f) {
-      for (std::uint32_t q = nl.offset[i]; q < nl.offset[i + 1]; ++q) f(nl.j[q], nl.w[q]);
+      for (std::uint32_t q = nl.first[i]; q < nl.last[i]; ++q) f(nl.j[q], nl.w[q]);
     });
     P.p[i] = s.p;
     P.u[i] = 0.0;  // no slip: the wall's velocity
