@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <fstream>
 #include <string>
 #include <vector>
 
@@ -17,6 +18,7 @@ struct CaseRun {
   RunResult result;
   std::string dir;
   std::vector<Frame> frames;
+  long step_log_rows = -1;  // rows of steps.csv (without the header), -1 without a log
 };
 
 inline std::string case_path(const std::string& name) {
@@ -40,6 +42,10 @@ inline CaseRun run_case(const std::string& name, const std::vector<std::string>&
   c.result = sim.run(opt);
   const std::string h5 = c.dir + "/particles.h5";
   for (std::size_t k = 0, n = count_frames(h5); k < n; ++k) c.frames.push_back(read_frame(h5, k));
+  if (std::ifstream log(c.dir + "/steps.csv"); log) {
+    std::string line;
+    for (c.step_log_rows = -1; std::getline(log, line);) ++c.step_log_rows;
+  }
   std::filesystem::remove_all(c.dir);
   return c;
 }

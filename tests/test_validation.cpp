@@ -171,11 +171,20 @@ TEST(Validation, DropImpactCoarse) {
 }
 
 TEST(Validation, DropImpactRunsWithEveryIntegrator) {
-  for (const char* method : {"arkode-erk", "cvode-adams"}) {
-    const auto c = run_case("paper_case2_coarse", {std::string("integrator.method=") + method,
-                                                   "output.end_time=2e-4", "output.interval=1e-4"});
-    EXPECT_EQ(c.result.status, "finished") << method << ": " << c.result.message;
-    EXPECT_GT(c.result.stats.steps, 0) << method;
-    expect_no_wall_crossing(c);
+  for (const std::string method : {"pc", "arkode-erk", "cvode-adams"}) {
+    for (const std::string mode : {"hook", "reset"}) {
+      if (mode == "reset" && method != "arkode-erk") continue;
+      const auto c =
+          run_case("paper_case2_coarse",
+                   {"integrator.method=" + method, "integrator.mls_mode=" + mode,
+                    "integrator.step_log=true", "output.end_time=2e-4", "output.interval=1e-4"});
+      EXPECT_EQ(c.result.status, "finished") << method << ": " << c.result.message;
+      EXPECT_GT(c.result.stats.steps, 0) << method;
+      // MLS re-initialisation on exactly every K-th accepted step (K = 20).
+      EXPECT_EQ(c.result.mls_applications, c.result.stats.steps / 20) << method << " " << mode;
+      EXPECT_EQ(c.step_log_rows, c.result.stats.steps)
+          << method << " " << mode;  // one row per step
+      expect_no_wall_crossing(c);
+    }
   }
 }
