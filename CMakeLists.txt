@@ -26,7 +26,8 @@ if(CROWNSPH_WERROR)
   add_compile_options(-Werror)
 endif()
 if(CROWNSPH_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  # No recovery: undefined behaviour aborts the test that hits it instead of only printing.
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
