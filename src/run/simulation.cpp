@@ -81,8 +81,11 @@ RunResult Simulation::run(const RunOptions& opt) {
   const std::size_t nf = layout_.fluid.size();
   std::vector<double> y0(5 * nf);
   StartPoint start;
-  const bool resume = opt.resume && fs::exists(opt.out_dir + "/particles.h5") &&
-                      (start = load_resume_point(opt.out_dir, layout_, y0)).t > 0;
+  // A resume continues from the last complete frame; one killed before any frame past t = 0
+  // simply starts again.
+  if (opt.resume && fs::exists(opt.out_dir + "/particles.h5"))
+    start = load_resume_point(opt.out_dir, layout_, y0);
+  const bool resume = start.t > 0;
   if (resume) {
     result.resumed_from = start.t;
   } else {
