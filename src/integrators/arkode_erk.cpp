@@ -138,7 +138,17 @@ int ArkodeErk::post_step(double t, N_Vector y) {
   return parked_.guard([&] {
     record_step(t);
     if (opt_.reset_mode) return 0;  // the hooks run in advance_to
-    if (pb_.after_step) pb_.after_step(t, N_VGetArrayPointer(y), stats_.steps);
+    if (!pb_.after_step) return 0;
+    try {
+      pb_.after_step(t, N_VGetArrayPointer(y), stats_.steps);
+    } catch (...) {
+      // The step was taken, but ERKStepEvolve will return without copying it out: keep its
+      // state and time, so that a final frame (interruption, blow-up) shows the step reached.
+      const double* src = N_VGetArrayPointer(y);
+      if (src != y_.data()) std::copy(src, src + pb_.size, y_.data());
+      t_ = t;
+      throw;
+    }
     return 0;
   });
 }
