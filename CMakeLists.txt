@@ -59,6 +59,7 @@ add_library(crownsph_lib
   src/io/hdf5.cpp
   src/io/output.cpp
   src/analysis/diagnostics.cpp
+  src/analysis/state_diff.cpp
   src/run/simulation.cpp
 )
 set_target_properties(crownsph_lib PROPERTIES OUTPUT_NAME crownsph)

@@ -1,6 +1,7 @@
 // The crownsph command: exit statuses, one-line errors, nothing written on bad input.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <array>
 #include <cstdio>
@@ -86,4 +87,32 @@ TEST(Cli, RefusesToOverwriteAnEarlierRun) {
   EXPECT_NE(again.output.find("pass --overwrite"), std::string::npos) << again.output;
   EXPECT_EQ(run(base + " --overwrite").status, 0);
   fs::remove_all(out);
+}
+
+TEST(Cli, DiffOfTwoRuns) {
+  const fs::path a = fs::temp_directory_path() / ("crownsph_diff_a_" + std::to_string(getpid()));
+  const fs::path b = fs::temp_directory_path() / ("crownsph_diff_b_" + std::to_string(getpid()));
+  const std::string base =
+      "run " + src("cases/elliptical_drop.toml") +
+      " --set resolution.d0=0.2 --set output.end_time=5e-4 --set output.interval=2.5e-4";
+  ASSERT_EQ(run(base + " --out " + a.string() + " --overwrite --set integrator.dt=1e-5").status, 0);
+  ASSERT_EQ(run(base + " --out " + b.string() + " --overwrite --set integrator.dt=5e-6").status, 0);
+  const Result self = run("diff " + a.string() + " " + a.string());
+  EXPECT_EQ(self.status, 0) << self.output;
+  EXPECT_NE(self.output.find("position     0.000000e+00   0.000000e+00"), std::string::npos)
+      << self.output;
+  const Result d = run("diff " + a.string() + " " + b.string() + " --time 2.5e-4");
+  EXPECT_EQ(d.status, 0) << d.output;
+  EXPECT_NE(d.output.find("t = 0.00025 s and 0.00025 s, 80 fluid particles"), std::string::npos)
+      << d.output;
+  // pc is second order: halving dt leaves a small, non-zero position difference.
+  double rms = -1, mx = -1;
+  const auto at = d.output.find("position");
+  ASSERT_NE(at, std::string::npos);
+  ASSERT_EQ(std::sscanf(d.output.c_str() + at, "position %lf %lf", &rms, &mx), 2) << d.output;
+  EXPECT_GT(rms, 0.0);
+  EXPECT_LT(mx, 1e-3);
+  EXPECT_EQ(run("diff " + a.string() + " /nonexistent").status, 4);
+  fs::remove_all(a);
+  fs::remove_all(b);
 }

@@ -14,7 +14,7 @@ using namespace crownsph;
 
 namespace {
 
-// The elliptical drop, coarse (d0 = 0.2: 76 particles), no MLS: a smooth problem whose
+// The elliptical drop, coarse (d0 = 0.2: 80 particles), no MLS: a smooth problem whose
 // right-hand side changes only through the positions in the kernel.
 struct Drop {
   Scene scene;

@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "crownsph/analysis/state_diff.hpp"
 #include "crownsph/error.hpp"
 #include "crownsph/simulation.hpp"
 #include "crownsph/version.hpp"
@@ -31,11 +32,14 @@ usage:
   crownsph run SCENE.toml [--out DIR] [--set KEY=VALUE ...] [--overwrite]
   crownsph run --resume DIR [SCENE.toml] [--set KEY=VALUE ...] [--force]
   crownsph info SCENE.toml [--set KEY=VALUE ...]
+  crownsph diff RUN_A RUN_B [--time T]
   crownsph --help | --version
 
 run    advances the scene and writes DIR/particles.h5, particles.xdmf, diagnostics.csv,
        summary.json (DIR defaults to runs/<scene name>)
 info   prints particle counts, derived parameters, the step size and a cost estimate
+diff   RMS and maximum differences of the fluid state between two runs of the same particles
+       at time T [s] (default: the last frames), positions / d0, velocities / U, densities / rho0
 --resume  continues DIR's run from its last complete frame (bit-identical for pc); a scene
        given with it must match the run's (--force to override)
 Ctrl-C / TERM  finishes the step, writes a frame, exits 130 / 143; a second one exits at once
@@ -121,6 +125,38 @@ double estimate_disk_bytes(const Scene& s, const Layout& L) {
   return static_cast<double>(s.output.times.size() + 1) * (particles * (6 * 8 + 8 + 1) + 20e3);
 }
 
+int cmd_diff(int argc, char** argv) {
+  std::vector<std::string> runs;
+  double t = -1;
+  for (int k = 2; k < argc; ++k) {
+    const std::string s = argv[k];
+    if (s == "--time" && k + 1 < argc) {
+      char* end = nullptr;
+      t = std::strtod(argv[++k], &end);
+      if (!end || *end != '\0' || !(t >= 0))
+        throw std::invalid_argument("--time needs a time >= 0 in seconds");
+    } else if (!s.empty() && s[0] == '-') {
+      throw std::invalid_argument("unknown option " + s);
+    } else {
+      runs.push_back(s);
+    }
+  }
+  if (runs.size() != 2) throw std::invalid_argument("diff needs two run folders");
+  const Frame a = read_frame(runs[0], frame_near(runs[0], t));
+  const Frame b = read_frame(runs[1], frame_near(runs[1], t < 0 ? a.time : t));
+  const StateDiff d =
+      diff_frames(a, b, run_attribute(runs[0], "d0 [m]"), run_attribute(runs[0], "U [m/s]"),
+                  run_attribute(runs[0], "rho0 [kg/m^3]"));
+  std::printf("frames     t = %.9g s and %.9g s, %zu fluid particles\n", d.time_a, d.time_b,
+              d.fluid);
+  std::printf("%-10s %14s %14s\n", "field", "RMS", "max");
+  std::printf("%-10s %14.6e %14.6e   [d0]\n", "position", d.position.rms, d.position.max);
+  std::printf("%-10s %14.6e %14.6e   [U]\n", "velocity", d.velocity.rms, d.velocity.max);
+  std::printf("%-10s %14.6e %14.6e   [rho0]\n", "density", d.density.rms, d.density.max);
+  std::printf("peak p     %.6g Pa and %.6g Pa\n", d.peak_pressure_a, d.peak_pressure_b);
+  return 0;
+}
+
 int cmd_info(const Args& a) {
   const Scene s = load_scene(a.scene, a.sets);
   Simulation sim(s);
@@ -151,8 +187,8 @@ int cmd_info(const Args& a) {
       " on %d threads\n",
       steps, s.output.end_time, 2 * steps, 2 * steps * eval, 1e3 * eval, omp_get_max_threads());
   std::printf("memory     ~%.2f GB estimated; disk ~%.1f MB for %zu frames\n",
-              estimate_memory_bytes(s, sim.layout()) / 1e9, estimate_disk_bytes(s, sim.layout()) / 1e6,
-              s.output.times.size() + 1);
+              estimate_memory_bytes(s, sim.layout()) / 1e9,
+              estimate_disk_bytes(s, sim.layout()) / 1e6, s.output.times.size() + 1);
   std::printf("neighbours %.1f per particle\n",
               static_cast<double>(sim.rhs().neighbours().pairs()) /
                   static_cast<double>(nf + sim.layout().walls.size()));
@@ -214,8 +250,8 @@ int cmd_run(const Args& a) {
   check_integrator_choice(s);  // the integrator choice is input too
   print_scene(s, sim.layout());
   const double mem = estimate_memory_bytes(s, sim.layout());
-  std::printf("memory     ~%.2f GB estimated (limits.max_memory_gb = %.3g); disk ~%.1f MB\n", mem / 1e9,
-              s.limits.max_memory_gb, estimate_disk_bytes(s, sim.layout()) / 1e6);
+  std::printf("memory     ~%.2f GB estimated (limits.max_memory_gb = %.3g); disk ~%.1f MB\n",
+              mem / 1e9, s.limits.max_memory_gb, estimate_disk_bytes(s, sim.layout()) / 1e6);
   if (mem > s.limits.max_memory_gb * 1e9)
     throw InputError(s.file, 0, "limits.max_memory_gb",
                      "the run needs ~" + std::to_string(mem / 1e9) + " GB, above the limit");
@@ -273,14 +309,23 @@ int main(int argc, char** argv) {
   }
   Args a;
   try {
+    if (argc >= 2 && std::strcmp(argv[1], "diff") == 0) {
+      try {
+        return cmd_diff(argc, argv);
+      } catch (const SystemError& e) {
+        std::fprintf(stderr, "error: %s\n", e.what());
+        return 4;
+      }
+    }
     a = parse_args(argc, argv);
-    if (a.command != "run" && a.command != "info")
+    if (a.command != "run" && a.command != "info" && a.command != "diff")
       throw std::invalid_argument("unknown command " + a.command);
   } catch (const std::invalid_argument& e) {
     std::fprintf(stderr, "crownsph: %s\n\n%s", e.what(), kUsage);
     return 1;
   }
   try {
+    if (a.command == "diff") return cmd_diff(argc, argv);
     return a.command == "run" ? cmd_run(a) : cmd_info(a);
   } catch (const InputError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());

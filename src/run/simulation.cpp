@@ -100,6 +100,7 @@ RunResult Simulation::run(const RunOptions& opt) {
   out.attribute("symmetry_plane", layout_.symmetry_plane ? 1.0 : 0.0);
   out.attribute("rho0 [kg/m^3]", scene_.fluid.rho0);
   out.attribute("c [m/s]", scene_.fluid.c);
+  out.attribute("U [m/s]", scene_.derived.U > 0 ? scene_.derived.U : 1.0);
   out.attribute("film_top [m]", scene_.film.present ? scene_.domain.y_min + scene_.film.thickness
                                                     : scene_.domain.y_min);
   const auto& ig = scene_.integrator;
