@@ -41,3 +41,23 @@ TEST(FuzzRegressions, InvalidUtf8IsRefusedWithItsLine) {
     EXPECT_STREQ(e.what(), "u.toml:2: (syntax): the file is not valid UTF-8");
   }
 }
+
+TEST(FuzzRegressions, DeepNestingIsRefusedBracketsInStringsAreNot) {
+  const std::string deep =
+      "title = 'x'\n\ntimes = " + std::string(40, '[') + std::string(40, ']') + "\n";
+  try {
+    crownsph::load_scene_text(deep, "n.toml");
+    FAIL() << "accepted 40 levels of nesting";
+  } catch (const crownsph::InputError& e) {
+    EXPECT_STREQ(e.what(), "n.toml:3: (syntax): arrays or tables nested more than 32 deep");
+  }
+  // Brackets inside strings and comments do not count (the scene fails later, for lack of
+  // tables, not for nesting).
+  const std::string quoted =
+      "# " + std::string(40, '[') + "\ntitle = \"" + std::string(40, '[') + "\"\n";
+  try {
+    crownsph::load_scene_text(quoted, "q.toml");
+  } catch (const crownsph::InputError& e) {
+    EXPECT_EQ(std::string(e.what()).find("nested"), std::string::npos) << e.what();
+  }
+}

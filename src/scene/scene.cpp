@@ -453,10 +453,47 @@ void check_utf8(const std::string& text, const std::string& file) {
   }
 }
 
+// toml11's parser recurses once per nested array or inline table: bound the depth before it
+// sees the text (the fuzzer overflowed the stack with "[[[[..."). Strings and comments are
+// skipped; a scene never needs more than a few levels.
+void check_nesting(const std::string& text, const std::string& file) {
+  constexpr int kMaxDepth = 32;
+  int depth = 0, line = 1;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (c == '\n') {
+      ++line;
+    } else if (c == '#') {
+      while (i + 1 < text.size() && text[i + 1] != '\n') ++i;
+    } else if (c == '"' || c == '\'') {
+      const bool triple = text.compare(i, 3, std::string(3, c)) == 0;
+      const std::string close = triple ? std::string(3, c) : std::string(1, c);
+      i += close.size();
+      for (; i < text.size() && text.compare(i, close.size(), close) != 0; ++i) {
+        if (text[i] == '\n') {
+          ++line;
+          if (!triple) break;  // an unterminated string: toml11 reports it
+        }
+        if (c == '"' && text[i] == '\\') ++i;  // escaped character
+      }
+      if (i < text.size() && text[i] != '\n')
+        i += close.size() - 1;
+      else if (i < text.size())
+        ++line;
+    } else if (c == '[' || c == '{') {
+      if (++depth > kMaxDepth)
+        throw InputError(file, line, "(syntax)", "arrays or tables nested more than 32 deep");
+    } else if (c == ']' || c == '}') {
+      depth = std::max(0, depth - 1);
+    }
+  }
+}
+
 Scene load_from_stream(std::istream& in, const std::string& file,
                        const std::vector<std::string>& overrides) {
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   check_utf8(text, file);
+  check_nesting(text, file);
   toml::value root;
   try {
     std::istringstream checked(text);
