@@ -60,6 +60,7 @@ add_library(crownsph_lib
   src/io/output.cpp
   src/analysis/diagnostics.cpp
   src/analysis/state_diff.cpp
+  src/analysis/crown.cpp
   src/run/simulation.cpp
 )
 set_target_properties(crownsph_lib PROPERTIES OUTPUT_NAME crownsph)

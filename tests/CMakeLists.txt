@@ -12,6 +12,7 @@ add_executable(crownsph_tests
   test_integrators.cpp
   test_robustness.cpp
   test_fuzz_regressions.cpp
+  test_crown.cpp
   test_validation.cpp
 )
 target_link_libraries(crownsph_tests PRIVATE crownsph_lib GTest::gtest_main)

@@ -92,8 +92,11 @@ OutputWriter::OutputWriter(const std::string& dir, bool append) : dir_(dir) {
   csv_.open(dir + "/diagnostics.csv", append ? std::ios::app : std::ios::trunc);
   if (!csv_) throw SystemError("cannot write " + dir + "/diagnostics.csv");
   if (!append) {
-    csv_ << "t [s],step,dt [s],n_fluid,mass [kg/m],kinetic_energy [J/m],potential_energy [J/m],"
-            "max_density_deviation [-],fluid_past_walls,wall_time [s]\n";
+    csv_
+        << "t [s],step,dt [s],n_fluid,mass [kg/m],kinetic_energy [J/m],potential_energy [J/m],"
+           "max_density_deviation [-],fluid_past_walls,wall_time [s],crown_outer [m],crown_inner "
+           "[m],"
+           "crown_full_width [m],crown_half_width [m],crown_height [m],cavity_depth [m],droplets\n";
     csv_.flush();
   }
 }
@@ -132,7 +135,19 @@ void OutputWriter::write_master() const {
 void OutputWriter::write_diagnostics(const DiagnosticsRow& r) {
   csv_ << std::setprecision(10) << r.t << ',' << r.step << ',' << r.dt << ',' << r.n_fluid << ','
        << r.mass << ',' << r.kinetic << ',' << r.potential << ',' << r.max_density_dev << ','
-       << r.past_walls << ',' << r.wall_time << '\n';
+       << r.past_walls << ',' << r.wall_time;
+  const auto& c = r.crown;
+  if (r.has_crown) {  // right-hand side positions; blank fields before the crown rises
+    for (double v :
+         {c.outer_right, c.inner_right, c.full_width, c.half_width, c.height, c.cavity_depth}) {
+      csv_ << ',';
+      if (c.crown) csv_ << v;
+    }
+    csv_ << ',' << c.droplets;
+  } else {
+    csv_ << ",,,,,,,";
+  }
+  csv_ << '\n';
   csv_.flush();
 }
 

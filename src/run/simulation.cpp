@@ -152,6 +152,17 @@ RunResult Simulation::run(const RunOptions& opt) {
     row.step = step;
     row.dt = dt;
     row.wall_time = omp_get_wtime() - t_start;
+    if (scene_.film.present) {
+      CrownInput ci{y,
+                    y + nf,
+                    nf,
+                    layout_.d0,
+                    scene_.domain.y_min + scene_.film.thickness,
+                    layout_.symmetry_plane};
+      ci.bottom = scene_.domain.y_min;
+      row.has_crown = true;
+      row.crown = measure_crown(ci);
+    }
     out.write_diagnostics(row);
   };
   auto last_frame = [&](Integrator& in) {  // the state reached, if finite enough to write

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "crownsph/analysis/crown.hpp"
 #include "crownsph/io/hdf5.hpp"
 
 namespace crownsph {
@@ -28,6 +29,8 @@ struct DiagnosticsRow {
   double mass, kinetic, potential, max_density_dev;
   std::size_t past_walls;
   double wall_time;
+  bool has_crown = false;  // scenes with a film: the crown metrics below are measured
+  CrownMetrics crown;
 };
 
 // Crash-safe layout: every frame is its own file frames/NNNNNN.h5, written under a temporary

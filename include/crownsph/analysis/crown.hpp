@@ -1,0 +1,33 @@
+#pragma once
+// Crown measurements of one fluid state (docs/crown-metrics.md). Lengths in m.
+#include <cmath>
+#include <cstddef>
+
+namespace crownsph {
+
+struct CrownMetrics {
+  double outer_right = 0, inner_right = 0;  // outermost / innermost x of the raised sheet, x > 0
+  double outer_left = 0, inner_left = 0;    // the same for x < 0 (mirrored with a symmetry plane)
+  double full_width = 0, half_width = 0;    // outer_right - outer_left, and half of it
+  double height = 0;                        // highest point of the raised main body above the film
+  double cavity_depth = 0;   // film level minus the lowest free surface inside the crown
+  std::size_t droplets = 0;  // clusters detached from the main body (whole domain)
+  bool crown = false;        // false: no raised sheet (all fields 0)
+};
+
+struct CrownInput {
+  const double* x;
+  const double* y;
+  std::size_t n;
+  double d0;
+  double film_level;    // the undisturbed film surface [m]
+  bool symmetry_plane;  // particles hold only x > 0; mirror images complete the domain
+  double raise = 3.0;   // a particle is raised when y > film_level + raise d0
+  double link = 1.5;    // particles closer than link d0 belong to one cluster
+  double bottom =
+      -INFINITY;  // the bottom wall: a column without liquid inside the crown is dry down to it
+};
+
+CrownMetrics measure_crown(const CrownInput& in);
+
+}  // namespace crownsph

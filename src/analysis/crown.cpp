@@ -1,0 +1,116 @@
+// Crown metrics from the particles: clusters by proximity (union-find over a cell list), the
+// raised sheet of the main body, and the free surface inside it.
+#include "crownsph/analysis/crown.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <numeric>
+#include <vector>
+
+#include "crownsph/neighbours.hpp"
+
+namespace crownsph {
+
+namespace {
+
+struct UnionFind {
+  std::vector<std::size_t> parent;
+  explicit UnionFind(std::size_t n) : parent(n) {
+    std::iota(parent.begin(), parent.end(), std::size_t{0});
+  }
+  std::size_t find(std::size_t i) {
+    while (parent[i] != i) i = parent[i] = parent[parent[i]];
+    return i;
+  }
+  void unite(std::size_t a, std::size_t b) { parent[find(a)] = find(b); }
+};
+
+// Cluster label (root index) of every particle.
+std::vector<std::size_t> clusters(const CrownInput& in) {
+  UnionFind uf(in.n);
+  if (in.n == 0) return {};
+  double x0 = in.x[0], x1 = in.x[0], y0 = in.y[0], y1 = in.y[0];
+  for (std::size_t i = 0; i < in.n; ++i) {
+    x0 = std::min(x0, in.x[i]), x1 = std::max(x1, in.x[i]);
+    y0 = std::min(y0, in.y[i]), y1 = std::max(y1, in.y[i]);
+  }
+  const double reach = in.link * in.d0;
+  CellList cells;
+  cells.build(in.x, in.y, in.n, Box{x0 - reach, x1 + reach, y0 - reach, y1 + reach}, reach);
+  for (std::size_t i = 0; i < in.n; ++i)
+    cells.for_each_candidate(in.x[i], in.y[i], [&](std::uint32_t j) {
+      const double dx = in.x[i] - in.x[j], dy = in.y[i] - in.y[j];
+      if (j > i && dx * dx + dy * dy < reach * reach) uf.unite(i, j);
+    });
+  std::vector<std::size_t> label(in.n);
+  for (std::size_t i = 0; i < in.n; ++i) label[i] = uf.find(i);
+  return label;
+}
+
+}  // namespace
+
+CrownMetrics measure_crown(const CrownInput& in) {
+  CrownMetrics m;
+  const auto label = clusters(in);
+  if (label.empty()) return m;
+  std::map<std::size_t, std::size_t> size;
+  std::map<std::size_t, double> min_x, min_y;
+  for (std::size_t i = 0; i < in.n; ++i) {
+    ++size[label[i]];
+    auto [ix, fx] = min_x.try_emplace(label[i], in.x[i]);
+    if (!fx) ix->second = std::min(ix->second, in.x[i]);
+    auto [iy, fy] = min_y.try_emplace(label[i], in.y[i]);
+    if (!fy) iy->second = std::min(iy->second, in.y[i]);
+  }
+  // The main body: every cluster that reaches down into the film (a dry spot splits the film
+  // of a 2D run in two); without a film, the largest cluster.
+  std::map<std::size_t, bool> is_main;
+  bool any = false;
+  for (const auto& [root, y] : min_y) any |= (is_main[root] = y <= in.film_level);
+  if (!any)
+    is_main[std::max_element(size.begin(), size.end(), [](auto& a, auto& b) {
+              return a.second < b.second;
+            })->first] = true;
+  for (const auto& [root, count] : size) {
+    if (is_main[root]) continue;
+    // With a symmetry plane a droplet away from the plane has a mirror twin; one touching it is
+    // one.
+    m.droplets += in.symmetry_plane && min_x[root] > 0.75 * in.d0 ? 2 : 1;
+  }
+  // The raised sheet: main-body particles more than `raise` d0 above the film.
+  const double level = in.film_level + in.raise * in.d0;
+  double orr = -INFINITY, irr = INFINITY, orl = INFINITY, irl = -INFINITY, top = -INFINITY;
+  for (std::size_t i = 0; i < in.n; ++i) {
+    if (!is_main[label[i]] || in.y[i] <= level) continue;
+    m.crown = true;
+    top = std::max(top, in.y[i]);
+    if (in.x[i] >= 0) orr = std::max(orr, in.x[i]), irr = std::min(irr, in.x[i]);
+    if (in.x[i] <= 0) orl = std::min(orl, in.x[i]), irl = std::max(irl, in.x[i]);
+  }
+  if (!m.crown) return m;
+  if (in.symmetry_plane || !std::isfinite(orl)) orl = -orr, irl = -irr;
+  if (!std::isfinite(orr)) orr = -orl, irr = -irl;
+  m.outer_right = orr, m.inner_right = irr, m.outer_left = orl, m.inner_left = irl;
+  m.full_width = orr - orl;
+  m.half_width = 0.5 * m.full_width;
+  m.height = top - in.film_level;
+  // Cavity: the free surface (highest main-body particle per column of width d0) between the
+  // sheet's inner positions; its lowest point below the film level.
+  std::map<long, double> surface;
+  for (std::size_t i = 0; i < in.n; ++i) {
+    if (!is_main[label[i]] || in.x[i] <= irl || in.x[i] >= irr) continue;
+    const long col = std::lround(in.x[i] / in.d0);
+    auto [it, fresh] = surface.try_emplace(col, in.y[i]);
+    if (!fresh) it->second = std::max(it->second, in.y[i]);
+  }
+  double lowest = in.film_level;
+  for (const auto& [col, y] : surface) lowest = std::min(lowest, y);
+  if (std::isfinite(in.bottom))  // a dry column between the sheets: the cavity reaches the wall
+    for (long c = std::lround(irl / in.d0) + 1; c < std::lround(irr / in.d0); ++c)
+      if (!surface.count(c)) lowest = std::min(lowest, in.bottom);
+  m.cavity_depth = in.film_level - lowest;
+  return m;
+}
+
+}  // namespace crownsph

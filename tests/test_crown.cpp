@@ -1,0 +1,105 @@
+// Crown metrics on synthetic particle sets whose answers are known by construction.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "crownsph/analysis/crown.hpp"
+
+using namespace crownsph;
+
+namespace {
+
+struct Set {
+  std::vector<double> x, y;
+  void add(double px, double py) { x.push_back(px), y.push_back(py); }
+  // Lattice points (i, j) * d0 for i in [i0, i1], j in [j0, j1].
+  void block(int i0, int i1, int j0, int j1, double d0) {
+    for (int j = j0; j <= j1; ++j)
+      for (int i = i0; i <= i1; ++i) add(i * d0, j * d0);
+  }
+  CrownInput input(double d0, double film, bool sym = false) const {
+    CrownInput in{x.data(), y.data(), x.size(), d0, film, sym};
+    in.bottom = 0.0;
+    return in;
+  }
+};
+
+constexpr double d0 = 1e-4;
+
+// A film of rows 1..10 across |x| <= 60 d0, with a cavity |x| < 15 d0 down to row 4, and a
+// crown: sheets of columns 20..22 (both sides) from the film up to row 25.
+Set crown_set() {
+  Set s;
+  for (int j = 1; j <= 10; ++j)
+    for (int i = -60; i <= 60; ++i)
+      if (std::abs(i) >= 15 || j <= 4) s.add(i * d0, j * d0);
+  s.block(20, 22, 11, 25, d0);
+  s.block(-22, -20, 11, 25, d0);
+  return s;
+}
+
+}  // namespace
+
+TEST(Crown, FlatFilmHasNoCrown) {
+  Set s;
+  s.block(-60, 60, 1, 10, d0);
+  const auto m = measure_crown(s.input(d0, 10 * d0));
+  EXPECT_FALSE(m.crown);
+  EXPECT_EQ(m.droplets, 0u);
+}
+
+TEST(Crown, SheetPositionsWidthHeightAndCavity) {
+  const Set s = crown_set();
+  const auto m = measure_crown(s.input(d0, 10 * d0));
+  ASSERT_TRUE(m.crown);
+  EXPECT_NEAR(m.outer_right, 22 * d0, 1e-12);
+  EXPECT_NEAR(m.inner_right, 20 * d0, 1e-12);
+  EXPECT_NEAR(m.outer_left, -22 * d0, 1e-12);
+  EXPECT_NEAR(m.inner_left, -20 * d0, 1e-12);
+  EXPECT_NEAR(m.full_width, 44 * d0, 1e-12);
+  EXPECT_NEAR(m.half_width, 22 * d0, 1e-12);
+  EXPECT_NEAR(m.height, 15 * d0, 1e-12);       // top row 25 above the film level at row 10
+  EXPECT_NEAR(m.cavity_depth, 6 * d0, 1e-12);  // free surface at row 4 inside the crown
+  EXPECT_EQ(m.droplets, 0u);
+}
+
+TEST(Crown, DetachedDropletsAreCounted) {
+  Set s = crown_set();
+  s.block(-1, 1, 40, 42, d0);   // above the centre
+  s.block(30, 31, 35, 36, d0);  // beside the crown
+  s.add(50 * d0, 30 * d0);      // a single particle is a droplet too
+  const auto m = measure_crown(s.input(d0, 10 * d0));
+  EXPECT_EQ(m.droplets, 3u);
+  EXPECT_NEAR(m.height, 15 * d0, 1e-12);  // droplets are not the crown
+}
+
+TEST(Crown, SymmetryPlaneMirrorsTheHalfDomain) {
+  // The half x > 0 of the crown set on the (i + 1/2) d0 columns of a symmetry-plane run.
+  Set s;
+  for (int j = 1; j <= 10; ++j)
+    for (int i = 0; i <= 60; ++i)
+      if (i >= 15 || j <= 4) s.add((i + 0.5) * d0, j * d0);
+  for (int j = 11; j <= 25; ++j)
+    for (int i = 20; i <= 22; ++i) s.add((i + 0.5) * d0, j * d0);
+  s.add(0.5 * d0, 40 * d0);   // on the plane: one droplet with its image
+  s.add(30.5 * d0, 40 * d0);  // away from it: two droplets
+  const auto m = measure_crown(s.input(d0, 10 * d0, true));
+  ASSERT_TRUE(m.crown);
+  EXPECT_NEAR(m.outer_left, -m.outer_right, 1e-15);
+  EXPECT_NEAR(m.full_width, 2 * 22.5 * d0, 1e-12);
+  EXPECT_EQ(m.droplets, 3u);
+}
+
+TEST(Crown, DryCavityReachesTheWall) {
+  Set s = crown_set();
+  Set dry;
+  for (std::size_t k = 0; k < s.x.size(); ++k)
+    if (std::abs(s.x[k]) > 5.5 * d0 || s.y[k] > 10 * d0)
+      dry.add(s.x[k], s.y[k]);  // hole |x| <= 5 d0
+  const auto m = measure_crown(dry.input(d0, 10 * d0));
+  EXPECT_NEAR(m.cavity_depth, 10 * d0, 1e-12);  // down to the bottom wall at y = 0
+  EXPECT_EQ(m.droplets, 0u);                    // the two halves of the film are both the body
+  EXPECT_NEAR(m.outer_left, -22 * d0, 1e-12);
+  EXPECT_NEAR(m.outer_right, 22 * d0, 1e-12);
+}
