@@ -1,0 +1,61 @@
+#!/usr/bin/python3
+"""Draws one frame with its crown metrics (docs/crown-metrics.md) from diagnostics.csv.
+
+usage: /usr/bin/python3 compare/plot_crown.py RUN_DIR --time T [--out FILE.png]
+"""
+import argparse
+import csv
+import os
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+import numpy as np
+
+from crownsph_io import Run, mirrored
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("run")
+    ap.add_argument("--time", type=float, required=True, help="[s]")
+    ap.add_argument("--out", default=None)
+    a = ap.parse_args()
+    run = Run(a.run)
+    fr = mirrored(run.frame(time=a.time), run.symmetric)
+    rows = list(csv.DictReader(open(os.path.join(a.run, "diagnostics.csv"))))
+    row = min(rows, key=lambda r: abs(float(r["t [s]"]) - fr["time"]))
+    film = float(run.attrs["film_top [m]"])
+    mm = 1e3
+    fluid = fr["kind"] == 0
+    fig, ax = plt.subplots(figsize=(9, 4))
+    ax.plot(fr["x"][fluid] * mm, fr["y"][fluid] * mm, ".", ms=1.5, color="tab:blue")
+    ax.axhline(film * mm, color="0.5", ls=":", label="film level H")
+    if row["crown_outer [m]"]:
+        o, i = float(row["crown_outer [m]"]), float(row["crown_inner [m]"])
+        ht, cav = float(row["crown_height [m]"]), float(row["cavity_depth [m]"])
+        for s in (1, -1):
+            ax.axvline(s * o * mm, color="tab:red", label="outer" if s == 1 else None)
+            ax.axvline(s * i * mm, color="tab:orange", ls="--", label="inner" if s == 1 else None)
+        ax.axhline((film + ht) * mm, color="tab:green", label="height")
+        ax.axhline((film - cav) * mm, color="tab:purple", ls="--", label="cavity bottom")
+        title = (f"t = {fr['time'] * 1e3:.2f} ms: half-width {o * mm:.2f} mm, height {ht * mm:.2f} mm, "
+                 f"cavity {cav * mm:.2f} mm, {row['droplets']} droplets")
+    else:
+        title = f"t = {fr['time'] * 1e3:.2f} ms: no raised sheet yet"
+    ax.set_title(title, fontsize=9)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x [mm]")
+    ax.set_ylabel("y [mm]")
+    xf = fr["x"][fluid] * mm
+    ax.set_xlim(-min(abs(xf).max(), 25), min(abs(xf).max(), 25))
+    ax.legend(fontsize=7, loc="upper right")
+    fig.tight_layout()
+    out = a.out or os.path.join(a.run, f"crown_{fr['time'] * 1e3:.2f}ms.png")
+    fig.savefig(out, dpi=130)
+    print("picture   ", out)
+
+
+if __name__ == "__main__":
+    main()
