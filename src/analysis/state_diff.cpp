@@ -45,7 +45,7 @@ std::size_t frame_near(const std::string& dir, double t) {
   std::size_t best = 0;
   double gap = INFINITY;
   for (std::size_t k = 0; k < n; ++k) {
-    const double g = std::abs(read_frame(dir, k).time - t);
+    const double g = std::abs(frame_time(dir, k) - t);
     if (g < gap) gap = g, best = k;
   }
   return best;

@@ -146,6 +146,16 @@ void attr(hid_t obj, const std::string& name, const std::string& value) {
   check(H5Awrite(a.get(), type.get(), value.c_str()), "write attribute " + name);
 }
 
+std::size_t length(hid_t g, const std::string& name) {
+  Handle set(check(H5Dopen2(g, name.c_str(), H5P_DEFAULT), "open dataset " + name), H5Dclose);
+  Handle space(check(H5Dget_space(set.get()), "dataspace of " + name), H5Sclose);
+  hsize_t n = 0;
+  if (H5Sget_simple_extent_ndims(space.get()) != 1)
+    throw SystemError("HDF5: dataset " + name + " is not one-dimensional");
+  H5Sget_simple_extent_dims(space.get(), &n, nullptr);
+  return static_cast<std::size_t>(n);
+}
+
 std::vector<double> read_doubles(hid_t g, const std::string& n) {
   return read_array<double>(g, n, H5T_NATIVE_DOUBLE);
 }

@@ -77,7 +77,7 @@ OutputWriter::OutputWriter(const std::string& dir, bool append) : dir_(dir) {
       if (!fs::exists(file) || !frame_complete(file)) break;
       h5::Handle f = h5::open_file(file, false);
       times_.push_back(h5::read_attr_double(f.get(), "time"));
-      sizes_.push_back(h5::read_doubles(f.get(), "x").size());
+      sizes_.push_back(h5::length(f.get(), "x"));
     }
   } else {
     for (const auto& e : fs::directory_iterator(dir + "/frames")) fs::remove(e.path());
@@ -208,6 +208,11 @@ std::size_t count_frames(const std::string& path) {
   std::size_t n = 0;
   while (fs::exists(dir + "/" + frame_file(n)) && frame_complete(dir + "/" + frame_file(n))) ++n;
   return n;
+}
+
+double frame_time(const std::string& path, std::size_t index) {
+  h5::Handle f = h5::open_file(output_dir(path) + "/" + frame_file(index), false);
+  return h5::read_attr_double(f.get(), "time");
 }
 
 Frame read_frame(const std::string& path, std::size_t index) {

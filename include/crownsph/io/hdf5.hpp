@@ -44,6 +44,8 @@ void attr(hid_t obj, const std::string& name, double value);
 void attr(hid_t obj, const std::string& name, std::int64_t value);
 void attr(hid_t obj, const std::string& name, const std::string& value);
 
+// The number of elements of a one-dimensional dataset, without reading it.
+std::size_t length(hid_t group, const std::string& name);
 std::vector<double> read_doubles(hid_t group, const std::string& name);
 std::vector<std::int64_t> read_ints(hid_t group, const std::string& name);
 std::vector<std::uint8_t> read_bytes(hid_t group, const std::string& name);

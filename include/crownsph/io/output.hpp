@@ -64,6 +64,8 @@ class OutputWriter {
 // crownsph output.
 std::size_t count_frames(const std::string& path);
 Frame read_frame(const std::string& path, std::size_t index);
+// The time of a frame [s], without reading its particles.
+double frame_time(const std::string& path, std::size_t index);
 
 // Writes `text` to `path` through a temporary file and a rename, so it is never torn.
 void write_file_atomically(const std::string& path, const std::string& text);
