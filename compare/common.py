@@ -12,13 +12,14 @@ BINARY = os.path.join(ROOT, "build", "crownsph")
 def run(scene, out, sets=(), threads=None, force=False, quiet=True):
     """Runs `crownsph run` unless `out` already holds a finished run of the same command.
 
-    The cache key is the scene text, the overrides and the binary's modification time; a run
-    that ended unstable is cached too (its status is part of the result)."""
+    The cache key is the scene text and the overrides (the parameters of the run), not the
+    binary: after changing the solver, pass force=True (the scripts' --force) to recompute. Each
+    run's summary.json names the commit that produced it. A run that ended unstable is cached
+    too (its status is part of the result)."""
     scene_path = os.path.join(ROOT, "cases", scene + ".toml")
     key = hashlib.sha1()
     key.update(open(scene_path, "rb").read())
     key.update(repr(list(sets)).encode())
-    key.update(str(os.path.getmtime(BINARY)).encode())
     stamp = os.path.join(out, "cache_key")
     summary = os.path.join(out, "summary.json")
     if not force and os.path.exists(stamp) and os.path.exists(summary):

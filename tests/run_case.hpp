@@ -19,6 +19,7 @@ struct CaseRun {
   std::string dir;
   std::vector<Frame> frames;
   long step_log_rows = -1;  // rows of steps.csv (without the header), -1 without a log
+  long step_log_limited = 0, step_log_rejected = 0;  // column sums of steps.csv
 };
 
 inline std::string case_path(const std::string& name) {
@@ -44,7 +45,13 @@ inline CaseRun run_case(const std::string& name, const std::vector<std::string>&
   for (std::size_t k = 0, n = count_frames(h5); k < n; ++k) c.frames.push_back(read_frame(h5, k));
   if (std::ifstream log(c.dir + "/steps.csv"); log) {
     std::string line;
-    for (c.step_log_rows = -1; std::getline(log, line);) ++c.step_log_rows;
+    for (c.step_log_rows = -1; std::getline(log, line); ++c.step_log_rows) {
+      if (c.step_log_rows < 0) continue;  // header
+      // t, dt, error estimate, stability_limited, rejected_before
+      const auto last = line.rfind(','), prev = line.rfind(',', last - 1);
+      c.step_log_limited += std::stol(line.substr(prev + 1, last - prev - 1));
+      c.step_log_rejected += std::stol(line.substr(last + 1));
+    }
   }
   std::filesystem::remove_all(c.dir);
   return c;

@@ -184,6 +184,9 @@ TEST(Validation, DropImpactRunsWithEveryIntegrator) {
       EXPECT_EQ(c.result.mls_applications, c.result.stats.steps / 20) << method << " " << mode;
       EXPECT_EQ(c.step_log_rows, c.result.stats.steps)
           << method << " " << mode;  // one row per step
+      // The per-step columns add up to the run's totals.
+      EXPECT_EQ(c.step_log_rejected, c.result.stats.error_test_failures) << method << " " << mode;
+      EXPECT_EQ(c.step_log_limited, c.result.stats.stability_limited_steps) << method << " " << mode;
       expect_no_wall_crossing(c);
     }
   }

@@ -130,7 +130,10 @@ void ArkodeErk::record_step(double t_new) {
       ERKStepGetErrWeights(mem_, w.get());
       err = N_VWrmsNorm(e.get(), w.get());
     }
-    pb_.step_log(t_new, h, err);
+    long nef = 0;
+    ERKStepGetNumErrTestFails(mem_, &nef);
+    pb_.step_log(t_new, h, err, limited, nef - logged_failures_);
+    logged_failures_ = nef;
   }
 }
 

@@ -59,7 +59,12 @@ void CvodeAdams::advance_to(double t_stop) {
     CVodeGetLastStep(mem_, &h);
     t_ = t_reached;
     stats_.record_step(h, false);
-    if (pb_.step_log) pb_.step_log(t_, h, -1.0);
+    if (pb_.step_log) {
+      long nef = 0;
+      CVodeGetNumErrTestFails(mem_, &nef);
+      pb_.step_log(t_, h, -1.0, false, nef_offset_ + nef - logged_failures_);
+      logged_failures_ = nef_offset_ + nef;
+    }
     if (pb_.after_step && pb_.after_step(t_, y_.data(), stats_.steps)) {
       // Keep the error-test failures counted so far: CVodeReInit zeroes CVODE's counters.
       long nef = 0;

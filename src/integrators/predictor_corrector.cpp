@@ -41,7 +41,7 @@ void PredictorCorrector::advance_to(double t_stop) {
     stats_.rhs_evals += 2;
     t_ = dt == rest ? t_stop : t_ + dt;
     stats_.record_step(dt, limited);
-    if (pb_.step_log) pb_.step_log(t_, dt, -1.0);  // no error estimate
+    if (pb_.step_log) pb_.step_log(t_, dt, -1.0, limited, 0);  // no error estimate
     if (pb_.after_step) pb_.after_step(t_, y_.data(), stats_.steps);
   }
 }

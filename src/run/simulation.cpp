@@ -121,10 +121,11 @@ RunResult Simulation::run(const RunOptions& opt) {
   std::ofstream step_log;
   if (ig.step_log) {
     step_log.open(opt.out_dir + "/steps.csv", resume ? std::ios::app : std::ios::trunc);
-    if (!resume) step_log << "t [s],dt [s],error_estimate [-]\n";
+    if (!resume)
+      step_log << "t [s],dt [s],error_estimate [-],stability_limited [0/1],rejected_before [-]\n";
     step_log << std::setprecision(12);
-    pb.step_log = [&](double t, double dt, double err) {
-      step_log << t << ',' << dt << ',' << err << '\n';
+    pb.step_log = [&](double t, double dt, double err, bool limited, long rejected) {
+      step_log << t << ',' << dt << ',' << err << ',' << limited << ',' << rejected << '\n';
     };
   }
   pb.after_step = [&](double t, double* y, long step) {

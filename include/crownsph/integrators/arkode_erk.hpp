@@ -51,6 +51,7 @@ class ArkodeErk final : public Integrator {
   sun::Vector y_, atol_;
   void* mem_ = nullptr;
   double t_, t_last_step_;
+  long logged_failures_ = 0;  // error-test failures already reported to the step log
   bool fresh_evaluation_ = false;  // the post-processing function is set in reset mode too
   sun::ParkedError parked_;
 };

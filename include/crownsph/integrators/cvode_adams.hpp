@@ -37,6 +37,7 @@ class CvodeAdams final : public Integrator {
   double t_;
   long restarts_ = 0;
   long nef_offset_ = 0;  // error-test failures before the last CVodeReInit
+  long logged_failures_ = 0;  // error-test failures already reported to the step log
   sun::ParkedError parked_;
 };
 

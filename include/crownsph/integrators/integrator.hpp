@@ -22,8 +22,10 @@ struct OdeProblem {
   // absolute tolerances are rtol * atol_scale * scale.
   std::vector<double> scale;
   double cfl = 0.3;  // the Courant number inside stable_dt
-  // Optional per-step record: time, step size, local error estimate (WRMS norm; -1 if none).
-  std::function<void(double t, double dt, double err)> step_log;
+  // Optional per-step record of each accepted step: time, step size, local error estimate
+  // (WRMS norm; -1 if none), whether the explicit bound set the step, and how many attempts
+  // the error test rejected since the previous accepted step.
+  std::function<void(double t, double dt, double err, bool limited, long rejected)> step_log;
 };
 
 struct IntegratorStats {

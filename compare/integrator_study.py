@@ -1,0 +1,331 @@
+#!/usr/bin/python3
+"""The integrator study of docs/integrators.md: work-precision, stability limits, adaptive step
+histories and the effect of MLS re-initialisation, on the elliptical drop (smooth, analytic)
+and the paper's case 2 at coarse resolution over the impact (0 to 0.5 ms).
+
+usage: /usr/bin/python3 compare/integrator_study.py [--quick] [--force] [--jobs 2]
+  --quick   fewer points and a coarser ellipse (under 10 minutes on 2 cores)
+  --force   recompute runs that are cached (runs are cached by scene and parameters)
+
+Runs go to runs/integrator_study/, charts to docs/figures/integrators_*.png, the numbers
+behind docs/integrators.md to docs/figures/integrator_study.json.
+"""
+import argparse
+import concurrent.futures as cf
+import csv
+import json
+import math
+import os
+import re
+import subprocess
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+import common  # noqa: E402
+from crownsph_io import Run  # noqa: E402
+
+RUNS = os.path.join(common.ROOT, "runs", "integrator_study")
+ERK_TABLES = ["HEUN_EULER_2_1_2", "BOGACKI_SHAMPINE_4_2_3", "ZONNEVELD_5_3_4", "CASH_KARP_6_4_5",
+              "DORMAND_PRINCE_7_4_5", "VERNER_8_5_6"]
+SHORT = {"HEUN_EULER_2_1_2": "Heun-Euler 2", "BOGACKI_SHAMPINE_4_2_3": "Bogacki-Shampine 3",
+         "ZONNEVELD_5_3_4": "Zonneveld 4", "CASH_KARP_6_4_5": "Cash-Karp 5",
+         "DORMAND_PRINCE_7_4_5": "Dormand-Prince 5", "VERNER_8_5_6": "Verner 6"}
+STABILITY_ERROR_BOUND = 1.0  # [d0] RMS position error beyond which a finished run counts as failed
+
+
+class Scene:
+    def __init__(self, key, scene, end, sets):
+        self.key, self.scene, self.end = key, scene, end
+        self.sets = sets + [f"output.end_time={end}", f"output.interval={end}"]
+        out = subprocess.run([common.BINARY, "info", os.path.join(common.ROOT, "cases", scene + ".toml")]
+                             + sum((["--set", s] for s in self.sets), []),
+                             stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, check=True).stdout
+        self.h = float(re.search(r"h = ([0-9.e+-]+) m", out).group(1))
+        self.dt_bound = float(re.search(r"dt = ([0-9.e+-]+) s", out).group(1))  # pc's bound at C = 0.3
+        self.c = None  # [m/s], set by the caller (the scenes derive it differently)
+
+    def dir(self, label):
+        return os.path.join(RUNS, self.key, re.sub(r"[^A-Za-z0-9_.=-]+", "_", label))
+
+
+class Study:
+    def __init__(self, force, jobs):
+        self.force, self.pool = force, cf.ThreadPoolExecutor(max_workers=jobs)
+        self.frames = {}
+
+    def run(self, sc, label, sets):
+        """Starts (or finds cached) one run; returns a future of (summary, out dir)."""
+        out = sc.dir(label)
+        return self.pool.submit(lambda: (common.run(sc.scene, out, sc.sets + sets, threads=1, force=self.force), out))
+
+    def final(self, out):
+        if out not in self.frames:
+            r = Run(out)
+            self.frames[out] = (r.frame(), float(r.attrs["d0 [m]"]))
+        return self.frames[out]
+
+    def error(self, out, ref_out):
+        """RMS and max fluid-position difference from the reference at the end time [d0]."""
+        f, d0 = self.final(out)
+        g, _ = self.final(ref_out)
+        if abs(f["time"] - g["time"]) > 1e-12:
+            return math.inf, math.inf
+        fl = g["kind"] == 0
+        d = np.hypot(f["x"][fl] - g["x"][fl], f["y"][fl] - g["y"][fl]) / d0
+        return float(np.sqrt(np.mean(d * d))), float(d.max())
+
+
+def erk(table, rtol, extra=()):
+    return [f'integrator.method="arkode-erk"', f'integrator.table="{table}"', f"integrator.rtol={rtol}"] + list(extra)
+
+
+def work_precision(st, sc, mls, tols, pc_divs):
+    """pc at fixed steps, ERK tables and CVODE Adams at tolerances; errors against the reference."""
+    m = [f"physics.mls={'true' if mls else 'false'}"]
+    tag = "mls_on" if mls else "mls_off"
+    ref = st.run(sc, f"{tag}_reference_DP5_1e-10", m + erk("DORMAND_PRINCE_7_4_5", 1e-10))
+    check = st.run(sc, f"{tag}_check_pc_dt{pc_divs[-1] * 4}", m + [f"integrator.dt={sc.dt_bound / (pc_divs[-1] * 4)}"])
+    jobs = []
+    for k in pc_divs:
+        jobs.append(("pc (fixed dt)", sc.dt_bound / k, st.run(sc, f"{tag}_pc_dt{k}", m + [f"integrator.dt={sc.dt_bound / k}"])))
+    for t in ERK_TABLES:
+        for tol in tols:
+            jobs.append((SHORT[t], tol, st.run(sc, f"{tag}_{t}_{tol}", m + erk(t, tol))))
+    for tol in tols:
+        jobs.append(("CVODE Adams", tol, st.run(sc, f"{tag}_cvode_{tol}", m + ['integrator.method="cvode-adams"', f"integrator.rtol={tol}"])))
+    _, ref_out = ref.result()
+    _, check_out = check.result()
+    rows = []
+    for name, param, fut in jobs:
+        s, out = fut.result()
+        e = st.error(out, ref_out) if s["status"] == "finished" else (math.inf, math.inf)
+        rows.append({"method": name, "param": param, "status": s["status"], "rhs_evals": s["rhs_evals"],
+                     "steps": s["steps"], "wall_s": s["wall_time_s"], "rms_d0": e[0], "max_d0": e[1],
+                     "rejected": s["error_test_failures"]})
+    return {"rows": rows, "reference_own_error_d0": st.error(check_out, ref_out)[0],
+            "reference_check": f"pc at dt = dt_bound/{pc_divs[-1] * 4}"}
+
+
+def stability(st, sc, ref_out, methods, iterations):
+    """Largest stable Courant number C = dt c / h at a fixed step, by bisection in log C."""
+    res = {}
+
+    def stable(name, sets, C):
+        s, out = st.run(sc, f"stab_{name}_C{C:.4f}", ["physics.mls=false", f"integrator.dt={C * sc.h / sc.c}"] + sets).result()
+        ok = s["status"] == "finished" and st.error(out, ref_out)[0] < STABILITY_ERROR_BOUND
+        return ok, s["rhs_evals"] / max(s["steps"], 1)
+
+    def bisect(name, sets):
+        lo, hi = 0.05, 6.0
+        ok, evals = stable(name, sets, lo)
+        if not ok:
+            return {"C_max": 0.0, "evals_per_step": evals}
+        if stable(name, sets, hi)[0]:
+            return {"C_max": hi, "evals_per_step": evals, "note": "stable at the upper end of the search"}
+        for _ in range(iterations):
+            mid = math.sqrt(lo * hi)
+            ok, e = stable(name, sets, mid)
+            if ok:
+                lo, evals = mid, e
+            else:
+                hi = mid
+        return {"C_max": lo, "C_unstable": hi, "evals_per_step": evals}
+
+    # Bisections are sequential inside; the pool runs them side by side, one run each at a time.
+    futs = {name: cf.ThreadPoolExecutor(max_workers=1).submit(bisect, name, sets) for name, sets in methods}
+    for name, f in futs.items():
+        res[name] = f.result()
+        res[name]["C_max_per_eval"] = res[name]["C_max"] / res[name]["evals_per_step"]
+    return res
+
+
+def step_history(st, sc):
+    """ERK DP5 step sizes at loose and tight tolerances, with and without the stability bound."""
+    out = {}
+    base = ["physics.mls=false", "integrator.step_log=true"]
+    futs = {}
+    for tol in (1e-3, 1e-6):
+        for lim in (True, False):
+            futs[(tol, lim)] = st.run(sc, f"hist_DP5_{tol}_{'lim' if lim else 'nolim'}",
+                                      base + erk("DORMAND_PRINCE_7_4_5", tol, [f"integrator.stability_limit={'true' if lim else 'false'}"]))
+    futs["bound"] = st.run(sc, "hist_pc_bound", base + ["integrator.cfl=1.0"])
+    for k, f in futs.items():
+        s, d = f.result()
+        rows = list(csv.reader(open(os.path.join(d, "steps.csv"))))[1:]
+        out[k] = (s, np.array([[float(x) for x in r] for r in rows]) if rows else np.zeros((0, 5)), d)
+    return out
+
+
+def mls_effect(st, sc, tols, pc_divs):
+    """Error and cost with MLS off, on through the post-processing hook, on by step-and-reset."""
+    modes = {"MLS off": ["physics.mls=false"], "MLS hook": ["physics.mls=true", 'integrator.mls_mode="hook"'],
+             "MLS reset": ["physics.mls=true", 'integrator.mls_mode="reset"']}
+    refs = {k: st.run(sc, f"mls_ref_{k}", v + erk("DORMAND_PRINCE_7_4_5", 1e-10)) for k, v in modes.items()}
+    jobs = []
+    for mode, v in modes.items():
+        for tol in tols:
+            jobs.append((mode, "Dormand-Prince 5", tol, st.run(sc, f"mls_{mode}_DP5_{tol}", v + erk("DORMAND_PRINCE_7_4_5", tol))))
+        if mode != "MLS reset":  # pc and CVODE edit the state between steps: no reset variant
+            for k in pc_divs:
+                jobs.append((mode, "pc (fixed dt)", k, st.run(sc, f"mls_{mode}_pc_{k}", v + [f"integrator.dt={sc.dt_bound / k}"])))
+            for tol in tols:
+                jobs.append((mode, "CVODE Adams", tol, st.run(sc, f"mls_{mode}_cvode_{tol}", v + ['integrator.method="cvode-adams"', f"integrator.rtol={tol}"])))
+    rows = []
+    for mode, name, p, f in jobs:
+        s, out = f.result()
+        e = st.error(out, refs[mode].result()[1]) if s["status"] == "finished" else (math.inf, math.inf)
+        rows.append({"mode": mode, "method": name, "param": p, "status": s["status"], "rhs_evals": s["rhs_evals"],
+                     "wall_s": s["wall_time_s"], "rms_d0": e[0], "mls_applications": s["mls_applications"]})
+    return rows
+
+
+def observed_orders(rows):
+    """Slope of log error against log evaluations, between neighbouring converged points."""
+    out = {}
+    for name in dict.fromkeys(r["method"] for r in rows):
+        pts = sorted((r["rhs_evals"], r["rms_d0"]) for r in rows if r["method"] == name and 1e-11 < r["rms_d0"] < 1e-1)
+        slopes = [-math.log(e2 / e1) / math.log(n2 / n1) for (n1, e1), (n2, e2) in zip(pts, pts[1:]) if n2 > n1 * 1.05]
+        if slopes:
+            out[name] = float(np.median(slopes))
+    return out
+
+
+def plot_work_precision(results, path):
+    keys = list(results)
+    fig, axes = plt.subplots(len(keys), 2, figsize=(11, 4.2 * len(keys)), squeeze=False)
+    for row, key in enumerate(keys):
+        rows = results[key]["rows"]
+        for col, xkey, xlabel in ((0, "rhs_evals", "right-hand-side evaluations"), (1, "wall_s", "wall time [s] (1 thread)")):
+            ax = axes[row][col]
+            for name in dict.fromkeys(r["method"] for r in rows):
+                pts = sorted((r[xkey], r["rms_d0"]) for r in rows if r["method"] == name and math.isfinite(r["rms_d0"]))
+                if pts:
+                    ax.loglog(*zip(*pts), "o-", ms=4, label=name)
+            ax.axhline(max(results[key]["reference_own_error_d0"], 1e-16), color="k", lw=0.8, ls=":",
+                       label="reference vs pc check")
+            ax.set_xlabel(xlabel)
+            ax.set_ylabel("RMS position error [d0]")
+            ax.set_title(f"{key}: error at the end against the reference")
+            ax.grid(True, which="both", alpha=0.3)
+        axes[row][0].legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def plot_stability(res, path):
+    fig, axes = plt.subplots(1, len(res), figsize=(6 * len(res), 4), squeeze=False)
+    for ax, (key, r) in zip(axes[0], res.items()):
+        names = list(r)
+        x = np.arange(len(names))
+        ax.bar(x - 0.2, [r[n]["C_max"] for n in names], 0.4, label="largest stable C = dt c/h")
+        ax.bar(x + 0.2, [r[n]["C_max_per_eval"] for n in names], 0.4, label="per evaluation (C / evaluations per step)")
+        ax.set_xticks(x, names, rotation=30, ha="right", fontsize=8)
+        ax.set_ylabel("Courant number")
+        ax.set_title(f"{key}: fixed-step stability (MLS off)")
+        ax.legend(fontsize=8)
+        ax.grid(True, axis="y", alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def plot_history(hist, path):
+    fig, ax = plt.subplots(figsize=(9, 4.5))
+    s, b, _ = hist["bound"]
+    if len(b):
+        ax.semilogy(b[:, 0] * 1e3, b[:, 1], "k-", lw=1, label="explicit bound at C = 1 (pc)")
+    for (tol, lim), (s, a, _) in ((k, v) for k, v in hist.items() if k != "bound"):
+        if not len(a):
+            continue
+        lab = f"DP5 rtol {tol:g}, {'with' if lim else 'without'} stability bound: {s['status']}"
+        line, = ax.semilogy(a[:, 0] * 1e3, a[:, 1], ".-", ms=2, lw=0.7, label=lab)
+        rej = a[a[:, 4] > 0]
+        ax.semilogy(rej[:, 0] * 1e3, rej[:, 1], "x", color=line.get_color(), ms=6)
+    ax.set_xlabel("t [ms]")
+    ax.set_ylabel("accepted step dt [s]  (x: error test rejected an attempt before it)")
+    ax.set_title("Impact, coarse case 2 (MLS off): step sizes of ERK Dormand-Prince")
+    ax.legend(fontsize=7)
+    ax.grid(True, which="both", alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def plot_mls(rows, path):
+    fig, ax = plt.subplots(figsize=(8, 5))
+    styles = {"MLS off": "-", "MLS hook": "--", "MLS reset": ":"}
+    colors = {"pc (fixed dt)": "C0", "Dormand-Prince 5": "C1", "CVODE Adams": "C2"}
+    for mode in styles:
+        for name in colors:
+            pts = sorted((r["rhs_evals"], r["rms_d0"]) for r in rows if r["mode"] == mode and r["method"] == name and math.isfinite(r["rms_d0"]))
+            if pts:
+                ax.loglog(*zip(*pts), "o" + styles[mode], color=colors[name], ms=4, label=f"{name}, {mode}")
+    ax.set_xlabel("right-hand-side evaluations")
+    ax.set_ylabel("RMS position error [d0] against the reference of the same MLS mode")
+    ax.set_title("Impact, coarse case 2: what MLS re-initialisation does")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--quick", action="store_true")
+    ap.add_argument("--force", action="store_true")
+    ap.add_argument("--jobs", type=int, default=2)
+    a = ap.parse_args()
+    st = Study(a.force, a.jobs)
+    tols = [1e-3, 1e-5, 1e-7] if a.quick else [1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8]
+    pc_divs = [1, 2, 4] if a.quick else [1, 2, 4, 8, 16]
+    ellipse = Scene("ellipse", "elliptical_drop", 0.0076, [f"resolution.d0={0.1 if a.quick else 0.05}"])
+    ellipse.c = 1400.0
+    impact = Scene("impact", "paper_case2_coarse", 5e-4, [])
+    impact.c = 20 * 5.09925298  # c_over_U = 20 in the scene
+    wp = {}
+    for sc in (ellipse, impact):
+        for mls in ((False,) if a.quick and sc is ellipse else (False, True)):
+            key = f"{sc.key}, MLS {'on' if mls else 'off'}"
+            print(f"work-precision: {key}", flush=True)
+            wp[key] = work_precision(st, sc, mls, tols, pc_divs)
+            wp[key]["observed_order_vs_evals"] = observed_orders(wp[key]["rows"])
+    figs = common.figures_dir()
+    plot_work_precision(wp, os.path.join(figs, "integrators_work_precision.png"))
+
+    print("stability (bisection)", flush=True)
+    methods = [("pc", [])] + [(SHORT[t], erk(t, 1e-4)) for t in ERK_TABLES]
+    stab = {}
+    for sc in ((impact,) if a.quick else (ellipse, impact)):
+        ref_out = sc.dir("mls_off_reference_DP5_1e-10")
+        stab[sc.key] = stability(st, sc, ref_out, methods, 4 if a.quick else 7)
+    plot_stability(stab, os.path.join(figs, "integrators_stability.png"))
+
+    print("step-size history", flush=True)
+    hist = step_history(st, impact)
+    plot_history(hist, os.path.join(figs, "integrators_step_history.png"))
+    ref_out = impact.dir("mls_off_reference_DP5_1e-10")
+    hist_summary = {f"DP5 rtol {k[0]:g} {'with' if k[1] else 'without'} bound":
+                    {"status": v[0]["status"], "steps": v[0]["steps"], "rhs_evals": v[0]["rhs_evals"],
+                     "rejected": v[0]["error_test_failures"], "stability_limited": v[0]["stability_limited_steps"],
+                     "rms_d0": st.error(v[2], ref_out)[0] if v[0]["status"] == "finished" else None,
+                     "message": v[0]["message"]}
+                    for k, v in hist.items() if k != "bound"}
+
+    print("MLS effect", flush=True)
+    mls = mls_effect(st, impact, tols, pc_divs)
+    plot_mls(mls, os.path.join(figs, "integrators_mls.png"))
+
+    with open(os.path.join(figs, "integrator_study.json"), "w") as f:
+        json.dump({"quick": a.quick, "work_precision": wp, "stability": stab, "step_history": hist_summary,
+                   "mls": mls, "stability_error_bound_d0": STABILITY_ERROR_BOUND}, f, indent=1, default=str)
+    print("wrote docs/figures/integrators_{work_precision,stability,step_history,mls}.png and integrator_study.json")
+
+
+if __name__ == "__main__":
+    main()
