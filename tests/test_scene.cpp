@@ -150,3 +150,15 @@ TEST(Scene, PaperGroupsGiveDimensionalValues) {
   EXPECT_NEAR(s.fluid.c, 20 * 5.0992, 2e-3);
   EXPECT_NEAR(s.derived.We, 2010, 1e-9);
 }
+
+TEST(Scene, OverridingOutputTimesReplacesTheOtherForm) {
+  // The file gives an interval; --set output.times replaces it, and --set output.interval
+  // replaces a times list again (the two keys would otherwise be rejected together).
+  const Scene a = load_scene_text(kBase, "t.toml", {"output.times=[0.002, 0.005]"});
+  ASSERT_EQ(a.output.times.size(), 3u);  // the two times and end_time
+  EXPECT_DOUBLE_EQ(a.output.times[0], 0.002);
+  const Scene b = load_scene_text(kBase, "t.toml",
+                                  {"output.times=[0.002, 0.005]", "output.interval=0.005"});
+  EXPECT_EQ(b.output.times.size(), 2u);
+  EXPECT_DOUBLE_EQ(b.output.times[0], 0.005);
+}

@@ -188,6 +188,10 @@ void apply_override(toml::value& root, const std::string& assignment, int index)
     auto& tbl = node->as_table();
     if (dot == std::string::npos) {
       tbl[part] = parsed;
+      // The two ways of giving output times exclude each other: overriding one replaces the
+      // scene file's other (e.g. a short test run of a scene that lists its times).
+      if (key == "output.interval") tbl.erase("times");
+      if (key == "output.times") tbl.erase("interval");
       return;
     }
     if (!tbl.count(part)) tbl[part] = toml::value(toml::table{});
