@@ -32,9 +32,12 @@ def run(scene, out, sets=(), threads=None, force=False, quiet=True):
     if threads:
         env["OMP_NUM_THREADS"] = str(threads)
     print("running:", " ".join(os.path.relpath(c, ROOT) if c.startswith(ROOT) else c for c in cmd), flush=True)
-    res = subprocess.run(cmd, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    if quiet:
+        res = subprocess.run(cmd, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    else:  # crownsph's own progress lines go to the terminal
+        res = subprocess.run(cmd, env=env, text=True)
     if res.returncode not in (0, 3):
-        sys.exit(f"crownsph failed ({res.returncode}):\n{res.stdout}")
+        sys.exit(f"crownsph failed ({res.returncode}):\n{res.stdout or ''}")
     with open(stamp, "w") as f:
         f.write(key.hexdigest())
     return json.load(open(summary))

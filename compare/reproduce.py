@@ -1,0 +1,262 @@
+#!/usr/bin/python3
+"""Reproduces the paper's results: runs both cases, draws Fig. 1a, 1b, 2, the crown-width law
+and the droplet counts, runs the sensitivity study of case 2 and writes the numbers behind
+docs/reproduction.md.
+
+usage: /usr/bin/python3 compare/reproduce.py [--quick] [--force] [--skip-sensitivity]
+  --quick   the coarse scenes (D/20 for case 2, H/4 for case 1) and a smaller sensitivity study:
+            a few minutes on 2 cores
+  --force   recompute runs that are cached (runs are cached by scene and parameters)
+
+Runs go to runs/paper/ (runs/paper_quick/ with --quick), figures to docs/figures/repro_*.png
+(repro_quick_* with --quick), numbers to docs/figures/reproduction[_quick].json.
+"""
+import argparse
+import csv
+import json
+import math
+import os
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+import common  # noqa: E402
+from crownsph_io import Run, mirrored  # noqa: E402
+from drawing import MM, draw  # noqa: E402
+
+D = 4.2e-3  # [m]
+FIG1A = [0, 0.2e-3, 1e-3, 3e-3, 6e-3, 7.5e-3]
+FIG1B = [0, 0.3e-3, 0.5e-3, 1e-3, 3e-3, 5e-3, 7e-3]
+FIG2 = [0.08e-3, 0.13e-3, 0.17e-3, 0.30e-3, 0.80e-3]
+CASE2_TIMES = sorted(set(FIG2 + [0.3e-3] + [k * 0.25e-3 for k in range(1, 29)]))
+PAPER_C, PAPER_T0 = 0.0075, 0.3e-3  # x_c = 0.0075 (t - 0.3)^(1/2), x_c in m, t in ms
+
+
+def diagnostics(run_dir):
+    rows = list(csv.DictReader(open(os.path.join(run_dir, "diagnostics.csv"))))
+    col = lambda k: np.array([float(r[k]) if r[k] != "" else np.nan for r in rows])  # noqa: E731
+    return {k: col(k) for k in rows[0]}
+
+
+def fit_sqrt(t, x):
+    """Least squares of x = c (t - t0)^(1/2) over c and t0: c [m/s^0.5], t0 [s], RMS residual [m]."""
+    best = None
+    for t0 in np.linspace(min(t) - 3e-3, min(t) - 1e-6, 1500):
+        s = np.sqrt(t - t0)
+        c = float(np.dot(s, x) / np.dot(s, s))
+        r = float(np.sqrt(np.mean((x - c * s) ** 2)))
+        if best is None or r < best[2]:
+            best = (c, t0, r)
+    return best
+
+
+def fit_with_uncertainty(t, x, resamples=200, seed=1):
+    """The fit and the standard deviation of c and t0 over bootstrap resamples of the frames."""
+    c, t0, r = fit_sqrt(t, x)
+    rng = np.random.default_rng(seed)
+    cs, t0s = [], []
+    for _ in range(resamples):
+        k = np.unique(rng.integers(0, len(t), len(t)))
+        if len(k) >= 4:
+            cb, tb, _ = fit_sqrt(t[k], x[k])
+            cs.append(cb)
+            t0s.append(tb)
+    ms = math.sqrt(1e-3)  # c in the paper's units (x in m, t in ms)
+    return {"c": c * ms, "c_std": float(np.std(cs)) * ms, "t0_ms": t0 * 1e3, "t0_std_ms": float(np.std(t0s)) * 1e3,
+            "rms_residual_mm": r * 1e3}
+
+
+def crown_fits(run_dir, tmin):
+    d = diagnostics(run_dir)
+    t = d["t [s]"]
+    ok = np.isfinite(d["crown_half_width [m]"]) & (t >= tmin)
+    return {w: fit_with_uncertainty(t[ok], d[f"crown_{w} [m]"][ok]) for w in ("half_width", "full_width")}, d
+
+
+def crown_angle(fr, d0, film):
+    """Inclination of the crown wall from the vertical [deg] on the side x > 0: the outer
+    surface (largest x per band of height 2 d0) from 3 d0 above the film to 2 d0 below the
+    tip, fitted by a line x(y). Near 0: a cylinder; large: a bowl opening outwards."""
+    f = fr["kind"] == 0
+    x, y = fr["x"][f], fr["y"][f]
+    sheet = (y > film + 3 * d0) & (x > 0)
+    if sheet.sum() < 10:
+        return None
+    # the main sheet only: drop particles more than 2 d0 from any other (isolated droplets)
+    ys, xs = y[sheet], x[sheet]
+    top = np.percentile(ys, 98)
+    bands = np.arange(film + 3 * d0, top - 2 * d0, 2 * d0)
+    pts = [(b, xs[(ys >= b) & (ys < b + 2 * d0)].max()) for b in bands if ((ys >= b) & (ys < b + 2 * d0)).any()]
+    if len(pts) < 3:
+        return None
+    yy, xx = np.array(pts).T
+    slope = np.polyfit(yy, xx, 1)[0]
+    return float(np.degrees(np.arctan(slope)))
+
+
+def strip(run, times, path, title, field="speed"):
+    """Fig. 1: snapshots at the paper's times, one row each, all with the same axes."""
+    d0 = float(run.attrs["d0 [m]"])
+    frames = [mirrored(run.frame(time=t), run.symmetric) for t in times]
+    fluid_all = np.concatenate([f["x"][f["kind"] == 0] for f in frames])
+    ymax = max(np.percentile(f["y"][f["kind"] == 0], 99.5) for f in frames) * MM + 1
+    half = np.percentile(np.abs(fluid_all), 99.5) * MM + 1
+    fig, axes = plt.subplots(len(times), 1, figsize=(9, 1.9 * len(times)), squeeze=False, layout="constrained")
+    vmax = max(np.percentile(np.hypot(f["u"], f["v"])[f["kind"] == 0], 99) for f in frames)
+    for ax, fr in zip(axes[:, 0], frames):
+        sc = draw(ax, fr, field, d0, (-half, half), (-0.5, ymax), vmin=0, vmax=vmax)
+        ax.set_title(f"t = {fr['time'] * 1e3:.2f} ms", fontsize=9, loc="left")
+        ax.set_ylabel("y [mm]")
+    axes[-1, 0].set_xlabel("x [mm]")
+    fig.colorbar(sc, ax=axes[:, 0], label="speed [m/s]", shrink=0.5)
+    fig.suptitle(title)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def pressure_figure(run, path, film):
+    """Fig. 2: the pressure field at the paper's times on one colour scale; returns the peaks."""
+    d0 = float(run.attrs["d0 [m]"])
+    frames = [mirrored(run.frame(time=t), run.symmetric) for t in FIG2]
+    vmax = max(np.percentile(f["p"][f["kind"] == 0], 99.9) for f in frames)
+    fig, axes = plt.subplots(len(frames), 1, figsize=(8, 2.4 * len(frames)), squeeze=False, layout="constrained")
+    peaks = []
+    for ax, fr in zip(axes[:, 0], frames):
+        sc = draw(ax, fr, "p", d0, (-1.6 * D * MM, 1.6 * D * MM), (-0.3, (film + 1.2 * D) * MM), vmin=0, vmax=vmax,
+                  cmap="inferno")
+        f = fr["kind"] == 0
+        k = int(np.argmax(fr["p"][f]))
+        px, py, pv = abs(fr["x"][f][k]), fr["y"][f][k], fr["p"][f][k]
+        near_wall = py < 4 * d0
+        peaks.append({"t_ms": fr["time"] * 1e3, "p_max_Pa": float(pv), "x_mm": float(px * MM), "y_mm": float(py * MM),
+                      "where": "bottom wall" if near_wall else ("drop-film contact" if abs(py - film) < 0.25 * D else "other")})
+        ax.plot([px * MM, -px * MM], [py * MM, py * MM], "c+", ms=8)
+        ax.set_title(f"t = {fr['time'] * 1e3:.2f} ms: max p = {pv / 1e3:.0f} kPa at |x| = {px * MM:.2f} mm, "
+                     f"y = {py * MM:.2f} mm (+)", fontsize=8, loc="left")
+        ax.set_ylabel("y [mm]")
+    axes[-1, 0].set_xlabel("x [mm]")
+    fig.colorbar(sc, ax=axes[:, 0], label="p [Pa] (one scale for all panels)", shrink=0.5, extend="max")
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return peaks
+
+
+def width_figure(fits, diags, summaries, path):
+    fig, axes = plt.subplots(1, len(fits), figsize=(6.2 * len(fits), 4.4), squeeze=False)
+    for ax, (case, fit) in zip(axes[0], fits.items()):
+        d, s = diags[case], summaries[case]
+        U, Hs = s["derived"]["U [m/s]"], s["derived"]["H_star"]
+        t = d["t [s]"]
+        for w, style in (("half_width", "o"), ("full_width", "s")):
+            x = d[f"crown_{w} [m]"]
+            f = fit[w]
+            ax.plot(t * 1e3, x * MM, style, ms=3.5, label=f"crownsph {w.replace('_', ' ')}")
+            tt = np.linspace(f["t0_ms"] + 1e-4, t.max() * 1e3, 200)
+            ax.plot(tt, f["c"] * np.sqrt(tt - f["t0_ms"]) * MM, "-", lw=1,
+                    label=f"fit {f['c']:.4f}±{f['c_std']:.4f} (t − {f['t0_ms']:.2f})$^{{1/2}}$")
+        tt = np.linspace(0.3, t.max() * 1e3, 200)
+        ax.plot(tt, PAPER_C * np.sqrt(tt - 0.3) * MM, "k--", label="paper (case 2) 0.0075 (t − 0.3)$^{1/2}$")
+        ax.plot(tt, np.sqrt(D * U * tt * 1e-3) * MM, "k:", label=r"geometric $\sqrt{DUt}$")
+        ax.plot(tt, D * (2 / (3 * Hs)) ** 0.25 * np.sqrt(tt * 1e-3 * U / D) * MM, "k-.", label="Yarin & Weiss, T0 = 0")
+        ax.set_xlabel("t [ms]")
+        ax.set_ylabel("crown x_c [mm]")
+        ax.set_title(f"{case}: crown width (fit from 0.5 ms)")
+        ax.legend(fontsize=7)
+        ax.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def droplet_figure(diags, path):
+    fig, ax = plt.subplots(figsize=(6.5, 4))
+    for case, d in diags.items():
+        contact = d["t [s]"] > 0.05e-3  # before contact the falling drop is itself a cluster
+        ax.plot(d["t [s]"][contact] * 1e3, d["droplets"][contact], "o-", ms=3, label=case)
+    ax.set_xlabel("t [ms]")
+    ax.set_ylabel("detached droplets (whole domain)")
+    ax.set_title("Droplets shed by the crown")
+    ax.legend()
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def sensitivity(out_root, quick, force):
+    """Case 2: resolution, alpha_Pi and c/U; each entry the half-width fit from 0.5 ms."""
+    base = "paper_case2_coarse"
+    d0s = [D / 20, D / 30] if quick else [D / 20, D / 40, D / 60]
+    variants = [(f"d0 = D/{round(D / d0)}", [f"resolution.d0={d0}"]) for d0 in d0s]
+    variants += [(f"alpha_Pi = {a}", [f"physics.alpha_pi={a}"]) for a in (0.01, 1.0)]
+    variants += [("c = 10 U", ["fluid.c_over_U=10"])]
+    res = {}
+    for name, sets in variants:
+        out = os.path.join(out_root, "sensitivity", name.replace(" ", "").replace("/", "_").replace("=", "_"))
+        s = common.run(base, out, sets + ["output.interval=2.5e-4"], force=force, quiet=False)
+        entry = {"status": s["status"], "wall_time_s": s["wall_time_s"], "particles": s["particles"]["fluid"],
+                 "message": s["message"]}
+        if s["status"] == "finished":
+            fits, d = crown_fits(out, 0.5e-3)
+            entry.update({"half_width_fit": fits["half_width"], "droplets_end": float(d["droplets"][-1]),
+                          "height_end_mm": float(d["crown_height [m]"][-1] * MM)})
+        res[name] = entry
+        print(f"sensitivity {name}: {entry.get('half_width_fit', entry['status'])}", flush=True)
+    return res
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--quick", action="store_true")
+    ap.add_argument("--force", action="store_true")
+    ap.add_argument("--skip-sensitivity", action="store_true")
+    a = ap.parse_args()
+    out_root = os.path.join(common.ROOT, "runs", "paper_quick" if a.quick else "paper")
+    tag = "repro_quick_" if a.quick else "repro_"
+    figs = common.figures_dir()
+    cases = {"case 1": ("paper_case1_coarse" if a.quick else "paper_case1", []),
+             "case 2": ("paper_case2_coarse" if a.quick else "paper_case2",
+                        ["output.times=[" + ", ".join(f"{t:.6g}" for t in CASE2_TIMES) + "]"] if a.quick else [])}
+    runs, summaries, diags, fits = {}, {}, {}, {}
+    for case, (scene, sets) in cases.items():
+        out = os.path.join(out_root, scene)
+        print(f"{case}: {scene} -> {os.path.relpath(out, common.ROOT)}", flush=True)
+        summaries[case] = common.run(scene, out, sets, force=a.force, quiet=False)
+        runs[case] = Run(out)
+        fits[case], diags[case] = crown_fits(out, 0.5e-3)
+    film = {c: summaries[c]["derived"]["film_thickness [m]"] for c in cases}
+    strip(runs["case 1"], FIG1A, os.path.join(figs, tag + "fig1a.png"), "Case 1 (We = 381, H* = 0.05), as Fig. 1a")
+    strip(runs["case 2"], FIG1B, os.path.join(figs, tag + "fig1b.png"), "Case 2 (We = 2010, H* = 0.5), as Fig. 1b")
+    peaks = pressure_figure(runs["case 2"], os.path.join(figs, tag + "fig2.png"), film["case 2"])
+    width_figure(fits, diags, summaries, os.path.join(figs, tag + "crown_width.png"))
+    droplet_figure(diags, os.path.join(figs, tag + "droplets.png"))
+    result = {"quick": a.quick, "fits": fits, "pressure_peaks": peaks}
+    for case in cases:
+        d, s = diags[case], summaries[case]
+        d0 = float(runs[case].attrs["d0 [m]"])
+        U = s["derived"]["U [m/s]"]
+        angles = {f"{t * 1e3:g} ms": crown_angle(mirrored(runs[case].frame(time=t), runs[case].symmetric), d0, film[case])
+                  for t in (1e-3, 3e-3, 5e-3)}
+        result[case] = {"scene": cases[case][0], "status": s["status"], "particles": s["particles"], "d0_m": d0,
+                        "wall_time_s": s["wall_time_s"], "steps": s["steps"], "threads": s["threads"],
+                        "crown_angle_from_vertical_deg": angles,
+                        "droplets_max": float(np.nanmax(d["droplets"][d["t [s]"] > 0.05e-3])),
+                        "droplets_end": float(d["droplets"][-1]),
+                        "crown_height_end_mm": float(d["crown_height [m]"][-1] * MM),
+                        "fluid_past_walls_max": float(np.nanmax(d["fluid_past_walls"])),
+                        "mass_drift_rel": float(abs(d["mass [kg/m]"][-1] / d["mass [kg/m]"][0] - 1)),
+                        "water_hammer_Pa": float(runs[case].attrs["rho0 [kg/m^3]"] * runs[case].attrs["c [m/s]"] * U),
+                        "stagnation_Pa": float(0.5 * runs[case].attrs["rho0 [kg/m^3]"] * U * U)}
+    if not a.skip_sensitivity:
+        result["sensitivity"] = sensitivity(out_root, a.quick, a.force)
+    with open(os.path.join(figs, ("reproduction_quick" if a.quick else "reproduction") + ".json"), "w") as f:
+        json.dump(result, f, indent=1)
+    print(json.dumps({k: result[k] for k in ("fits", "pressure_peaks")}, indent=1))
+    print(f"wrote docs/figures/{tag}{{fig1a,fig1b,fig2,crown_width,droplets}}.png and the json")
+
+
+if __name__ == "__main__":
+    main()
