@@ -34,6 +34,8 @@ ERK_TABLES = ["HEUN_EULER_2_1_2", "BOGACKI_SHAMPINE_4_2_3", "ZONNEVELD_5_3_4", "
 SHORT = {"HEUN_EULER_2_1_2": "Heun-Euler 2", "BOGACKI_SHAMPINE_4_2_3": "Bogacki-Shampine 3",
          "ZONNEVELD_5_3_4": "Zonneveld 4", "CASH_KARP_6_4_5": "Cash-Karp 5",
          "DORMAND_PRINCE_7_4_5": "Dormand-Prince 5", "VERNER_8_5_6": "Verner 6"}
+# Tightest tolerance per table in the sweeps: below it the low-order tables need 10^5+ steps.
+MIN_TOL = {"HEUN_EULER_2_1_2": 1e-6, "BOGACKI_SHAMPINE_4_2_3": 1e-8}
 STABILITY_ERROR_BOUND = 1.0  # [d0] RMS position error beyond which a finished run counts as failed
 
 
@@ -54,7 +56,7 @@ class Scene:
 
 class Study:
     def __init__(self, force, jobs):
-        self.force, self.pool = force, cf.ThreadPoolExecutor(max_workers=jobs)
+        self.force, self.jobs, self.pool = force, jobs, cf.ThreadPoolExecutor(max_workers=jobs)
         self.frames = {}
 
     def run(self, sc, label, sets):
@@ -83,6 +85,11 @@ def erk(table, rtol, extra=()):
     return [f'integrator.method="arkode-erk"', f'integrator.table="{table}"', f"integrator.rtol={rtol}"] + list(extra)
 
 
+def erk_alone(table, rtol):
+    """ERK with error control alone: without the explicit bound, so the tolerance sets the step."""
+    return erk(table, rtol, ["integrator.stability_limit=false"])
+
+
 def work_precision(st, sc, mls, tols, pc_divs):
     """pc at fixed steps, ERK tables and CVODE Adams at tolerances; errors against the reference."""
     m = [f"physics.mls={'true' if mls else 'false'}"]
@@ -93,8 +100,10 @@ def work_precision(st, sc, mls, tols, pc_divs):
     for k in pc_divs:
         jobs.append(("pc (fixed dt)", sc.dt_bound / k, st.run(sc, f"{tag}_pc_dt{k}", m + [f"integrator.dt={sc.dt_bound / k}"])))
     for t in ERK_TABLES:
-        for tol in tols:
-            jobs.append((SHORT[t], tol, st.run(sc, f"{tag}_{t}_{tol}", m + erk(t, tol))))
+        for tol in (x for x in tols if x >= MIN_TOL.get(t, 0)):
+            jobs.append((SHORT[t], tol, st.run(sc, f"{tag}_{t}_{tol}_nobound", m + erk_alone(t, tol))))
+    # The default: DP5 with the explicit bound at C = 0.3 (the bound, not rtol, sets its steps).
+    jobs.append(("Dormand-Prince 5 with bound (default)", 1e-4, st.run(sc, f"{tag}_DP5_bound", m + erk("DORMAND_PRINCE_7_4_5", 1e-4))))
     for tol in tols:
         jobs.append(("CVODE Adams", tol, st.run(sc, f"{tag}_cvode_{tol}", m + ['integrator.method="cvode-adams"', f"integrator.rtol={tol}"])))
     _, ref_out = ref.result()
@@ -115,17 +124,31 @@ def stability(st, sc, ref_out, methods, iterations):
     res = {}
 
     def stable(name, sets, C):
-        s, out = st.run(sc, f"stab_{name}_C{C:.4f}", ["physics.mls=false", f"integrator.dt={C * sc.h / sc.c}"] + sets).result()
+        C = float(f"{C:.4g}")
+        out = sc.dir(f"stab_{name}_C{C:g}")
+        s = common.run(sc.scene, out, sc.sets + ["physics.mls=false", f"integrator.dt={C * sc.h / sc.c}"] + sets,
+                       threads=1, force=st.force)
         ok = s["status"] == "finished" and st.error(out, ref_out)[0] < STABILITY_ERROR_BOUND
         return ok, s["rhs_evals"] / max(s["steps"], 1)
 
     def bisect(name, sets):
-        lo, hi = 0.05, 6.0
-        ok, evals = stable(name, sets, lo)
-        if not ok:
-            return {"C_max": 0.0, "evals_per_step": evals}
-        if stable(name, sets, hi)[0]:
-            return {"C_max": hi, "evals_per_step": evals, "note": "stable at the upper end of the search"}
+        # Bracket from C = 1 by factors of 2 (stable lo, unstable hi), then bisect in log C.
+        lo, hi, evals = None, None, None
+        C = 1.0
+        while lo is None or hi is None:
+            ok, e = stable(name, sets, C)
+            if ok:
+                lo, evals = C, e
+                if hi is None and C >= 16:
+                    return {"C_max": C, "evals_per_step": e, "note": "stable up to the end of the search"}
+                C *= 2
+            else:
+                hi = C
+                if lo is None and C < 0.02:
+                    return {"C_max": 0.0, "evals_per_step": e}
+                C /= 2
+            if lo is not None and hi is not None and hi < lo:
+                lo, hi = hi, lo
         for _ in range(iterations):
             mid = math.sqrt(lo * hi)
             ok, e = stable(name, sets, mid)
@@ -135,11 +158,12 @@ def stability(st, sc, ref_out, methods, iterations):
                 hi = mid
         return {"C_max": lo, "C_unstable": hi, "evals_per_step": evals}
 
-    # Bisections are sequential inside; the pool runs them side by side, one run each at a time.
-    futs = {name: cf.ThreadPoolExecutor(max_workers=1).submit(bisect, name, sets) for name, sets in methods}
-    for name, f in futs.items():
-        res[name] = f.result()
-        res[name]["C_max_per_eval"] = res[name]["C_max"] / res[name]["evals_per_step"]
+    # Each bisection is sequential; `jobs` of them run side by side.
+    with cf.ThreadPoolExecutor(max_workers=st.jobs) as pool:
+        futs = {name: pool.submit(bisect, name, sets) for name, sets in methods}
+        for name, f in futs.items():
+            res[name] = f.result()
+            res[name]["C_max_per_eval"] = res[name]["C_max"] / res[name]["evals_per_step"]
     return res
 
 
@@ -152,7 +176,7 @@ def step_history(st, sc):
         for lim in (True, False):
             futs[(tol, lim)] = st.run(sc, f"hist_DP5_{tol}_{'lim' if lim else 'nolim'}",
                                       base + erk("DORMAND_PRINCE_7_4_5", tol, [f"integrator.stability_limit={'true' if lim else 'false'}"]))
-    futs["bound"] = st.run(sc, "hist_pc_bound", base + ["integrator.cfl=1.0"])
+    futs["bound"] = st.run(sc, "hist_pc_bound_C0.3", base + ["integrator.cfl=0.3"])
     for k, f in futs.items():
         s, d = f.result()
         rows = list(csv.reader(open(os.path.join(d, "steps.csv"))))[1:]
@@ -168,7 +192,7 @@ def mls_effect(st, sc, tols, pc_divs):
     jobs = []
     for mode, v in modes.items():
         for tol in tols:
-            jobs.append((mode, "Dormand-Prince 5", tol, st.run(sc, f"mls_{mode}_DP5_{tol}", v + erk("DORMAND_PRINCE_7_4_5", tol))))
+            jobs.append((mode, "Dormand-Prince 5", tol, st.run(sc, f"mls_{mode}_DP5_{tol}_nobound", v + erk_alone("DORMAND_PRINCE_7_4_5", tol))))
         if mode != "MLS reset":  # pc and CVODE edit the state between steps: no reset variant
             for k in pc_divs:
                 jobs.append((mode, "pc (fixed dt)", k, st.run(sc, f"mls_{mode}_pc_{k}", v + [f"integrator.dt={sc.dt_bound / k}"])))
@@ -204,12 +228,13 @@ def plot_work_precision(results, path):
             for name in dict.fromkeys(r["method"] for r in rows):
                 pts = sorted((r[xkey], r["rms_d0"]) for r in rows if r["method"] == name and math.isfinite(r["rms_d0"]))
                 if pts:
-                    ax.loglog(*zip(*pts), "o-", ms=4, label=name)
+                    ax.loglog(*zip(*pts), "*" if "default" in name else "o-", ms=9 if "default" in name else 4,
+                              label=name + ("" if "default" in name or name.startswith("pc") else ", error control alone"))
             ax.axhline(max(results[key]["reference_own_error_d0"], 1e-16), color="k", lw=0.8, ls=":",
                        label="reference vs pc check")
             ax.set_xlabel(xlabel)
             ax.set_ylabel("RMS position error [d0]")
-            ax.set_title(f"{key}: error at the end against the reference")
+            ax.set_title(f"{key}: error at the end against the reference", fontsize=10)
             ax.grid(True, which="both", alpha=0.3)
         axes[row][0].legend(fontsize=7)
     fig.tight_layout()
@@ -237,8 +262,8 @@ def plot_stability(res, path):
 def plot_history(hist, path):
     fig, ax = plt.subplots(figsize=(9, 4.5))
     s, b, _ = hist["bound"]
-    if len(b):
-        ax.semilogy(b[:, 0] * 1e3, b[:, 1], "k-", lw=1, label="explicit bound at C = 1 (pc)")
+    if len(b):  # pc at C = 0.3 steps at the bound; scaled to C = 1
+        ax.semilogy(b[:, 0] * 1e3, b[:, 1] / 0.3, "k-", lw=1, label="explicit acoustic bound at C = 1")
     for (tol, lim), (s, a, _) in ((k, v) for k, v in hist.items() if k != "bound"):
         if not len(a):
             continue
@@ -247,7 +272,9 @@ def plot_history(hist, path):
         rej = a[a[:, 4] > 0]
         ax.semilogy(rej[:, 0] * 1e3, rej[:, 1], "x", color=line.get_color(), ms=6)
     ax.set_xlabel("t [ms]")
-    ax.set_ylabel("accepted step dt [s]  (x: error test rejected an attempt before it)")
+    ax.set_ylabel("accepted step dt [s]")
+    ax.set_ylim(bottom=1e-8)  # ARKODE's first steps start far below (the initial-step estimate)
+    ax.plot([], [], "kx", label="an attempt before this step failed the error test")
     ax.set_title("Impact, coarse case 2 (MLS off): step sizes of ERK Dormand-Prince")
     ax.legend(fontsize=7)
     ax.grid(True, which="both", alpha=0.3)
@@ -282,7 +309,7 @@ def main():
     ap.add_argument("--jobs", type=int, default=2)
     a = ap.parse_args()
     st = Study(a.force, a.jobs)
-    tols = [1e-3, 1e-5, 1e-7] if a.quick else [1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8]
+    tols = [1e-3, 1e-5, 1e-7, 1e-9] if a.quick else [1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9]
     pc_divs = [1, 2, 4] if a.quick else [1, 2, 4, 8, 16]
     ellipse = Scene("ellipse", "elliptical_drop", 0.0076, [f"resolution.d0={0.1 if a.quick else 0.05}"])
     ellipse.c = 1400.0

@@ -186,19 +186,25 @@ def droplet_figure(diags, path):
     plt.close(fig)
 
 
-def sensitivity(out_root, quick, force):
-    """Case 2: resolution, alpha_Pi and c/U; each entry the half-width fit from 0.5 ms."""
+def sensitivity(out_root, quick, force, production):
+    """Case 2: resolution, alpha_Pi and c/U; each entry the half-width fit from 0.5 ms. The
+    variations of alpha_Pi and c/U are made at the middle resolution. `production`: the
+    case-2 run at D/60, reused as the finest resolution (full study only)."""
     base = "paper_case2_coarse"
     d0s = [D / 20, D / 30] if quick else [D / 20, D / 40, D / 60]
+    mid = [f"resolution.d0={d0s[1]}"]
     variants = [(f"d0 = D/{round(D / d0)}", [f"resolution.d0={d0}"]) for d0 in d0s]
-    variants += [(f"alpha_Pi = {a}", [f"physics.alpha_pi={a}"]) for a in (0.01, 1.0)]
-    variants += [("c = 10 U", ["fluid.c_over_U=10"])]
+    variants += [(f"alpha_Pi = {a}, D/{round(D / d0s[1])}", mid + [f"physics.alpha_pi={a}"]) for a in (0.01, 1.0)]
+    variants += [(f"c = 10 U, D/{round(D / d0s[1])}", mid + ["fluid.c_over_U=10"])]
     res = {}
     for name, sets in variants:
-        out = os.path.join(out_root, "sensitivity", name.replace(" ", "").replace("/", "_").replace("=", "_"))
-        s = common.run(base, out, sets + ["output.interval=2.5e-4"], force=force, quiet=False)
+        if not quick and name == "d0 = D/60":
+            out, s = production, json.load(open(os.path.join(production, "summary.json")))
+        else:
+            out = os.path.join(out_root, "sensitivity", name.replace(" ", "").replace("/", "_").replace("=", "_").replace(",", "_"))
+            s = common.run(base, out, sets + ["output.interval=2.5e-4"], force=force, quiet=False)
         entry = {"status": s["status"], "wall_time_s": s["wall_time_s"], "particles": s["particles"]["fluid"],
-                 "message": s["message"]}
+                 "message": s["message"], "run": os.path.relpath(out, common.ROOT)}
         if s["status"] == "finished":
             fits, d = crown_fits(out, 0.5e-3)
             entry.update({"half_width_fit": fits["half_width"], "droplets_end": float(d["droplets"][-1]),
@@ -251,7 +257,7 @@ def main():
                         "water_hammer_Pa": float(runs[case].attrs["rho0 [kg/m^3]"] * runs[case].attrs["c [m/s]"] * U),
                         "stagnation_Pa": float(0.5 * runs[case].attrs["rho0 [kg/m^3]"] * U * U)}
     if not a.skip_sensitivity:
-        result["sensitivity"] = sensitivity(out_root, a.quick, a.force)
+        result["sensitivity"] = sensitivity(out_root, a.quick, a.force, os.path.join(out_root, "paper_case2"))
     with open(os.path.join(figs, ("reproduction_quick" if a.quick else "reproduction") + ".json"), "w") as f:
         json.dump(result, f, indent=1)
     print(json.dumps({k: result[k] for k in ("fits", "pressure_peaks")}, indent=1))

@@ -47,15 +47,20 @@ TEST(Neighbours, RandomSetMatchesBruteForce) {
   for (std::size_t i = 0; i < x.size(); ++i) x[i] = U(rng), y[i] = U(rng);
   const CubicSpline k(0.02);
   const Box box{0, 1, 0, 1};  // some particles lie outside: counted, never listed
-  CellList cl;
-  cl.build(x.data(), y.data(), x.size(), box, k.support());
-  std::size_t out = 0;
-  for (std::size_t i = 0; i < x.size(); ++i) out += !box.contains(x[i], y[i]);
-  EXPECT_EQ(cl.outside(), out);
-  EXPECT_GT(out, 0u);
-  NeighbourList nl;
-  build_neighbours(cl, k, x.data(), y.data(), x.size(), nl);
-  EXPECT_EQ(listed(nl, x, y, box), brute(x, y, k.support(), box));
+  for (int split : {1, 2, 3}) {  // cells of 2h, h, 2h/3
+    CellList cl;
+    cl.build(x.data(), y.data(), x.size(), box, k.support(), split);
+    std::size_t out = 0;
+    for (std::size_t i = 0; i < x.size(); ++i) out += !box.contains(x[i], y[i]);
+    EXPECT_EQ(cl.outside(), out);
+    EXPECT_GT(out, 0u);
+    NeighbourList nl;
+    build_neighbours(cl, k, x.data(), y.data(), x.size(), nl);
+    EXPECT_EQ(listed(nl, x, y, box), brute(x, y, k.support(), box)) << "split " << split;
+    std::size_t total = 0;  // the pair count covers every target, inside the box or not
+    for (std::size_t i = 0; i < x.size(); ++i) total += nl.count(i);
+    EXPECT_EQ(nl.pairs(), total) << "split " << split;
+  }
 }
 
 TEST(Neighbours, LatticeAtExactlyTwoH) {

@@ -14,24 +14,27 @@ namespace crownsph {
 
 class CellList {
  public:
-  // O(N) counting sort of particles into cells of size `cell` over `box`. Particles outside
-  // the box (or non-finite) are counted and left out; nothing is read out of bounds.
-  void build(const double* x, const double* y, std::size_t n, const Box& box, double cell);
+  // O(N) counting sort of particles over `box` into cells of size reach / split, so that every
+  // particle within `reach` of a point lies in the (2 split + 1)^2 cells around it. Particles
+  // outside the box (or non-finite) are counted and left out; nothing is read out of bounds.
+  void build(const double* x, const double* y, std::size_t n, const Box& box, double reach,
+             int split = 1);
 
   std::size_t outside() const { return outside_; }
   double cell() const { return 1.0 / inv_cell_; }
 
-  // Calls f(k0, k1) for the up to three contiguous ranges of sorted positions [k0, k1) that
-  // make up the 3x3 cells around (px, py): a row of three cells is one range.
+  // Calls f(k0, k1) for the up to 2 split + 1 contiguous ranges of sorted positions [k0, k1)
+  // that make up the cells around (px, py): a row of cells is one range.
   template <class F>
   void for_each_candidate_range(double px, double py, F&& f) const {
-    if (!(px >= box_.x_min - cell() && px <= box_.x_max + cell() && py >= box_.y_min - cell() &&
-          py <= box_.y_max + cell()))
+    const double pad = split_ * cell();
+    if (!(px >= box_.x_min - pad && px <= box_.x_max + pad && py >= box_.y_min - pad &&
+          py <= box_.y_max + pad))
       return;  // far outside (or NaN): no candidates, and no out-of-range cast
     const long ci = cell_of(px, box_.x_min), cj = cell_of(py, box_.y_min);
-    const long a0 = std::max(ci - 1, 0L), a1 = std::min(ci + 1, nx_ - 1);
+    const long a0 = std::max(ci - split_, 0L), a1 = std::min(ci + split_, nx_ - 1);
     if (a0 > a1) return;
-    for (long b = std::max(cj - 1, 0L); b <= std::min(cj + 1, ny_ - 1); ++b)
+    for (long b = std::max(cj - split_, 0L); b <= std::min(cj + split_, ny_ - 1); ++b)
       f(start_[static_cast<std::size_t>(b * nx_ + a0)],
         start_[static_cast<std::size_t>(b * nx_ + a1 + 1)]);
   }
@@ -56,20 +59,22 @@ class CellList {
 
   Box box_{};
   double inv_cell_ = 0.0;
-  long nx_ = 0, ny_ = 0;
+  long nx_ = 0, ny_ = 0, split_ = 1;
   std::size_t outside_ = 0;
   std::vector<std::uint32_t> start_, sorted_, cell_id_;
   std::vector<double> xs_, ys_;
 };
 
 // Neighbours j of each target i (targets are particles 0..n_targets-1) with |r_ij| < 2h,
-// self included, at slots [first[i], last[i]) (dense: last[i] = first[i + 1]). Pair data:
-// W_ij and grad_i W_ij = F(r) r_ij.
+// self included, at slots [first[i], last[i]). The slots of consecutive targets are
+// contiguous within each thread's block of targets; between blocks there is unused room.
+// Pair data: W_ij and grad_i W_ij = F(r) r_ij.
 struct NeighbourList {
   std::vector<std::uint32_t> first, last;  // n_targets each
   std::vector<std::uint32_t> j;
   std::vector<double> w, gx, gy;
   std::size_t n_pairs = 0;
+  std::vector<std::size_t> block_start;  // scratch of the build: each thread's first slot
   std::size_t pairs() const { return n_pairs; }
   std::uint32_t count(std::size_t i) const { return last[i] - first[i]; }
 };

@@ -7,9 +7,11 @@
 
 namespace crownsph {
 
-void CellList::build(const double* x, const double* y, std::size_t n, const Box& box, double cell) {
+void CellList::build(const double* x, const double* y, std::size_t n, const Box& box,
+                     double reach, int split) {
   box_ = box;
-  inv_cell_ = 1.0 / cell;
+  split_ = split;
+  inv_cell_ = split / reach;
   nx_ = static_cast<long>(std::ceil((box.x_max - box.x_min) * inv_cell_)) + 1;
   ny_ = static_cast<long>(std::ceil((box.y_max - box.y_min) * inv_cell_)) + 1;
   const std::size_t n_cells = static_cast<std::size_t>(nx_ * ny_);
@@ -49,56 +51,63 @@ void build_neighbours(const CellList& cells, const CubicSpline& kernel, const do
   const double r2max = kernel.support() * kernel.support();
   const double* xs = cells.sorted_x();
   const double* ys = cells.sorted_y();
-  // Count, then fill densely, each target gathering its own list in cell order: the lists do
-  // not depend on the number of threads. Measured alternatives, both slower on 2 threads:
-  // writing into per-thread buffers and copying (1.9x: the copy doubles the memory traffic
-  // that limits this loop), and reserving each target's candidate count to skip the counting
-  // pass (+15%: the gaps spoil the locality of every later pass).
+  // One pass over the candidates. Each thread owns a contiguous block of targets and fills its
+  // block's slots densely from a start that bounds the pairs of the blocks before it (their
+  // candidate counts, which cost three subtractions per target). Each target gathers its own
+  // list in cell order, so the lists, and every sum over them, do not depend on the number of
+  // threads. Measured alternatives, slower on 2 threads: counting the pairs in a first pass
+  // (the candidates are visited twice), per-thread buffers copied together (the copy doubles
+  // the memory traffic), one gap per target (the gaps spoil the locality of later passes).
   out.first.resize(n_targets);
   out.last.resize(n_targets);
-#pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < n_targets; ++i) {
-    const double xi = x[i], yi = y[i];
-    std::uint32_t c = 0;
-    cells.for_each_candidate_range(xi, yi, [&](std::uint32_t k0, std::uint32_t k1) {
-      for (std::uint32_t k = k0; k < k1; ++k) {
-        const double dx = xi - xs[k], dy = yi - ys[k];
-        c += (dx * dx + dy * dy < r2max);
+  std::size_t pairs = 0;
+#pragma omp parallel reduction(+ : pairs)
+  {
+    const std::size_t T = static_cast<std::size_t>(omp_get_num_threads());
+    const std::size_t t = static_cast<std::size_t>(omp_get_thread_num());
+    const std::size_t i0 = n_targets * t / T, i1 = n_targets * (t + 1) / T;
+#pragma omp single
+    out.block_start.assign(T + 1, 0);  // capacity kept: no allocation once warm
+    std::size_t candidates = 0;
+    for (std::size_t i = i0; i < i1; ++i)
+      cells.for_each_candidate_range(x[i], y[i], [&](std::uint32_t k0, std::uint32_t k1) {
+        candidates += k1 - k0;
+      });
+    out.block_start[t + 1] = candidates;
+#pragma omp barrier
+#pragma omp single
+    {
+      for (std::size_t b = 0; b < T; ++b) out.block_start[b + 1] += out.block_start[b];
+      const std::size_t room = out.block_start[T];
+      if (out.j.size() < room) {  // grows only: no allocation once warm
+        out.j.resize(room);
+        out.w.resize(room);
+        out.gx.resize(room);
+        out.gy.resize(room);
       }
-    });
-    out.last[i] = c;
+    }
+    std::size_t q = out.block_start[t];
+    for (std::size_t i = i0; i < i1; ++i) {
+      const double xi = x[i], yi = y[i];
+      out.first[i] = static_cast<std::uint32_t>(q);
+      cells.for_each_candidate_range(xi, yi, [&](std::uint32_t k0, std::uint32_t k1) {
+        for (std::uint32_t k = k0; k < k1; ++k) {
+          const double dx = xi - xs[k], dy = yi - ys[k], r2 = dx * dx + dy * dy;
+          if (r2 >= r2max) continue;
+          double w, f;
+          kernel.w_and_f(std::sqrt(r2), w, f);
+          out.j[q] = cells.sorted(k);
+          out.w[q] = w;
+          out.gx[q] = f * dx;
+          out.gy[q] = f * dy;
+          ++q;
+        }
+      });
+      out.last[i] = static_cast<std::uint32_t>(q);
+    }
+    pairs += q - out.block_start[t];
   }
-  std::uint32_t total = 0;
-  for (std::size_t i = 0; i < n_targets; ++i) {
-    out.first[i] = total;
-    total += out.last[i];
-    out.last[i] = total;
-  }
-  out.n_pairs = total;
-  if (out.j.size() < total) {  // grows only: no allocation once warm
-    out.j.resize(total);
-    out.w.resize(total);
-    out.gx.resize(total);
-    out.gy.resize(total);
-  }
-#pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < n_targets; ++i) {
-    const double xi = x[i], yi = y[i];
-    std::uint32_t q = out.first[i];
-    cells.for_each_candidate_range(xi, yi, [&](std::uint32_t k0, std::uint32_t k1) {
-      for (std::uint32_t k = k0; k < k1; ++k) {
-        const double dx = xi - xs[k], dy = yi - ys[k], r2 = dx * dx + dy * dy;
-        if (r2 >= r2max) continue;
-        double w, f;
-        kernel.w_and_f(std::sqrt(r2), w, f);
-        out.j[q] = cells.sorted(k);
-        out.w[q] = w;
-        out.gx[q] = f * dx;
-        out.gy[q] = f * dy;
-        ++q;
-      }
-    });
-  }
+  out.n_pairs = pairs;
 }
 
 }  // namespace crownsph

@@ -13,6 +13,10 @@ namespace crownsph {
 
 namespace {
 
+// Cells of h (half the support): 5 x 5 cells hold ~56 candidates per particle at h = 1.5 d0,
+// against ~81 in 3 x 3 cells of 2h (docs/performance.md).
+constexpr int kCellSplit = 2;
+
 class PassTimer {  // adds the wall time of one pass to the statistics
  public:
   PassTimer(PassStats& s, Pass p) : s_(s), p_(p), t0_(omp_get_wtime()) {}
@@ -126,7 +130,8 @@ void RightHandSide::prepare(const double* y) {
   load(y);
   {
     PassTimer t(stats_, kPassNeighbours);
-    cells_.build(P_.x.data(), P_.y.data(), P_.size(), layout_.search_box, kernel_.support());
+    cells_.build(P_.x.data(), P_.y.data(), P_.size(), layout_.search_box, kernel_.support(),
+                 kCellSplit);
     build_neighbours(cells_, kernel_, P_.x.data(), P_.y.data(), P_.targets(), nl_);
   }
   if (P_.nw > 0) {

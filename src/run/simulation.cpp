@@ -217,7 +217,10 @@ double estimate_memory_bytes(const Scene& s, const Layout& L) {
   const double nf = static_cast<double>(L.fluid.size()), nw = static_cast<double>(L.walls.size());
   const double all = (nf + nw) * (L.symmetry_plane ? 2.0 : 1.0);
   const double arrays = all * (19 * 8 + 1) + (nf + nw) * 12;  // ParticleArrays, cell list
-  const double pairs = (nf + nw) * 26 * (4 + 3 * 8);          // NeighbourList
+  // NeighbourList: room for every candidate of the 5 x 5 cells of size h, 25 (h/d0)^2 per
+  // particle (about twice the pairs), 28 bytes each.
+  const double hd = L.h / L.d0;
+  const double pairs = (nf + nw) * 25 * hd * hd * (4 + 3 * 8);
   const double layout = nf * 5 * 8 + nw * (6 * 8 + 5);
   // State-sized vectors: pc 3 (y, y_half, f); ERK ~ stages + 4; CVODE Adams up to q + 6.
   const double vectors = s.integrator.method == "pc"           ? 3
