@@ -43,6 +43,30 @@ def run(scene, out, sets=(), threads=None, force=False, quiet=True):
     return json.load(open(summary))
 
 
+def fit_sqrt(t, x):
+    """Least squares of x = c (t - t0)^(1/2) over c and t0 (t0 on a grid of 1500 below min t,
+    down to 3 ms before it): c [m/s^0.5], t0 [s] and the RMS residual [m]."""
+    import numpy as np
+
+    best = None
+    for t0 in np.linspace(min(t) - 3e-3, min(t) - 1e-6, 1500):
+        s = np.sqrt(t - t0)
+        c = float(np.dot(s, x) / np.dot(s, s))
+        r = float(np.sqrt(np.mean((x - c * s) ** 2)))
+        if best is None or r < best[2]:
+            best = (c, t0, r)
+    return best
+
+
+def save_figure(fig, path, dpi=110):
+    """tight_layout, save, close."""
+    import matplotlib.pyplot as plt
+
+    fig.tight_layout()
+    fig.savefig(path, dpi=dpi)
+    plt.close(fig)
+
+
 def figures_dir():
     d = os.path.join(ROOT, "docs", "figures")
     os.makedirs(d, exist_ok=True)

@@ -16,18 +16,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 
-
-def fit_sqrt(t, x):
-    """Least squares of x = c sqrt(t - t0) over c and t0 (t0 on a grid below min t): returns
-    c, t0 and the RMS residual."""
-    best = None
-    for t0 in np.linspace(min(t) - 3e-3, min(t) - 1e-6, 3000):
-        s = np.sqrt(t - t0)
-        c = float(np.dot(s, x) / np.dot(s, s))
-        r = float(np.sqrt(np.mean((x - c * s) ** 2)))
-        if best is None or r < best[2]:
-            best = (c, t0, r)
-    return best
+from common import fit_sqrt
 
 
 def main():

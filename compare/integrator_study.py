@@ -237,9 +237,7 @@ def plot_work_precision(results, path):
             ax.set_title(f"{key}: error at the end against the reference", fontsize=10)
             ax.grid(True, which="both", alpha=0.3)
         axes[row][0].legend(fontsize=7)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    common.save_figure(fig, path)
 
 
 def plot_stability(res, path):
@@ -254,9 +252,7 @@ def plot_stability(res, path):
         ax.set_title(f"{key}: fixed-step stability (MLS off)")
         ax.legend(fontsize=8)
         ax.grid(True, axis="y", alpha=0.3)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    common.save_figure(fig, path)
 
 
 def plot_history(hist, path):
@@ -278,9 +274,7 @@ def plot_history(hist, path):
     ax.set_title("Impact, coarse case 2 (MLS off): step sizes of ERK Dormand-Prince")
     ax.legend(fontsize=7)
     ax.grid(True, which="both", alpha=0.3)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    common.save_figure(fig, path)
 
 
 def plot_mls(rows, path):
@@ -297,9 +291,7 @@ def plot_mls(rows, path):
     ax.set_title("Impact, coarse case 2: what MLS re-initialisation does")
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize=7)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    common.save_figure(fig, path)
 
 
 def main():

@@ -41,27 +41,15 @@ def diagnostics(run_dir):
     return {k: col(k) for k in rows[0]}
 
 
-def fit_sqrt(t, x):
-    """Least squares of x = c (t - t0)^(1/2) over c and t0: c [m/s^0.5], t0 [s], RMS residual [m]."""
-    best = None
-    for t0 in np.linspace(min(t) - 3e-3, min(t) - 1e-6, 1500):
-        s = np.sqrt(t - t0)
-        c = float(np.dot(s, x) / np.dot(s, s))
-        r = float(np.sqrt(np.mean((x - c * s) ** 2)))
-        if best is None or r < best[2]:
-            best = (c, t0, r)
-    return best
-
-
 def fit_with_uncertainty(t, x, resamples=200, seed=1):
     """The fit and the standard deviation of c and t0 over bootstrap resamples of the frames."""
-    c, t0, r = fit_sqrt(t, x)
+    c, t0, r = common.fit_sqrt(t, x)
     rng = np.random.default_rng(seed)
     cs, t0s = [], []
     for _ in range(resamples):
         k = np.unique(rng.integers(0, len(t), len(t)))
         if len(k) >= 4:
-            cb, tb, _ = fit_sqrt(t[k], x[k])
+            cb, tb, _ = common.fit_sqrt(t[k], x[k])
             cs.append(cb)
             t0s.append(tb)
     ms = math.sqrt(1e-3)  # c in the paper's units (x in m, t in ms)
@@ -95,6 +83,41 @@ def crown_angle(fr, d0, film):
     yy, xx = np.array(pts).T
     slope = np.polyfit(yy, xx, 1)[0]
     return float(np.degrees(np.arctan(slope)))
+
+
+def droplet_sizes(fr, d0, film):
+    """Sizes (particles) of the clusters that do not reach down to the film level: the same
+    definition as the droplets column (docs/crown-metrics.md: link 1.5 d0), counted on the
+    mirrored frame, so that a cluster away from the plane counts twice."""
+    f = fr["kind"] == 0
+    x, y = fr["x"][f], fr["y"][f]
+    link = 1.5 * d0
+    parent = np.arange(len(x))
+
+    def find(i):
+        while parent[i] != i:
+            parent[i] = parent[parent[i]]
+            i = parent[i]
+        return i
+
+    cells = {}
+    for i, key in enumerate(zip(np.floor(x / link).astype(int), np.floor(y / link).astype(int))):
+        cells.setdefault(key, []).append(i)
+    for (cx, cy), members in cells.items():
+        for dx in (-1, 0, 1):
+            for dy in (-1, 0, 1):
+                for j in cells.get((cx + dx, cy + dy), ()):
+                    for i in members:
+                        if i < j and (x[i] - x[j]) ** 2 + (y[i] - y[j]) ** 2 < link * link:
+                            a, b = find(i), find(j)
+                            if a != b:
+                                parent[a] = b
+    roots = np.array([find(i) for i in range(len(x))])
+    lowest = {}
+    for r, yy in zip(roots, y):
+        lowest[r] = min(lowest.get(r, np.inf), yy)
+    sizes = np.bincount(roots, minlength=len(x))
+    return sorted(int(sizes[r]) for r in lowest if lowest[r] > film)
 
 
 def strip(run, times, path, title, field="speed"):
@@ -166,9 +189,7 @@ def width_figure(fits, diags, summaries, path):
         ax.set_title(f"{case}: crown width (fit from 0.5 ms)")
         ax.legend(fontsize=7)
         ax.grid(alpha=0.3)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    common.save_figure(fig, path)
 
 
 def droplet_figure(diags, path):
@@ -181,9 +202,7 @@ def droplet_figure(diags, path):
     ax.set_title("Droplets shed by the crown")
     ax.legend()
     ax.grid(alpha=0.3)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    common.save_figure(fig, path)
 
 
 def sensitivity(out_root, quick, force, production):
@@ -250,6 +269,7 @@ def main():
                         "wall_time_s": s["wall_time_s"], "steps": s["steps"], "threads": s["threads"],
                         "crown_angle_from_vertical_deg": angles,
                         "droplets_max": float(np.nanmax(d["droplets"][d["t [s]"] > 0.05e-3])),
+                        "droplet_sizes_end": droplet_sizes(mirrored(runs[case].frame(), runs[case].symmetric), d0, film[case]),
                         "droplets_end": float(d["droplets"][-1]),
                         "crown_height_end_mm": float(d["crown_height [m]"][-1] * MM),
                         "fluid_past_walls_max": float(np.nanmax(d["fluid_past_walls"])),
