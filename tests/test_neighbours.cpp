@@ -94,3 +94,21 @@ TEST(Neighbours, NonFiniteAndFarParticlesAreCountedNotRead) {
   EXPECT_EQ(nl.count(1), 0u);  // NaN particle: nothing
   EXPECT_EQ(nl.count(2), 0u);
 }
+
+TEST(Neighbours, CrowdedSpotMatchesBruteForce) {
+  // 700 particles inside one cell, 300 spread around: lists complete where the per-thread
+  // room (bounded by candidate counts) is dominated by one crowded spot.
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  const CubicSpline k(0.02);
+  std::vector<double> x, y;
+  for (int i = 0; i < 700; ++i) x.push_back(0.5 + 0.01 * U(rng)), y.push_back(0.5 + 0.01 * U(rng));
+  for (int i = 0; i < 300; ++i) x.push_back(U(rng)), y.push_back(U(rng));
+  const Box box{0, 1, 0, 1};
+  CellList cl;
+  cl.build(x.data(), y.data(), x.size(), box, k.support(), 2);
+  NeighbourList nl;
+  build_neighbours(cl, k, x.data(), y.data(), x.size(), nl);
+  EXPECT_GE(nl.count(0), 700u);
+  EXPECT_EQ(listed(nl, x, y, box), brute(x, y, k.support(), box));
+}
