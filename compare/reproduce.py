@@ -226,10 +226,12 @@ def sensitivity(out_root, quick, force, production):
             s = common.run(base, out, sets + ["output.interval=2.5e-4"], force=force, quiet=False)
         entry = {"status": s["status"], "wall_time_s": s["wall_time_s"], "particles": s["particles"]["fluid"],
                  "message": s["message"], "run": os.path.relpath(out, common.ROOT)}
-        if s["status"] == "finished":
+        d = diagnostics(out)
+        if np.sum(np.isfinite(d["crown_half_width [m]"]) & (d["t [s]"] >= 0.5e-3)) >= 4:
+            # a run stopped early is fitted over the frames it wrote (entry["end_ms"] says how far)
             fits, d = crown_fits(out, 0.5e-3)
             entry.update({"half_width_fit": fits["half_width"], "droplets_end": float(d["droplets"][-1]),
-                          "height_end_mm": float(d["crown_height [m]"][-1] * MM)})
+                          "height_end_mm": float(d["crown_height [m]"][-1] * MM), "end_ms": float(d["t [s]"][-1] * 1e3)})
         res[name] = entry
         print(f"sensitivity {name}: {entry.get('half_width_fit', entry['status'])}", flush=True)
     return res
@@ -268,15 +270,16 @@ def tables_markdown(result):
     lines += [f"| {p['t_ms']:.2f} | {p['p_max_Pa'] / 1e3:.0f} | {p['where']} | {p['x_mm']:.2f} | {p['y_mm']:.2f} | "
               f"{(p.get('p_max_wall_band_Pa') or float('nan')) / 1e3:.0f} |" for p in peaks]
     if "sensitivity" in result:
-        lines += ["", "| case 2 variant | fluid particles | wall time [s] | c (half-width) | t0 [ms] | droplets at 7 ms | crown height at 7 ms [mm] |",
-                  "|---|---|---|---|---|---|---|"]
+        lines += ["", "| case 2 variant | fluid particles | wall time [s] | status | c (half-width) | t0 [ms] | droplets at the end | crown height at the end [mm] |",
+                  "|---|---|---|---|---|---|---|---|"]
         for name, e in result["sensitivity"].items():
+            status = e["status"] if e["status"] == "finished" else f"{e['status']}: {e['message']}"
             if "half_width_fit" in e:
                 f = e["half_width_fit"]
-                lines.append(f"| {name} | {e['particles']} | {e['wall_time_s']:.0f} | {f['c']:.4f} ± {f['c_std']:.4f} | "
-                             f"{f['t0_ms']:.2f} ± {f['t0_std_ms']:.2f} | {e['droplets_end']:.0f} | {e['height_end_mm']:.1f} |")
+                lines.append(f"| {name} | {e['particles']} | {e['wall_time_s']:.0f} | {status} | {f['c']:.4f} ± {f['c_std']:.4f} "
+                             f"(to {e['end_ms']:.2f} ms) | {f['t0_ms']:.2f} ± {f['t0_std_ms']:.2f} | {e['droplets_end']:.0f} | {e['height_end_mm']:.1f} |")
             else:
-                lines.append(f"| {name} | {e['particles']} | {e['wall_time_s']:.0f} | {e['status']}: {e['message']} | | | |")
+                lines.append(f"| {name} | {e['particles']} | {e['wall_time_s']:.0f} | {status} | – | – | – | – |")
     return "\n".join(lines) + "\n"
 
 
