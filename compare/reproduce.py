@@ -237,6 +237,12 @@ def sensitivity(out_root, quick, force, production):
     return res
 
 
+def shifted(t0, std=None):
+    """'t − 0.30' or 't + 0.36' (t0 in ms), with the uncertainty if given."""
+    core = f"t {'−' if t0 >= 0 else '+'} {abs(t0):.2f}"
+    return core + (f" ± {std:.2f}" if std is not None else "")
+
+
 def tables_markdown(result):
     """The paper-versus-crownsph table and the sensitivity table, as markdown."""
     c1, c2 = result["case 1"], result["case 2"]
@@ -254,9 +260,9 @@ def tables_markdown(result):
         "| claim | paper | crownsph |",
         "|---|---|---|",
         f"| crown shape | case 1 bowl, case 2 cylinder-like | wall inclination from the vertical: case 1 {ang(c1)}; case 2 {ang(c2)} |",
-        f"| crown width, case 2 | x_c = 0.0075 (t − 0.3)^½ | half-width {f2['c']:.4f} ± {f2['c_std']:.4f} (t − {f2['t0_ms']:.2f} ± {f2['t0_std_ms']:.2f})^½, "
-        f"RMS residual {f2['rms_residual_mm']:.2f} mm; full width {f2f['c']:.4f} (t − {f2f['t0_ms']:.2f})^½ |",
-        f"| crown width, case 1 | – | half-width {f1['c']:.4f} ± {f1['c_std']:.4f} (t − {f1['t0_ms']:.2f} ± {f1['t0_std_ms']:.2f})^½ |",
+        f"| crown width, case 2 | x_c = 0.0075 (t − 0.3)^½ | half-width {f2['c']:.4f} ± {f2['c_std']:.4f} ({shifted(f2['t0_ms'], f2['t0_std_ms'])})^½, "
+        f"RMS residual {f2['rms_residual_mm']:.2f} mm; full width {f2f['c']:.4f} ({shifted(f2f['t0_ms'])})^½ |",
+        f"| crown width, case 1 | – | half-width {f1['c']:.4f} ± {f1['c_std']:.4f} ({shifted(f1['t0_ms'], f1['t0_std_ms'])})^½ |",
         f"| droplets | case 1 many small, case 2 a few from the top | at the end: case 1 {c1['droplets_end']:.0f} ({big(c1, 10)} of ≥ 10 particles), "
         f"case 2 {c2['droplets_end']:.0f} ({big(c2, 10)} of ≥ 10 particles), whole domain |",
         f"| pressure after impact (case 2) | peaks briefly at the contact and near the wall | max {top['p_max_Pa'] / 1e3:.0f} kPa at t = {top['t_ms']:.2f} ms "
