@@ -43,8 +43,7 @@ def hydrostatic(quick):
     ax.set_ylabel("y [m]")
     ax.set_title("Hydrostatic tank at t = 1 s")
     ax.legend(fontsize=7)
-    fig.tight_layout()
-    fig.savefig(os.path.join(common.figures_dir(), "validation_hydrostatic.png"), dpi=120)
+    common.save_figure(fig, os.path.join(common.figures_dir(), "validation_hydrostatic.png"), dpi=120)
     return out
 
 
@@ -76,8 +75,7 @@ def dam_break(quick):
     ax.set_ylabel("Z = x_front / a")
     ax.set_title("Dam break: surge front")
     ax.legend(fontsize=7)
-    fig.tight_layout()
-    fig.savefig(os.path.join(common.figures_dir(), "validation_dam_break.png"), dpi=120)
+    common.save_figure(fig, os.path.join(common.figures_dir(), "validation_dam_break.png"), dpi=120)
     return out
 
 
@@ -134,8 +132,7 @@ def elliptical(quick):
     ax1.legend(fontsize=7)
     ax2.legend(fontsize=7)
     fig.suptitle("Elliptical drop")
-    fig.tight_layout()
-    fig.savefig(os.path.join(common.figures_dir(), "validation_elliptical_drop.png"), dpi=120)
+    common.save_figure(fig, os.path.join(common.figures_dir(), "validation_elliptical_drop.png"), dpi=120)
     return out
 
 
@@ -164,8 +161,7 @@ def square(quick):
     ax.set_ylabel("pressure inside [Pa]")
     ax.set_title("Square drop: inside pressure")
     ax.legend(fontsize=7)
-    fig.tight_layout()
-    fig.savefig(os.path.join(common.figures_dir(), "validation_square_drop.png"), dpi=120)
+    common.save_figure(fig, os.path.join(common.figures_dir(), "validation_square_drop.png"), dpi=120)
     return out
 
 
