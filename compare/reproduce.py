@@ -124,9 +124,11 @@ def strip(run, times, path, title, field="speed"):
     """Fig. 1: snapshots at the paper's times, one row each, all with the same axes."""
     d0 = float(run.attrs["d0 [m]"])
     frames = [mirrored(run.frame(time=t), run.symmetric) for t in times]
-    fluid_all = np.concatenate([f["x"][f["kind"] == 0] for f in frames])
+    film = float(run.attrs["film_top [m]"])
+    # Frame the liquid above the film (drop, crown, droplets), not the whole film.
+    raised = np.concatenate([f["x"][(f["kind"] == 0) & (f["y"] > film + 2 * d0)] for f in frames])
     ymax = max(np.percentile(f["y"][f["kind"] == 0], 99.5) for f in frames) * MM + 1
-    half = np.percentile(np.abs(fluid_all), 99.5) * MM + 1
+    half = max(np.percentile(np.abs(raised), 99.5) * MM, 2 * D * MM) + 2
     fig, axes = plt.subplots(len(times), 1, figsize=(9, 1.9 * len(times)), squeeze=False, layout="constrained")
     vmax = max(np.percentile(np.hypot(f["u"], f["v"])[f["kind"] == 0], 99) for f in frames)
     for ax, fr in zip(axes[:, 0], frames):

@@ -53,7 +53,7 @@ void build_neighbours(const CellList& cells, const CubicSpline& kernel, const do
   const double* ys = cells.sorted_y();
   // One pass over the candidates. Each thread owns a contiguous block of targets and fills its
   // block's slots densely from a start that bounds the pairs of the blocks before it (their
-  // candidate counts, which cost three subtractions per target). Each target gathers its own
+  // candidate counts, one subtraction per row of candidate cells). Each target gathers its own
   // list in cell order, so the lists, and every sum over them, do not depend on the number of
   // threads. Measured alternatives, slower on 2 threads: counting the pairs in a first pass
   // (the candidates are visited twice), per-thread buffers copied together (the copy doubles
