@@ -5,6 +5,12 @@ import os
 import subprocess
 import sys
 
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 BINARY = os.path.join(ROOT, "build", "crownsph")
 
@@ -46,8 +52,6 @@ def run(scene, out, sets=(), threads=None, force=False, quiet=True):
 def fit_sqrt(t, x):
     """Least squares of x = c (t - t0)^(1/2) over c and t0 (t0 on a grid of 1500 below min t,
     down to 3 ms before it): c [m/s^0.5], t0 [s] and the RMS residual [m]."""
-    import numpy as np
-
     best = None
     for t0 in np.linspace(min(t) - 3e-3, min(t) - 1e-6, 1500):
         s = np.sqrt(t - t0)
@@ -60,8 +64,6 @@ def fit_sqrt(t, x):
 
 def save_figure(fig, path, dpi=110):
     """tight_layout, save, close."""
-    import matplotlib.pyplot as plt
-
     fig.tight_layout()
     fig.savefig(path, dpi=dpi)
     plt.close(fig)

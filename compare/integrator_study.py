@@ -48,7 +48,6 @@ class Scene:
                              stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, check=True).stdout
         self.h = float(re.search(r"h = ([0-9.e+-]+) m", out).group(1))
         self.dt_bound = float(re.search(r"dt = ([0-9.e+-]+) s", out).group(1))  # pc's bound at C = 0.3
-        self.c = None  # [m/s], set by the caller (the scenes derive it differently)
 
     def dir(self, label):
         return os.path.join(RUNS, self.key, re.sub(r"[^A-Za-z0-9_.=-]+", "_", label))
@@ -122,11 +121,12 @@ def work_precision(st, sc, mls, tols, pc_divs):
 def stability(st, sc, ref_out, methods, iterations):
     """Largest stable Courant number C = dt c / h at a fixed step, by bisection in log C."""
     res = {}
+    c = float(Run(ref_out).attrs["c [m/s]"])  # the speed of sound the scene derived [m/s]
 
     def stable(name, sets, C):
         C = float(f"{C:.4g}")
         out = sc.dir(f"stab_{name}_C{C:g}")
-        s = common.run(sc.scene, out, sc.sets + ["physics.mls=false", f"integrator.dt={C * sc.h / sc.c}"] + sets,
+        s = common.run(sc.scene, out, sc.sets + ["physics.mls=false", f"integrator.dt={C * sc.h / c}"] + sets,
                        threads=1, force=st.force)
         ok = s["status"] == "finished" and st.error(out, ref_out)[0] < STABILITY_ERROR_BOUND
         return ok, s["rhs_evals"] / max(s["steps"], 1)
@@ -304,9 +304,7 @@ def main():
     tols = [1e-3, 1e-5, 1e-7, 1e-9] if a.quick else [1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9]
     pc_divs = [1, 2, 4] if a.quick else [1, 2, 4, 8, 16]
     ellipse = Scene("ellipse", "elliptical_drop", 0.0076, [f"resolution.d0={0.1 if a.quick else 0.05}"])
-    ellipse.c = 1400.0
     impact = Scene("impact", "paper_case2_coarse", 5e-4, [])
-    impact.c = 20 * 5.09925298  # c_over_U = 20 in the scene
     wp = {}
     for sc in (ellipse, impact):
         for mls in ((False,) if a.quick and sc is ellipse else (False, True)):

@@ -57,8 +57,9 @@ def fit_with_uncertainty(t, x, resamples=200, seed=1):
             "rms_residual_mm": r * 1e3}
 
 
-def crown_fits(run_dir, tmin):
-    d = diagnostics(run_dir)
+def crown_fits(run_dir, tmin, d=None):
+    """Fits of both widths from tmin on; `d`: the run's diagnostics when already read."""
+    d = diagnostics(run_dir) if d is None else d
     t = d["t [s]"]
     ok = np.isfinite(d["crown_half_width [m]"]) & (t >= tmin)
     return {w: fit_with_uncertainty(t[ok], d[f"crown_{w} [m]"][ok]) for w in ("half_width", "full_width")}, d
@@ -231,7 +232,7 @@ def sensitivity(out_root, quick, force, production):
         d = diagnostics(out)
         if np.sum(np.isfinite(d["crown_half_width [m]"]) & (d["t [s]"] >= 0.5e-3)) >= 4:
             # a run stopped early is fitted over the frames it wrote (entry["end_ms"] says how far)
-            fits, d = crown_fits(out, 0.5e-3)
+            fits, d = crown_fits(out, 0.5e-3, d)
             entry.update({"half_width_fit": fits["half_width"], "droplets_end": float(d["droplets"][-1]),
                           "height_end_mm": float(d["crown_height [m]"][-1] * MM), "end_ms": float(d["t [s]"][-1] * 1e3)})
         res[name] = entry
