@@ -14,6 +14,10 @@ option(CROWNSPH_WERROR "Treat compiler warnings as errors" OFF)
 option(CROWNSPH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(CROWNSPH_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(CROWNSPH_BUILD_BENCHMARKS "Build the Google Benchmark executable (bench/)" ON)
+# -march=native: the SIMD width of the machine that builds (AVX2 / AVX-512 instead of SSE2) for
+# the vectorised kernel loops. The binary then runs only on CPUs like the builder's, and
+# results differ from a portable build's in the last bits (FMA contraction).
+option(CROWNSPH_NATIVE "Optimise for the building machine's CPU (-march=native)" OFF)
 
 find_package(SUNDIALS 6.4 REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -22,6 +26,14 @@ find_package(toml11 REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS C CXX)
 
 add_compile_options(-Wall -Wextra)
+if(CROWNSPH_NATIVE)
+  include(CheckCXXCompilerFlag)
+  check_cxx_compiler_flag(-march=native CROWNSPH_HAS_MARCH_NATIVE)
+  if(NOT CROWNSPH_HAS_MARCH_NATIVE)
+    message(FATAL_ERROR "CROWNSPH_NATIVE: the compiler does not accept -march=native")
+  endif()
+  add_compile_options(-march=native)
+endif()
 if(CROWNSPH_WERROR)
   add_compile_options(-Werror)
 endif()

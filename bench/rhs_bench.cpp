@@ -6,11 +6,20 @@
 //
 // Scenes: the DualSPHysics-like dam break (1 m x 2 m column in a 4 m x 3 m tank; pressure,
 // artificial viscosity alpha = 0.02 and continuity only) at d0 = 0.01 and 0.005, and the
-// paper's case 2 with all its terms, all at their initial state.
+// paper's case 2 with all its terms, all at their initial state. `scaling/` evaluates the
+// same dam break from 5 000 to 1 000 000 fluid particles on 2 threads. Each scene is set up
+// the first time a benchmark needs it, and its resident memory growth is reported as
+// bytes/particle (fluid and wall); a step benchmark reports the integrator's own growth.
 #include <benchmark/benchmark.h>
 #include <omp.h>
+#include <unistd.h>
 
+#include <algorithm>
+#include <fstream>
+#include <map>
 #include <memory>
+#include <numeric>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -28,22 +37,63 @@ struct Setup {
   Layout layout;
   std::unique_ptr<RightHandSide> f;
   std::vector<double> y, yd;
+  double bytes_per_particle = 0;  // resident memory added by the setup, per fluid + wall particle
 };
+
+// Resident set size of this process [bytes].
+double resident_bytes() {
+  std::ifstream statm("/proc/self/statm");
+  double pages = 0, resident = 0;
+  statm >> pages >> resident;
+  return resident * static_cast<double>(sysconf(_SC_PAGESIZE));
+}
 
 const std::vector<std::string> kDamBreakLikeForLike{
     "physics.viscosity=false", "physics.surface_tension=false", "physics.xsph=false",
     "physics.mls=false",       "physics.gravity=true",          "physics.alpha_pi=0.02",
     "physics.beta_pi=0.0"};
 
-std::shared_ptr<Setup> make(const std::string& name, std::vector<std::string> sets) {
+// The fluid particles in a random order (fixed seed): the memory order a long run drifts
+// towards as the flow mixes particles that started side by side on the lattice.
+void shuffle_fluid(FluidSet& f) {
+  std::vector<std::size_t> perm(f.size());
+  std::iota(perm.begin(), perm.end(), 0);
+  std::shuffle(perm.begin(), perm.end(), std::mt19937_64(12345));
+  for (auto* a : {&f.x, &f.y, &f.u, &f.v, &f.rho}) {
+    std::vector<double> b(a->size());
+    for (std::size_t k = 0; k < perm.size(); ++k) b[k] = (*a)[perm[k]];
+    *a = std::move(b);
+  }
+}
+
+std::shared_ptr<Setup> make(const std::string& name, std::vector<std::string> sets, bool shuffled) {
+  const double rss0 = resident_bytes();
   auto s = std::make_shared<Setup>();
   s->scene = load_scene(std::string(CROWNSPH_SOURCE_DIR) + "/cases/" + name + ".toml", sets);
   s->layout = make_layout(s->scene);
+  if (shuffled) shuffle_fluid(s->layout.fluid);
   s->f = std::make_unique<RightHandSide>(model_params(s->scene, s->layout), s->layout);
   s->y.resize(s->f->state_size());
   s->yd.resize(s->f->state_size());
   pack_initial_state(s->layout.fluid, s->y.data());
   s->f->evaluate(0, s->y.data(), s->yd.data());  // warm up: allocation, first touch
+  s->bytes_per_particle = (resident_bytes() - rss0) /
+                          static_cast<double>(s->layout.fluid.size() + s->layout.walls.size());
+  return s;
+}
+
+struct Case {
+  std::string label, scene;
+  std::vector<std::string> sets;
+  bool shuffled = false;
+};
+
+// Scenes are built on first use and kept (so that a filtered run builds only what it needs,
+// and no setup's memory is freed and reused under the next one's measurement).
+std::shared_ptr<Setup> setup_of(const Case& c) {
+  static std::map<std::string, std::shared_ptr<Setup>> cache;
+  auto& s = cache[c.label];
+  if (!s) s = make(c.scene, c.sets, c.shuffled);
   return s;
 }
 
@@ -54,9 +104,11 @@ void report(benchmark::State& st, const Setup& s, double seconds_per_iter) {
   st.counters["pairs/particle"] = pairs / static_cast<double>(s.f->particles().targets());
   st.counters["ns/particle"] = 1e9 * seconds_per_iter / nf;
   st.counters["ns/pair"] = 1e9 * seconds_per_iter / pairs;
+  st.counters["bytes/particle"] = s.bytes_per_particle;
 }
 
-void bench_rhs(benchmark::State& st, std::shared_ptr<Setup> s, int threads) {
+void bench_rhs(benchmark::State& st, const Case& c, int threads) {
+  const auto s = setup_of(c);
   omp_set_num_threads(threads);
   s->f->evaluate(0, s->y.data(), s->yd.data());
   const PassStats before = s->f->stats();
@@ -98,8 +150,10 @@ OdeProblem problem(Setup& s) {
   return pb;
 }
 
-void bench_step(benchmark::State& st, std::shared_ptr<Setup> s, int threads, std::string method) {
+void bench_step(benchmark::State& st, const Case& c, int threads, std::string method) {
+  const auto s = setup_of(c);
   omp_set_num_threads(threads);
+  const double rss0 = resident_bytes();
   std::unique_ptr<Integrator> in;
   const double dt = s->f->bounds(0.3, 0.25, 0.125, 0.25).min();
   if (method == "pc") {
@@ -123,32 +177,38 @@ void bench_step(benchmark::State& st, std::shared_ptr<Setup> s, int threads, std
     steps0 += in->stats().steps - before;
   }
   report(st, *s, total / static_cast<double>(steps0));
+  st.counters["integrator bytes/fluid"] =
+      (resident_bytes() - rss0) / static_cast<double>(s->layout.fluid.size());
   st.counters["evals/step"] =
       static_cast<double>(in->stats().rhs_evals) / static_cast<double>(in->stats().steps);
 }
 
 void register_all() {
-  struct Case {
-    std::string label, scene;
-    std::vector<std::string> sets;
-  };
   std::vector<Case> cases{{"dam_break_d0.01", "dam_break", kDamBreakLikeForLike},
                           {"dam_break_d0.005", "dam_break", kDamBreakLikeForLike},
                           {"paper_case2_all_terms", "paper_case2", {}}};
   cases[1].sets.push_back("resolution.d0=0.005");
+  cases.push_back({"dam_break_d0.01_shuffled", "dam_break", kDamBreakLikeForLike, true});
   for (const auto& c : cases) {
-    auto s = make(c.scene, c.sets);
     for (int threads : {1, 2}) {
       const std::string suffix = "/threads:" + std::to_string(threads);
-      benchmark::RegisterBenchmark(("rhs/" + c.label + suffix).c_str(), bench_rhs, s, threads)
+      benchmark::RegisterBenchmark(("rhs/" + c.label + suffix).c_str(), bench_rhs, c, threads)
           ->UseManualTime()
           ->Unit(benchmark::kMillisecond);
       for (const std::string m : {"pc", "erk", "cvode"})
-        benchmark::RegisterBenchmark(("step_" + m + "/" + c.label + suffix).c_str(), bench_step, s,
+        benchmark::RegisterBenchmark(("step_" + m + "/" + c.label + suffix).c_str(), bench_step, c,
                                      threads, m)
             ->UseManualTime()
             ->Unit(benchmark::kMillisecond);
     }
+  }
+  // Cost per particle against size: d0 = 0.02 ... 0.0014 m, 5 000 ... 1 020 000 fluid particles.
+  for (const char* d0 : {"0.02", "0.014", "0.01", "0.005", "0.0025", "0.0014"}) {
+    Case c{std::string("dam_break_d0=") + d0, "dam_break", kDamBreakLikeForLike};
+    c.sets.push_back(std::string("resolution.d0=") + d0);
+    benchmark::RegisterBenchmark(("scaling/" + c.label + "/threads:2").c_str(), bench_rhs, c, 2)
+        ->UseManualTime()
+        ->Unit(benchmark::kMillisecond);
   }
 }
 

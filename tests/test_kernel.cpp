@@ -37,3 +37,17 @@ TEST(Kernel, ContinuousAtQOneAndZeroAtSupport) {
   EXPECT_EQ(k.f(2.0), 0.0);
   EXPECT_NEAR(k.w(2.0 - 1e-4), 0.0, 1e-12);
 }
+
+TEST(Kernel, BranchFreeFormMatchesThePiecewiseOne) {
+  // The neighbour build's w_and_f_inside evaluates both pieces and selects one; it must give
+  // w() and f() on the whole support, r = 0 and both sides of q = 1 included. Same operations
+  // in the same order, so equal to a few ulp (FMA contraction may differ between the two).
+  const CubicSpline k(0.7);
+  for (int s = 0; s < 2000; ++s) {
+    const double r = k.support() * s / 2000.0;
+    double w, f;
+    k.w_and_f_inside(r, w, f);
+    EXPECT_DOUBLE_EQ(w, k.w(r)) << "r = " << r;
+    EXPECT_DOUBLE_EQ(f, k.f(r)) << "r = " << r;
+  }
+}

@@ -1,5 +1,6 @@
 #pragma once
 // The 2D cubic-spline kernel of MODEL.md section 2 (with the corrected (2 - q)^3/6 branch).
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -8,7 +9,12 @@ namespace crownsph {
 class CubicSpline {
  public:
   explicit CubicSpline(double h)
-      : h_(h), inv_h_(1.0 / h), norm_(15.0 / (7.0 * std::numbers::pi * h * h)) {}
+      : h_(h),
+        inv_h_(1.0 / h),
+        norm_(15.0 / (7.0 * std::numbers::pi * h * h)),
+        norm6_(norm_ / 6.0),
+        f_in_(norm_ * inv_h_ * inv_h_),
+        f_out_(-0.5 * norm_ * inv_h_) {}
 
   double h() const { return h_; }
   double support() const { return 2.0 * h_; }
@@ -19,44 +25,43 @@ class CubicSpline {
     if (q < 1.0) return norm_ * (2.0 / 3.0 - q * q + 0.5 * q * q * q);
     if (q < 2.0) {
       const double t = 2.0 - q;
-      return norm_ * t * t * t / 6.0;
+      return norm6_ * t * t * t;  // a multiplication: a division per pair costs ~10 %
     }
     return 0.0;
   }
 
-  // W(r) and F(r) together, sharing q (the neighbour build needs both for every pair).
-  void w_and_f(double r, double& w, double& f) const {
-    const double q = r * inv_h_;
-    if (q < 1.0) {
-      w = norm_ * (2.0 / 3.0 - q * q + 0.5 * q * q * q);
-      f = norm_ * (-2.0 + 1.5 * q) * inv_h_ * inv_h_;
-    } else if (q < 2.0) {
-      const double t = 2.0 - q;
-      w = norm_ * t * t * t / 6.0;
-      f = -0.5 * norm_ * t * t * inv_h_ / r;
-    } else {
-      w = f = 0.0;
-    }
+  // W(r) and F(r) together for 0 <= r < 2h, the same values as w() and f(), without a branch:
+  // both pieces are computed and one is selected, so that a loop over pairs vectorises (the
+  // neighbour build: the q < 1 test is a coin toss that a branch predictor loses).
+  void w_and_f_inside(double r, double& w, double& f) const {
+    const double q = r * inv_h_, t = 2.0 - q;
+    const double w_in = norm_ * (2.0 / 3.0 - q * q + 0.5 * q * q * q);
+    const double f_in = f_in_ * (-2.0 + 1.5 * q);
+    const double w_out = norm6_ * t * t * t;
+    const double f_out = f_out_ * t * t / std::max(r, h_);  // r >= h where selected
+    w = q < 1.0 ? w_in : w_out;
+    f = q < 1.0 ? f_in : f_out;
   }
 
   // F(r) = (dW/dr)/r, so that grad_i W_ij = F(|r_ij|) * r_ij. Finite at r -> 0 (F -> -2 norm/h^2).
   double f(double r) const {
     const double q = r * inv_h_;
-    double dwdq;
     if (q < 1.0) {
       // dW/dq / q = norm (-2 + 1.5 q): no division by a small q.
-      return norm_ * (-2.0 + 1.5 * q) * inv_h_ * inv_h_;
+      return f_in_ * (-2.0 + 1.5 * q);
     }
     if (q < 2.0) {
       const double t = 2.0 - q;
-      dwdq = -0.5 * norm_ * t * t;
-      return dwdq * inv_h_ / r;
+      return f_out_ * t * t / r;
     }
     return 0.0;
   }
 
  private:
   double h_, inv_h_, norm_;
+  double norm6_;  // norm / 6
+  double f_in_;   // norm / h^2: F = f_in (1.5 q - 2) for q < 1
+  double f_out_;  // -norm / (2 h): F = f_out (2 - q)^2 / r for 1 <= q < 2
 };
 
 }  // namespace crownsph

@@ -68,11 +68,13 @@ class CellList {
 // Neighbours j of each target i (targets are particles 0..n_targets-1) with |r_ij| < 2h,
 // self included, at slots [first[i], last[i]). The slots of consecutive targets are
 // contiguous within each thread's block of targets; between blocks there is unused room.
-// Pair data: W_ij and grad_i W_ij = F(r) r_ij.
+// Pair data: W_ij and F(r_ij), from which a pass forms grad_i W_ij = F r_ij with the
+// r_ij = r_i - r_j it reads anyway (20 bytes a pair instead of 28: the lists are written and
+// read at the memory's speed, docs/performance.md).
 struct NeighbourList {
   std::vector<std::uint32_t> first, last;  // n_targets each
   std::vector<std::uint32_t> j;
-  std::vector<double> w, gx, gy;
+  std::vector<double> w, f;
   std::size_t n_pairs = 0;
   std::vector<std::size_t> block_start;  // scratch of the build: each thread's first slot
   std::size_t pairs() const { return n_pairs; }

@@ -28,7 +28,8 @@ struct ModelParams {
   double h, d0;
   double surface_scale;  // multiplies |n| in the surface stress: 1, or 1/(band integral)
   bool pressure, viscosity, artificial_viscosity, surface_tension, gravity_on, xsph, mls;
-  bool surface_csf;  // curvature form instead of the stress form (7)
+  bool surface_csf;   // curvature form instead of the stress form (7)
+  bool wall_tension;  // wall particles may take negative pressure (MODEL.md: yes)
   double p_of_rho(double rho) const { return c * c * (rho - rho0); }  // (1)
   double rho_of_p(double p) const { return rho0 + p / (c * c); }      // inverse of (1)
 };

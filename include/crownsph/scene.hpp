@@ -46,7 +46,10 @@ struct DomainSpec {
 struct PhysicsSpec {
   bool pressure = true, viscosity = true, artificial_viscosity = true, surface_tension = true,
        gravity = true, xsph = true, mls = true;
-  int mls_every = 20;                    // steps between MLS re-initialisations (10)
+  int mls_every = 20;  // steps between MLS re-initialisations (10)
+  // Wall particles take the (possibly negative) pressure of section 3 (MODEL.md: yes). False
+  // clamps it at zero, so that a wall never pulls fluid under tension into itself.
+  bool wall_tension = true;
   double deviatoric = 1.0 / 3.0;         // trace factor of the strain rate: 1/3 (paper) or 1/2
   double alpha_pi = 1.0, beta_pi = 1.0;  // artificial viscosity (6)
   double xsph_epsilon = 0.5;             // XSPH (9)

@@ -14,6 +14,8 @@ class ProgressDisplay {
   bool tty_;
   double last_print_ = -1e9;
   bool printed_ = false;
+  bool started_ = false;
+  Progress start_{};
 };
 
 }  // namespace crownsph::cli

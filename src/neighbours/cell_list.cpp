@@ -7,8 +7,8 @@
 
 namespace crownsph {
 
-void CellList::build(const double* x, const double* y, std::size_t n, const Box& box,
-                     double reach, int split) {
+void CellList::build(const double* x, const double* y, std::size_t n, const Box& box, double reach,
+                     int split) {
   box_ = box;
   split_ = split;
   inv_cell_ = split / reach;
@@ -70,9 +70,8 @@ void build_neighbours(const CellList& cells, const CubicSpline& kernel, const do
     out.block_start.assign(T + 1, 0);  // capacity kept: no allocation once warm
     std::size_t candidates = 0;
     for (std::size_t i = i0; i < i1; ++i)
-      cells.for_each_candidate_range(x[i], y[i], [&](std::uint32_t k0, std::uint32_t k1) {
-        candidates += k1 - k0;
-      });
+      cells.for_each_candidate_range(
+          x[i], y[i], [&](std::uint32_t k0, std::uint32_t k1) { candidates += k1 - k0; });
     out.block_start[t + 1] = candidates;
 #pragma omp barrier
 #pragma omp single
@@ -82,8 +81,7 @@ void build_neighbours(const CellList& cells, const CubicSpline& kernel, const do
       if (out.j.size() < room) {  // grows only: no allocation once warm
         out.j.resize(room);
         out.w.resize(room);
-        out.gx.resize(room);
-        out.gy.resize(room);
+        out.f.resize(room);
       }
     }
     std::size_t q = out.block_start[t];
@@ -95,11 +93,10 @@ void build_neighbours(const CellList& cells, const CubicSpline& kernel, const do
           const double dx = xi - xs[k], dy = yi - ys[k], r2 = dx * dx + dy * dy;
           if (r2 >= r2max) continue;
           double w, f;
-          kernel.w_and_f(std::sqrt(r2), w, f);
+          kernel.w_and_f_inside(std::sqrt(r2), w, f);
           out.j[q] = cells.sorted(k);
           out.w[q] = w;
-          out.gx[q] = f * dx;
-          out.gy[q] = f * dy;
+          out.f[q] = f;
           ++q;
         }
       });

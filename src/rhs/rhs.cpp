@@ -56,7 +56,8 @@ ModelParams model_params(const Scene& s, const Layout& L) {
           ph.gravity,
           ph.xsph,
           ph.mls,
-          ph.surface_form == "csf"};
+          ph.surface_form == "csf",
+          ph.wall_tension};
 }
 
 void pack_initial_state(const FluidSet& f, double* y) {

@@ -177,6 +177,7 @@ void read_physics(TableReader& t, Scene& s) {
   p.mls = t.boolean("mls", p.mls);
   p.mls_every = t.integer("mls_every", p.mls_every);
   if (p.mls_every < 1) t.fail("mls_every", "must be >= 1");
+  p.wall_tension = t.boolean("wall_tension", p.wall_tension);
   const std::string dev = t.string("deviatoric", "paper");
   one_of(t, "deviatoric", dev, {"paper", "2d"});
   p.deviatoric = dev == "paper" ? 1.0 / 3.0 : 0.5;

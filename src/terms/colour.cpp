@@ -46,12 +46,12 @@ void surface_stress_pass(ParticleArrays& P, const NeighbourList& nl, const Model
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < P.nf; ++i) {
     double nx = 0, ny = 0;
-    const double ai = P.colour[i];
+    const double ai = P.colour[i], xi = P.x[i], yi = P.y[i];
     for (std::uint32_t q = nl.first[i]; q < nl.last[i]; ++q) {
       const std::uint32_t j = nl.j[q];
       const double s = P.vol[j] * (P.colour[j] - ai);
-      nx += s * nl.gx[q];
-      ny += s * nl.gy[q];
+      nx += s * (nl.f[q] * (xi - P.x[j]));
+      ny += s * (nl.f[q] * (yi - P.y[j]));
     }
     const double n = std::hypot(nx, ny);
     if (mp.surface_csf) {
@@ -83,10 +83,12 @@ void curvature_pass(ParticleArrays& P, const NeighbourList& nl) {
       continue;
     }
     double div = 0, norm = 0;
+    const double xi = P.x[i], yi = P.y[i];
     for (std::uint32_t q = nl.first[i]; q < nl.last[i]; ++q) {
       const std::uint32_t j = nl.j[q];
       if (P.nmag[j] == 0.0) continue;
-      div += P.vol[j] * ((P.nx[j] - P.nx[i]) * nl.gx[q] + (P.ny[j] - P.ny[i]) * nl.gy[q]);
+      const double gx = nl.f[q] * (xi - P.x[j]), gy = nl.f[q] * (yi - P.y[j]);
+      div += P.vol[j] * ((P.nx[j] - P.nx[i]) * gx + (P.ny[j] - P.ny[i]) * gy);
       norm += P.vol[j] * nl.w[q];
     }
     P.kappa[i] = norm > 0 ? -div / norm : 0.0;

@@ -38,9 +38,9 @@ ForceInfo force_kernel(const ParticleArrays& P, const NeighbourList& nl, const M
     double ax = 0, ay = 0, cont = 0, xu = 0, xv = 0;
     for (std::uint32_t q = nl.first[i]; q < nl.last[i]; ++q) {
       const std::uint32_t j = nl.j[q];
-      const double gx = nl.gx[q], gyw = nl.gy[q], mj = P.m[j], rj = P.rho[j];
-      const double uij = ui - P.u[j], vij = vi - P.v[j];
       const double xij = xi - P.x[j], yij = yi - P.y[j];
+      const double gx = nl.f[q] * xij, gyw = nl.f[q] * yij, mj = P.m[j], rj = P.rho[j];
+      const double uij = ui - P.u[j], vij = vi - P.v[j];
       cont += P.vol[j] * (uij * gx + vij * gyw);  // (4)
       const double inv_rj2 = 1.0 / (rj * rj);
       double iso = 0.0;  // coefficient of I in (8)

@@ -1,6 +1,7 @@
 // MODEL.md section 3: R- and I-particle values from the fluid, every evaluation.
 #include "crownsph/walls.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace crownsph {
@@ -65,6 +66,9 @@ void update_walls(ParticleArrays& P, const WallSet& walls, const NeighbourList& 
     P.v[i] = s.v + a * (0.0 - s.v);
   }
   for (std::size_t i = nf; i < nf + nw; ++i) {
+    // Without wall tension a wall pushes and never pulls: under tension (p < 0) the fluid
+    // next to it is otherwise drawn into the fixed wall lattice (docs/reproduction.md, case 1).
+    if (!mp.wall_tension) P.p[i] = std::max(P.p[i], 0.0);
     P.rho[i] = mp.rho_of_p(P.p[i]);
     P.vol[i] = P.m[i] / P.rho[i];
   }
