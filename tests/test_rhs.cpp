@@ -162,3 +162,79 @@ y_max = 0.01
   // Same sums in another order: equal to rounding relative to the largest derivative.
   EXPECT_LT(worst / scale, 1e-11);
 }
+
+TEST(Rhs, WallWithoutTensionPushesAndNeverPulls) {
+  // A block on a bottom wall, uniformly under tension (rho = rho0 (1 - 1e-3), so
+  // p = -c^2 rho0 1e-3 = -400 Pa everywhere), its first row moved 0.2 d0 towards the wall.
+  // With MODEL.md's walls (wall_tension = true) the wall particles take the negative pressure
+  // too, and the row, now nearer the wall than the fluid, is pulled further in: the wall is
+  // unstable under tension (how case 1's particles crossed it). With wall_tension = false the
+  // wall particles are clamped at p = 0 and the row is pulled back by the fluid above it.
+  // No gravity, no viscosity: pressure only.
+  const std::string scene = R"([fluid]
+rho0 = 1000.0
+mu = 0.0
+c = 20.0
+[[block]]
+corner = [0.0, 0.0]
+size = [0.02, 0.01]
+hydrostatic = false
+[domain]
+x_min = 0.0
+x_max = 0.02
+y_max = 0.02
+walls = ["bottom"]
+[resolution]
+d0 = 5e-4
+[physics]
+gravity = false
+surface_tension = false
+xsph = false
+alpha_pi = 0.0
+beta_pi = 0.0
+[output]
+end_time = 1e-3
+)";
+  for (bool tension : {true, false}) {
+    const Scene s =
+        load_scene_text(scene, "tension.toml",
+                        {std::string("physics.wall_tension=") + (tension ? "true" : "false")});
+    const Layout L = make_layout(s);
+    RightHandSide f(model_params(s, L), L);
+    const std::size_t n = L.fluid.size();
+    std::vector<double> y(f.state_size()), yd(f.state_size());
+    pack_initial_state(L.fluid, y.data());
+    for (std::size_t i = 0; i < n; ++i) {
+      y[4 * n + i] = 1000.0 * (1.0 - 1e-3);
+      if (std::abs(y[n + i] - L.d0) < 0.1 * L.d0) y[n + i] -= 0.2 * L.d0;
+    }
+    f.evaluate(0, y.data(), yd.data());
+    const ParticleArrays& P = f.particles();
+    double p_min = 0, p_max = -1e9;
+    for (std::size_t k = n; k < n + P.nw; ++k) {
+      p_min = std::min(p_min, P.p[k]);
+      p_max = std::max(p_max, P.p[k]);
+    }
+    // First fluid row (y = d0), away from the side edges of the block.
+    double ay = 0;
+    int rows = 0;
+    for (std::size_t i = 0; i < n; ++i)
+      if (std::abs(y[n + i] - 0.8 * L.d0) < 0.1 * L.d0 && y[i] > 4 * L.h && y[i] < 0.02 - 4 * L.h) {
+        ay += yd[3 * n + i];
+        ++rows;
+      }
+    ASSERT_GT(rows, 10);
+    ay /= rows;
+    // Scale of the accelerations: |p| / (rho0 d0) = 800 m/s^2; measured -162 and +199 m/s^2.
+    // In the undisplaced state both are zero to rounding, so 5 % of the scale is a clear sign.
+    const double scale = 400.0 / (1000.0 * L.d0);
+    if (tension) {
+      EXPECT_NEAR(p_min, -400.0, 1e-6);  // Shepard and extrapolation of a uniform -400 Pa
+      EXPECT_LT(ay, -0.05 * scale) << "pulled further into the wall";
+    } else {
+      EXPECT_EQ(p_min, 0.0);  // clamped
+      EXPECT_EQ(p_max, 0.0);
+      EXPECT_GT(ay, 0.05 * scale) << "pulled back by the fluid above";
+    }
+  }
+}
