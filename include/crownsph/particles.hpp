@@ -17,6 +17,7 @@ struct ParticleArrays {
   std::vector<double> sxx, sxy, syy;        // surface stress phi (7)
   std::vector<double> nx, ny, nmag, kappa;  // unit normal, scaled |n|, curvature (csf form)
   std::vector<double> txx, txy, tyy;        // viscous stress tau = 2 mu eps
+  std::vector<double> inv_rho2, p_rho2;     // 1 / rho^2 and p / rho^2, per particle for (8)
   std::size_t size() const { return nf + nw + ng; }
   std::size_t targets() const { return nf + nw; }  // particles that own a neighbour list
 };

@@ -77,8 +77,9 @@ RightHandSide::RightHandSide(const ModelParams& params, const Layout& layout)
   const std::size_t base = nf_ + P_.nw;
   // Room for the largest possible ghost set (every particle mirrored): no allocation later.
   const std::size_t cap = layout.symmetry_plane ? 2 * base : base;
-  for (auto* a : {&P_.x, &P_.y, &P_.u, &P_.v, &P_.rho, &P_.p, &P_.m, &P_.vol, &P_.colour, &P_.sxx,
-                  &P_.sxy, &P_.syy, &P_.txx, &P_.txy, &P_.tyy, &P_.nx, &P_.ny, &P_.nmag, &P_.kappa})
+  for (auto* a : {&P_.x,   &P_.y,      &P_.u,   &P_.v,    &P_.rho,   &P_.p,        &P_.m,
+                  &P_.vol, &P_.colour, &P_.sxx, &P_.sxy,  &P_.syy,   &P_.txx,      &P_.txy,
+                  &P_.tyy, &P_.nx,     &P_.ny,  &P_.nmag, &P_.kappa, &P_.inv_rho2, &P_.p_rho2})
     a->assign(cap, 0.0);
   P_.kind.assign(cap, Kind::Fluid);
   P_.ghost_source.reserve(base);
@@ -165,6 +166,7 @@ void RightHandSide::evaluate(double /*t*/, const double* y, double* ydot) {
     mirror_viscous_stress(P_);
   }
   PassTimer t(stats_, kPassForces);
+  pressure_factors(P_);
   info_ = force_pass(P_, nl_, mp_, ydot);
   ++evaluations_;
 }

@@ -9,6 +9,15 @@
 
 namespace crownsph {
 
+void pressure_factors(ParticleArrays& P) {
+  const std::size_t n = P.size();
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    P.inv_rho2[i] = 1.0 / (P.rho[i] * P.rho[i]);
+    P.p_rho2[i] = P.p[i] * P.inv_rho2[i];
+  }
+}
+
 namespace {
 
 constexpr unsigned kPressure = 1, kViscous = 2, kArtVisc = 4, kSurface = 8, kXsph = 16;
@@ -27,8 +36,8 @@ ForceInfo force_kernel(const ParticleArrays& P, const NeighbourList& nl, const M
 #pragma omp parallel for schedule(static) reduction(max : max_phi, max_acc)
   for (std::size_t i = 0; i < nf; ++i) {
     const double xi = P.x[i], yi = P.y[i], ui = P.u[i], vi = P.v[i], ri = P.rho[i];
-    const double inv_ri2 = 1.0 / (ri * ri);
-    const double pi = P.p[i] * inv_ri2;
+    const double inv_ri2 = P.inv_rho2[i];
+    const double pi = P.p_rho2[i];
     double txxi = 0, txyi = 0, tyyi = 0;
     if constexpr ((Mask & kViscous) != 0)
       txxi = P.txx[i] * inv_ri2, txyi = P.txy[i] * inv_ri2, tyyi = P.tyy[i] * inv_ri2;
@@ -42,12 +51,12 @@ ForceInfo force_kernel(const ParticleArrays& P, const NeighbourList& nl, const M
       const double gx = nl.f[q] * xij, gyw = nl.f[q] * yij, mj = P.m[j], rj = P.rho[j];
       const double uij = ui - P.u[j], vij = vi - P.v[j];
       cont += P.vol[j] * (uij * gx + vij * gyw);  // (4)
-      const double inv_rj2 = 1.0 / (rj * rj);
+      const double inv_rj2 = P.inv_rho2[j];
       double iso = 0.0;  // coefficient of I in (8)
-      if constexpr ((Mask & kPressure) != 0) iso -= pi + P.p[j] * inv_rj2;
+      if constexpr ((Mask & kPressure) != 0) iso -= pi + P.p_rho2[j];
       const double ur = uij * xij + vij * yij;
-      const double phi = h * ur / (xij * xij + yij * yij + eta2);  // (6)
-      if (ur < 0) {
+      if (ur < 0) {  // approaching: phi and Pi_ij (6), divisions only here
+        const double phi = h * ur / (xij * xij + yij * yij + eta2);
         max_phi = std::max(max_phi, -phi);
         if constexpr ((Mask & kArtVisc) != 0) {
           const double rbar = 0.5 * (ri + rj);  // c_i = c_j = c
