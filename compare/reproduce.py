@@ -270,7 +270,8 @@ def tables_markdown(result):
         f"case 2 {c2['droplets_end']:.0f} ({big(c2, 10)} of ≥ 10 particles), whole domain |",
         f"| pressure after impact (case 2) | peaks briefly at the contact and near the wall | max {top['p_max_Pa'] / 1e3:.0f} kPa at t = {top['t_ms']:.2f} ms "
         f"({top['where']}, y = {top['y_mm']:.2f} mm); water hammer ρcU = {c2['water_hammer_Pa'] / 1e3:.0f} kPa, ρU²/2 = {c2['stagnation_Pa'] / 1e3:.1f} kPa |",
-        f"| wall penetration | none | fluid particles past a wall, max over all frames: case 1 {c1['fluid_past_walls_max']:.0f}, case 2 {c2['fluid_past_walls_max']:.0f} |",
+        f"| wall penetration | none | fluid particles past a wall, max over all frames: case 1 {c1['fluid_past_walls_max']:.0f}, case 2 {c2['fluid_past_walls_max']:.0f}; "
+        f"closest approach to the bottom wall over all frames: case 1 {c1['bottom_clearance_min_d0']:.2f} d0, case 2 {c2['bottom_clearance_min_d0']:.2f} d0 |",
         f"| mass | – | relative change: case 1 {c1['mass_drift_rel']:.1e}, case 2 {c2['mass_drift_rel']:.1e} |",
         "",
         "| t [ms] | max p [kPa] | where | \\|x\\| [mm] | y [mm] | max p within H/4 of the wall [kPa] |",
@@ -290,6 +291,18 @@ def tables_markdown(result):
             else:
                 lines.append(f"| {name} | {e['particles']} | {e['wall_time_s']:.0f} | {status} | – | – | – | – |")
     return "\n".join(lines) + "\n"
+
+
+def bottom_clearance(run, d0):
+    """Smallest height of a fluid particle above the bottom wall line, over all frames [d0].
+    The first fluid row starts at 1 d0; below 0 a particle is inside the wall."""
+    lowest, y_wall = [], None
+    for k in range(len(run.files)):
+        f = run.frame(index=k)
+        if y_wall is None:
+            y_wall = f["y"][f["kind"] == 1].min()  # the R row lies on the bottom wall line
+        lowest.append(f["y"][f["kind"] == 0].min())
+    return float((min(lowest) - y_wall) / d0)
 
 
 def main():
@@ -332,6 +345,7 @@ def main():
                         "droplets_end": float(d["droplets"][-1]),
                         "crown_height_end_mm": float(d["crown_height [m]"][-1] * MM),
                         "fluid_past_walls_max": float(np.nanmax(d["fluid_past_walls"])),
+                        "bottom_clearance_min_d0": bottom_clearance(runs[case], d0),
                         "mass_drift_rel": float(abs(d["mass [kg/m]"][-1] / d["mass [kg/m]"][0] - 1)),
                         "water_hammer_Pa": float(runs[case].attrs["rho0 [kg/m^3]"] * runs[case].attrs["c [m/s]"] * U),
                         "stagnation_Pa": float(0.5 * runs[case].attrs["rho0 [kg/m^3]"] * U * U)}
