@@ -14,10 +14,11 @@ option(CROWNSPH_WERROR "Treat compiler warnings as errors" OFF)
 option(CROWNSPH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(CROWNSPH_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(CROWNSPH_BUILD_BENCHMARKS "Build the Google Benchmark executable (bench/)" ON)
-# -march=native: the SIMD width of the machine that builds (AVX2 / AVX-512 instead of SSE2) for
-# the vectorised kernel loops. The binary then runs only on CPUs like the builder's, and
-# results differ from a portable build's in the last bits (FMA contraction).
-option(CROWNSPH_NATIVE "Optimise for the building machine's CPU (-march=native)" OFF)
+# -march=native: the instruction set of the machine that builds (AVX2 / AVX-512, FMA instead of
+# SSE2): 7.5 % off the right-hand side on 2 threads (docs/performance.md). The binary then runs
+# only on CPUs like the builder's, and its results differ from a portable build's
+# (-DCROWNSPH_NATIVE=OFF) in the last bits (FMA contraction).
+option(CROWNSPH_NATIVE "Optimise for the building machine's CPU (-march=native)" ON)
 
 find_package(SUNDIALS 6.4 REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)

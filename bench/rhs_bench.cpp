@@ -11,6 +11,7 @@
 // the first time a benchmark needs it, and its resident memory growth is reported as
 // bytes/particle (fluid and wall); a step benchmark reports the integrator's own growth.
 #include <benchmark/benchmark.h>
+#include <malloc.h>
 #include <omp.h>
 #include <unistd.h>
 
@@ -215,6 +216,10 @@ void register_all() {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Every allocation above 64 kB gets its own pages and returns them when freed, so that the
+  // resident-memory growth of a setup or an integrator is its own, not a reuse of freed heap
+  // (glibc's default threshold adapts upwards after a free and would hide repeated setups).
+  mallopt(M_MMAP_THRESHOLD, 64 * 1024);
   benchmark::Initialize(&argc, argv);
   register_all();
   benchmark::RunSpecifiedBenchmarks();
