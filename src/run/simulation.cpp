@@ -216,16 +216,17 @@ RunResult Simulation::run(const RunOptions& opt) {
 double estimate_memory_bytes(const Scene& s, const Layout& L) {
   const double nf = static_cast<double>(L.fluid.size()), nw = static_cast<double>(L.walls.size());
   const double all = (nf + nw) * (L.symmetry_plane ? 2.0 : 1.0);
-  const double arrays = all * (19 * 8 + 1) + (nf + nw) * 12;  // ParticleArrays, cell list
+  const double arrays = all * (21 * 8 + 1) + (nf + nw) * 12;  // ParticleArrays, cell list
   // NeighbourList: room for every candidate of the 5 x 5 cells of size h, 25 (h/d0)^2 per
-  // particle (about twice the pairs), 28 bytes each.
+  // particle (about twice the pairs), 20 bytes each (j, W, F).
   const double hd = L.h / L.d0;
-  const double pairs = (nf + nw) * 25 * hd * hd * (4 + 3 * 8);
+  const double pairs = (nf + nw) * 25 * hd * hd * (4 + 2 * 8);
   const double layout = nf * 5 * 8 + nw * (6 * 8 + 5);
-  // State-sized vectors: pc 3 (y, y_half, f); ERK ~ stages + 4; CVODE Adams up to q + 6.
-  const double vectors = s.integrator.method == "pc"           ? 3
-                         : s.integrator.method == "arkode-erk" ? 17
-                                                               : 18;
+  // State-sized vectors, as measured (docs/performance.md): pc 4, ERK (Dormand-Prince) 15,
+  // CVODE Adams 16.
+  const double vectors = s.integrator.method == "pc"           ? 4
+                         : s.integrator.method == "arkode-erk" ? 15
+                                                               : 16;
   return arrays + pairs + layout + vectors * 5 * 8 * nf + 64e6;  // + libraries, buffers
 }
 
