@@ -25,14 +25,14 @@ class CubicSpline {
     if (q < 1.0) return norm_ * (2.0 / 3.0 - q * q + 0.5 * q * q * q);
     if (q < 2.0) {
       const double t = 2.0 - q;
-      return norm6_ * t * t * t;  // a multiplication: a division per pair costs ~10 %
+      return norm6_ * t * t * t;  // norm/6 precomputed: no division per pair
     }
     return 0.0;
   }
 
   // W(r) and F(r) together for 0 <= r < 2h, the same values as w() and f(), without a branch:
-  // both pieces are computed and one is selected, so that a loop over pairs vectorises (the
-  // neighbour build: the q < 1 test is a coin toss that a branch predictor loses).
+  // both pieces are computed and one is selected (in the neighbour build the q < 1 test is a
+  // coin toss that a branch predictor loses; measured faster, docs/performance.md).
   void w_and_f_inside(double r, double& w, double& f) const {
     const double q = r * inv_h_, t = 2.0 - q;
     const double w_in = norm_ * (2.0 / 3.0 - q * q + 0.5 * q * q * q);

@@ -69,8 +69,7 @@ class CellList {
 // self included, at slots [first[i], last[i]). The slots of consecutive targets are
 // contiguous within each thread's block of targets; between blocks there is unused room.
 // Pair data: W_ij and F(r_ij), from which a pass forms grad_i W_ij = F r_ij with the
-// r_ij = r_i - r_j it reads anyway (20 bytes a pair instead of 28: the lists are written and
-// read at the memory's speed, docs/performance.md).
+// r_ij = r_i - r_j it reads anyway (20 bytes a pair instead of 28; docs/performance.md).
 struct NeighbourList {
   std::vector<std::uint32_t> first, last;  // n_targets each
   std::vector<std::uint32_t> j;

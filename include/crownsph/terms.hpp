@@ -33,11 +33,11 @@ struct ForceInfo {
   double max_accel = 0.0;  // max |du/dt| [m/s^2]
 };
 
-// Continuity (4), momentum (8) with the enabled terms, and XSPH (9): writes dy/dt of the
-// fluid particles in the state layout (x, y, u, v, rho blocks of nf).
 // 1/rho^2 and p/rho^2 of every particle, once, instead of a division per pair in (8).
 void pressure_factors(ParticleArrays& P);
 
+// Continuity (4), momentum (8) with the enabled terms, and XSPH (9): writes dy/dt of the
+// fluid particles in the state layout (x, y, u, v, rho blocks of nf). Needs pressure_factors.
 ForceInfo force_pass(const ParticleArrays& P, const NeighbourList& nl, const ModelParams& mp,
                      double* ydot);
 
