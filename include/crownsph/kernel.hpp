@@ -22,11 +22,8 @@ class CubicSpline {
   // W(r) for r = |r_ij| >= 0.
   double w(double r) const {
     const double q = r * inv_h_;
-    if (q < 1.0) return norm_ * (2.0 / 3.0 - q * q + 0.5 * q * q * q);
-    if (q < 2.0) {
-      const double t = 2.0 - q;
-      return norm6_ * t * t * t;  // norm/6 precomputed: no division per pair
-    }
+    if (q < 1.0) return w_in(q);
+    if (q < 2.0) return w_out(2.0 - q);
     return 0.0;
   }
 
@@ -35,29 +32,28 @@ class CubicSpline {
   // coin toss that a branch predictor loses; measured faster, docs/performance.md).
   void w_and_f_inside(double r, double& w, double& f) const {
     const double q = r * inv_h_, t = 2.0 - q;
-    const double w_in = norm_ * (2.0 / 3.0 - q * q + 0.5 * q * q * q);
-    const double f_in = f_in_ * (-2.0 + 1.5 * q);
-    const double w_out = norm6_ * t * t * t;
-    const double f_out = f_out_ * t * t / std::max(r, h_);  // r >= h where selected
-    w = q < 1.0 ? w_in : w_out;
-    f = q < 1.0 ? f_in : f_out;
+    const double wi = w_in(q), wo = w_out(t), fi = f_in(q);
+    const double fo = f_out(t, std::max(r, h_));  // r >= h where it is selected
+    w = q < 1.0 ? wi : wo;
+    f = q < 1.0 ? fi : fo;
   }
 
   // F(r) = (dW/dr)/r, so that grad_i W_ij = F(|r_ij|) * r_ij. Finite at r -> 0 (F -> -2 norm/h^2).
   double f(double r) const {
     const double q = r * inv_h_;
-    if (q < 1.0) {
-      // dW/dq / q = norm (-2 + 1.5 q): no division by a small q.
-      return f_in_ * (-2.0 + 1.5 * q);
-    }
-    if (q < 2.0) {
-      const double t = 2.0 - q;
-      return f_out_ * t * t / r;
-    }
+    if (q < 1.0) return f_in(q);
+    if (q < 2.0) return f_out(2.0 - q, r);
     return 0.0;
   }
 
  private:
+  // The two pieces, q = r/h, t = 2 - q. Constants precomputed: no division but F's by r.
+  double w_in(double q) const { return norm_ * (2.0 / 3.0 - q * q + 0.5 * q * q * q); }
+  double w_out(double t) const { return norm6_ * t * t * t; }
+  // dW/dq / q = norm (-2 + 1.5 q) / h^2: no division by a small q.
+  double f_in(double q) const { return f_in_ * (-2.0 + 1.5 * q); }
+  double f_out(double t, double r) const { return f_out_ * t * t / r; }
+
   double h_, inv_h_, norm_;
   double norm6_;  // norm / 6
   double f_in_;   // norm / h^2: F = f_in (1.5 q - 2) for q < 1
