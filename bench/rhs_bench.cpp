@@ -108,13 +108,27 @@ void report(benchmark::State& st, const Setup& s, double seconds_per_iter) {
   st.counters["bytes/particle"] = s.bytes_per_particle;
 }
 
-void bench_rhs(benchmark::State& st, const Case& c, int threads) {
+// Time per pass and evaluation since `before`, over `evals` evaluations.
+void pass_counters(benchmark::State& st, const Setup& s, const PassStats& before, double evals) {
+  const PassStats& after = s.f->stats();
+  const double nf = static_cast<double>(s.layout.fluid.size());
+  for (int p = 0; p < kPassCount; ++p)
+    if (after.runs[p] > before.runs[p])
+      st.counters[std::string("ns/particle:") + kPassNames[p]] =
+          1e9 * (after.seconds[p] - before.seconds[p]) / evals / nf;
+}
+
+// One evaluation at the scene's initial state. `rebuild`: with the Verlet lists rebuilt, as
+// when particles have moved past the skin (rhs/); otherwise reusing them (rhs_cached/). What a
+// run pays lies between, at its rebuild rate (run/).
+void bench_rhs(benchmark::State& st, const Case& c, int threads, bool rebuild) {
   const auto s = setup_of(c);
   omp_set_num_threads(threads);
   s->f->evaluate(0, s->y.data(), s->yd.data());
   const PassStats before = s->f->stats();
   double total = 0;
   for (auto _ : st) {
+    if (rebuild) s->f->invalidate_lists();
     const double t0 = omp_get_wtime();
     s->f->evaluate(0, s->y.data(), s->yd.data());
     const double dt = omp_get_wtime() - t0;
@@ -123,14 +137,7 @@ void bench_rhs(benchmark::State& st, const Case& c, int threads) {
   }
   const double iters = static_cast<double>(st.iterations());
   report(st, *s, total / iters);
-  const PassStats& after = s->f->stats();
-  const double nf = static_cast<double>(s->layout.fluid.size());
-  for (int p = 0; p < kPassCount; ++p) {
-    const long runs = after.runs[p] - before.runs[p];
-    if (runs > 0)
-      st.counters[std::string("ns/particle:") + kPassNames[p]] =
-          1e9 * (after.seconds[p] - before.seconds[p]) / iters / nf;
-  }
+  pass_counters(st, *s, before, iters);
 }
 
 OdeProblem problem(Setup& s) {
@@ -184,6 +191,41 @@ void bench_step(benchmark::State& st, const Case& c, int threads, std::string me
       static_cast<double>(in->stats().rhs_evals) / static_cast<double>(in->stats().steps);
 }
 
+// Evaluations inside a run: the dam break advanced by pc (adaptive step) to t = 0.15 s (the surge
+// running at ~4 m/s) once; each iteration then restarts pc from that state and takes 50 steps, so
+// that the Verlet lists are rebuilt as often as the flow makes them (plus once at the restart,
+// which makes the figure an upper bound): ns per particle per evaluation, and rebuilds per
+// evaluation. Both thread counts time the same 50 steps.
+void bench_run(benchmark::State& st, const Case& c, int threads) {
+  const auto s = setup_of(c);
+  omp_set_num_threads(threads);
+  static std::map<std::string, std::pair<double, std::vector<double>>> start;  // t, y
+  auto& [t_start, y_start] = start[c.label];
+  if (y_start.empty()) {
+    PredictorCorrector in(problem(*s), s->y.data(), 0.0, 0.0);  // adaptive, as in a run
+    in.advance_to(0.15);
+    t_start = in.time();
+    y_start.assign(in.state(), in.state() + s->y.size());
+  }
+  double total = 0;
+  const long evals0 = s->f->evaluations(), rebuilds0 = s->f->rebuilds();
+  const PassStats before = s->f->stats();
+  for (auto _ : st) {
+    PredictorCorrector in(problem(*s), y_start.data(), t_start, 0.0);
+    const long e0 = s->f->evaluations();
+    const double t0 = omp_get_wtime();
+    while (in.stats().steps < 50) in.advance_to(in.time() + 1e-3);
+    const double w = omp_get_wtime() - t0;
+    st.SetIterationTime(w / static_cast<double>(s->f->evaluations() - e0));
+    total += w;
+  }
+  const double evals = static_cast<double>(s->f->evaluations() - evals0);
+  report(st, *s, total / evals);
+  pass_counters(st, *s, before, evals);
+  st.counters["rebuilds/eval"] = static_cast<double>(s->f->rebuilds() - rebuilds0) / evals;
+  st.counters["t"] = t_start;
+}
+
 void register_all() {
   std::vector<Case> cases{{"dam_break_d0.01", "dam_break", kDamBreakLikeForLike},
                           {"dam_break_d0.005", "dam_break", kDamBreakLikeForLike},
@@ -193,9 +235,16 @@ void register_all() {
   for (const auto& c : cases) {
     for (int threads : {1, 2}) {
       const std::string suffix = "/threads:" + std::to_string(threads);
-      benchmark::RegisterBenchmark(("rhs/" + c.label + suffix).c_str(), bench_rhs, c, threads)
-          ->UseManualTime()
-          ->Unit(benchmark::kMillisecond);
+      for (const bool rebuild : {true, false})
+        benchmark::RegisterBenchmark(
+            ((rebuild ? "rhs/" : "rhs_cached/") + c.label + suffix).c_str(), bench_rhs, c, threads,
+            rebuild)
+            ->UseManualTime()
+            ->Unit(benchmark::kMillisecond);
+      if (c.label == "dam_break_d0.01")
+        benchmark::RegisterBenchmark(("run/" + c.label + suffix).c_str(), bench_run, c, threads)
+            ->UseManualTime()
+            ->Unit(benchmark::kMillisecond);
       for (const std::string m : {"pc", "erk", "cvode"})
         benchmark::RegisterBenchmark(("step_" + m + "/" + c.label + suffix).c_str(), bench_step, c,
                                      threads, m)
@@ -207,7 +256,8 @@ void register_all() {
   for (const char* d0 : {"0.02", "0.014", "0.01", "0.005", "0.0025", "0.0014"}) {
     Case c{std::string("dam_break_d0=") + d0, "dam_break", kDamBreakLikeForLike};
     c.sets.push_back(std::string("resolution.d0=") + d0);
-    benchmark::RegisterBenchmark(("scaling/" + c.label + "/threads:2").c_str(), bench_rhs, c, 2)
+    benchmark::RegisterBenchmark(("scaling/" + c.label + "/threads:2").c_str(), bench_rhs, c, 2,
+                                 true)
         ->UseManualTime()
         ->Unit(benchmark::kMillisecond);
   }

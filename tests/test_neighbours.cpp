@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <map>
 #include <random>
 #include <set>
 
@@ -46,7 +47,7 @@ TEST(Neighbours, RandomSetMatchesBruteForce) {
   std::vector<double> x(1500), y(1500);
   for (std::size_t i = 0; i < x.size(); ++i) x[i] = U(rng), y[i] = U(rng);
   const CubicSpline k(0.02);
-  const Box box{0, 1, 0, 1};  // some particles lie outside: counted, never listed
+  const Box box{0, 1, 0, 1};     // some particles lie outside: counted, never listed
   for (int split : {1, 2, 3}) {  // cells of 2h, h, 2h/3
     CellList cl;
     cl.build(x.data(), y.data(), x.size(), box, k.support(), split);
@@ -111,4 +112,41 @@ TEST(Neighbours, CrowdedSpotMatchesBruteForce) {
   build_neighbours(cl, k, x.data(), y.data(), x.size(), nl);
   EXPECT_GE(nl.count(0), 700u);
   EXPECT_EQ(listed(nl, x, y, box), brute(x, y, k.support(), box));
+}
+
+TEST(Neighbours, CandidateListsStayCompleteWithinHalfTheSkin) {
+  // Candidates within 2h + skin at the build; after every particle moves by less than skin / 2
+  // the filtered lists are exactly the pairs within 2h, each target's in index order.
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> U(0.0, 1.0), D(-1.0, 1.0);
+  const CubicSpline k(0.02);
+  const double skin = 0.3 * k.h();
+  std::vector<double> x(2000), y(2000);
+  for (std::size_t i = 0; i < x.size(); ++i) x[i] = U(rng), y[i] = U(rng);
+  const Box box{-0.1, 1.1, -0.1, 1.1};
+  CellList cl;
+  cl.build(x.data(), y.data(), x.size(), box, k.support() + skin, 2);
+  CandidateLists cand;
+  cand.build(cl, x.data(), y.data(), x.size(), k.support() + skin);
+  for (std::size_t i = 0; i < x.size(); ++i) {  // |move| <= skin / 2
+    const double a = 3.14159 * D(rng), r = 0.5 * skin * U(rng);
+    x[i] += r * std::cos(a);
+    y[i] += r * std::sin(a);
+  }
+  NeighbourList nl;
+  cand.filter(k, x.data(), y.data(), x.data(), y.data(), nl);
+  EXPECT_EQ(listed(nl, x, y, box), brute(x, y, k.support(), box));
+  for (std::size_t i = 0; i < x.size(); ++i)
+    EXPECT_TRUE(std::is_sorted(nl.j.begin() + nl.first[i], nl.j.begin() + nl.last[i]));
+  // The same values as the cell-list search at the new positions.
+  CellList fresh_cells;
+  fresh_cells.build(x.data(), y.data(), x.size(), box, k.support(), 2);
+  NeighbourList fresh;
+  build_neighbours(fresh_cells, k, x.data(), y.data(), x.size(), fresh);
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    std::map<std::uint32_t, std::pair<double, double>> a, b;
+    for (auto q = nl.first[i]; q < nl.last[i]; ++q) a[nl.j[q]] = {nl.w[q], nl.f[q]};
+    for (auto q = fresh.first[i]; q < fresh.last[i]; ++q) b[fresh.j[q]] = {fresh.w[q], fresh.f[q]};
+    ASSERT_EQ(a, b) << "target " << i;
+  }
 }

@@ -36,6 +36,26 @@ gravity = false
 end_time = 1e-3
 )";
 
+// A drop over a film in a tank, without the domain's x range and walls (the tests add them).
+const std::string kImpactBase = R"([fluid]
+rho0 = 1200.0
+mu = 0.022
+sigma = 0.0652
+c = 100.0
+[drop]
+diameter = 3e-3
+speed = 5.0
+[film]
+thickness = 1.2e-3
+[resolution]
+d0 = 2e-4
+[output]
+end_time = 1e-3
+[domain]
+x_max = 0.006
+y_max = 0.01
+)";
+
 // A disordered state: lattice positions jittered by 0.25 d0, random velocities and densities.
 std::vector<double> disordered_state(const Layout& L, unsigned seed) {
   const std::size_t n = L.fluid.size();
@@ -115,27 +135,11 @@ TEST(Rhs, ResultDoesNotDependOnThreadCount) {
 }
 
 TEST(Rhs, SymmetryPlaneMatchesTheFullDomain) {
-  const std::string base = R"([fluid]
-rho0 = 1200.0
-mu = 0.022
-sigma = 0.0652
-c = 100.0
-[drop]
-diameter = 3e-3
-speed = 5.0
-[film]
-thickness = 1.2e-3
-[resolution]
-d0 = 2e-4
-[output]
-end_time = 1e-3
-[domain]
-x_max = 0.006
-y_max = 0.01
-)";
   const Scene half = load_scene_text(
-      base + "symmetry_plane = true\nx_min = 0.0\nwalls = [\"bottom\", \"right\"]\n", "half.toml");
-  const Scene full = load_scene_text(base + "x_min = -0.006\nwalls = [\"tank\"]\n", "full.toml");
+      kImpactBase + "symmetry_plane = true\nx_min = 0.0\nwalls = [\"bottom\", \"right\"]\n",
+      "half.toml");
+  const Scene full =
+      load_scene_text(kImpactBase + "x_min = -0.006\nwalls = [\"tank\"]\n", "full.toml");
   const Layout Lh = make_layout(half), Lf = make_layout(full);
   ASSERT_EQ(2 * Lh.fluid.size(), Lf.fluid.size());
   RightHandSide fh(model_params(half, Lh), Lh), ff(model_params(full, Lf), Lf);
@@ -236,5 +240,38 @@ end_time = 1e-3
       EXPECT_EQ(p_max, 0.0);
       EXPECT_GT(ay, 0.05 * scale) << "pulled back by the fluid above";
     }
+  }
+}
+
+TEST(Rhs, ReusedListsGiveTheFreshAnswerBitForBit) {
+  // The Verlet lists are reused while no particle has moved skin / 2 = 0.15 h. f must not
+  // depend on that history: a right-hand side that reuses its lists and a fresh one give the
+  // same bits, with walls (R and I), the symmetry plane's images and every term on.
+  const Scene s = load_scene_text(
+      kImpactBase + "symmetry_plane = true\nx_min = 0.0\nwalls = [\"bottom\", \"right\"]\n",
+      "half.toml");
+  const Layout L = make_layout(s);
+  const std::size_t n = L.fluid.size();
+  RightHandSide reused(model_params(s, L), L);
+  std::vector<double> y0(reused.state_size()), yd(reused.state_size()), ref(yd.size());
+  pack_initial_state(L.fluid, y0.data());
+  reused.evaluate(0, y0.data(), yd.data());
+  ASSERT_EQ(reused.rebuilds(), 1);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> U(-1, 1);
+  for (const double move : {0.1, 0.5}) {  // within the skin: lists reused; beyond: rebuilt
+    std::vector<double> y = y0;
+    for (std::size_t i = 0; i < n; ++i) {  // |displacement| < move h / sqrt(2) ... move h
+      y[i] += move / std::sqrt(2.0) * L.h * U(rng);
+      y[n + i] += move / std::sqrt(2.0) * L.h * U(rng);
+      y[2 * n + i] = 0.5 * U(rng);
+      y[3 * n + i] = 0.5 * U(rng);
+    }
+    const long before = reused.rebuilds();
+    reused.evaluate(0, y.data(), yd.data());
+    EXPECT_EQ(reused.rebuilds(), before + (move < 0.15 ? 0 : 1)) << "move " << move;
+    RightHandSide fresh(model_params(s, L), L);
+    fresh.evaluate(0, y.data(), ref.data());
+    EXPECT_EQ(yd, ref) << "move " << move;
   }
 }

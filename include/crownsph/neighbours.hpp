@@ -80,6 +80,26 @@ struct NeighbourList {
   std::uint32_t count(std::size_t i) const { return last[i] - first[i]; }
 };
 
+// Verlet candidate lists (docs/performance.md): for each target point t, every particle within
+// `reach` = 2h + skin of it when the lists were built, in index order. While no particle has
+// moved more than skin / 2 since, they hold every pair closer than 2h, and filter() gives
+// exactly the neighbour list of a fresh search, in index order: the result depends on the
+// current positions only, never on when the lists were built.
+class CandidateLists {
+ public:
+  // Targets are points (tx[i], ty[i]), i < n_targets; a non-finite point gets no candidates.
+  void build(const CellList& cells, const double* tx, const double* ty, std::size_t n_targets,
+             double reach);
+  // The neighbours within the kernel's support at the current positions, with W and F.
+  void filter(const CubicSpline& kernel, const double* tx, const double* ty, const double* x,
+              const double* y, NeighbourList& out) const;
+  std::size_t candidates() const { return j_.size(); }
+
+ private:
+  std::vector<std::uint32_t> start_;  // n_targets + 1: target i owns j_[start_[i], start_[i+1])
+  std::vector<std::uint32_t> j_;
+};
+
 // Builds `out` for targets 0..n_targets-1 over all n particles, deterministic and independent
 // of the number of threads (each target gathers its own list in cell order).
 void build_neighbours(const CellList& cells, const CubicSpline& kernel, const double* x,

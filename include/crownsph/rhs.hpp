@@ -17,6 +17,7 @@ namespace crownsph {
 
 enum Pass : int {
   kPassSetup,
+  kPassLists,
   kPassNeighbours,
   kPassWalls,
   kPassColour,
@@ -27,7 +28,7 @@ enum Pass : int {
   kPassCount
 };
 inline constexpr std::array<const char*, kPassCount> kPassNames{
-    "setup", "neighbours", "walls", "colour", "normals", "gradients", "forces", "mls"};
+    "setup", "lists", "neighbours", "walls", "colour", "normals", "gradients", "forces", "mls"};
 
 struct PassStats {
   std::array<long, kPassCount> runs{};       // how often each pass ran
@@ -66,18 +67,32 @@ class RightHandSide {
   const ForceInfo& last_info() const { return info_; }
   const ModelParams& params() const { return mp_; }
   long evaluations() const { return evaluations_; }
+  // How often the candidate lists were rebuilt (at most once per evaluation or MLS pass).
+  long rebuilds() const { return rebuilds_; }
+  // The next evaluation rebuilds the candidate lists, as if particles had moved (benchmarks).
+  void invalidate_lists() { built_ = false; }
 
  private:
   void load(const double* y);
-  void make_ghosts();
+  void make_ghosts(double reach);
+  bool lists_valid() const;
+  void rebuild_lists();
 
   ModelParams mp_;
   const Layout& layout_;
   CubicSpline kernel_;
   std::size_t nf_;
   ParticleArrays P_;
+  // Verlet lists: candidates within 2h + skin, rebuilt once a particle has moved skin / 2.
+  double skin_;
   CellList cells_;
-  NeighbourList nl_;
+  CandidateLists candidates_, probe_candidates_;
+  std::vector<double> probe_x_, probe_y_;  // NaN for R-particles: they have no probe
+  std::vector<double> x_built_, y_built_;  // fluid positions at the last rebuild
+  std::size_t outside_built_ = 0;          // particles outside the search box then
+  bool built_ = false;
+  long rebuilds_ = 0;
+  NeighbourList nl_, probe_nl_;
   ForceInfo info_;
   PassStats stats_;
   long evaluations_ = 0;

@@ -7,7 +7,9 @@
 
 namespace crownsph {
 
+// `nl`: the neighbour lists of the particles (wall particle k is target nf + k); `probes`: the
+// neighbours of each wall particle's probe point (target k; none for R-particles).
 void update_walls(ParticleArrays& P, const WallSet& walls, const NeighbourList& nl,
-                  const CellList& cells, const CubicSpline& kernel, const ModelParams& mp);
+                  const NeighbourList& probes, const ModelParams& mp);
 
 }  // namespace crownsph

@@ -108,3 +108,86 @@ void build_neighbours(const CellList& cells, const CubicSpline& kernel, const do
 }
 
 }  // namespace crownsph
+
+namespace crownsph {
+
+void CandidateLists::build(const CellList& cells, const double* tx, const double* ty,
+                           std::size_t n_targets, double reach) {
+  const double r2max = reach * reach;
+  const double* xs = cells.sorted_x();
+  const double* ys = cells.sorted_y();
+  // Visits the candidates of target i within reach, in cell order.
+  auto each = [&](std::size_t i, auto&& f) {
+    const double xi = tx[i], yi = ty[i];
+    cells.for_each_candidate_range(xi, yi, [&](std::uint32_t k0, std::uint32_t k1) {
+      for (std::uint32_t k = k0; k < k1; ++k) {
+        const double dx = xi - xs[k], dy = yi - ys[k];
+        if (dx * dx + dy * dy < r2max) f(cells.sorted(k));
+      }
+    });
+  };
+  start_.resize(n_targets + 1);
+  start_[0] = 0;
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n_targets; ++i) {
+    std::uint32_t c = 0;
+    each(i, [&](std::uint32_t) { ++c; });
+    start_[i + 1] = c;
+  }
+  for (std::size_t i = 0; i < n_targets; ++i) start_[i + 1] += start_[i];
+  j_.resize(start_[n_targets]);
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n_targets; ++i) {
+    std::uint32_t* b = j_.data() + start_[i];
+    std::uint32_t* e = b;
+    each(i, [&](std::uint32_t j) { *e++ = j; });
+    // Index order (insertion sort: the cell order is nearly sorted on a lattice). It makes the
+    // filtered lists, and every sum over them, independent of the positions at the build.
+    for (std::uint32_t* p = b + 1; p < e; ++p)
+      for (std::uint32_t* q = p; q > b && q[-1] > q[0]; --q) std::swap(q[-1], q[0]);  // SORT
+  }
+}
+
+void CandidateLists::filter(const CubicSpline& kernel, const double* tx, const double* ty,
+                            const double* x, const double* y, NeighbourList& out) const {
+  const std::size_t n_targets = start_.size() - 1;
+  const double r2max = kernel.support() * kernel.support();
+  out.first.resize(n_targets);
+  out.last.resize(n_targets);
+  if (out.j.size() < j_.size()) {  // grows only: room for every candidate
+    out.j.resize(j_.size());
+    out.w.resize(j_.size());
+    out.f.resize(j_.size());
+  }
+  std::size_t pairs = 0;
+  // Each thread fills its block of targets densely from the block's first candidate slot.
+#pragma omp parallel reduction(+ : pairs)
+  {
+    const std::size_t T = static_cast<std::size_t>(omp_get_num_threads());
+    const std::size_t t = static_cast<std::size_t>(omp_get_thread_num());
+    const std::size_t i0 = n_targets * t / T, i1 = n_targets * (t + 1) / T;
+    std::size_t q = start_[i0];
+    for (std::size_t i = i0; i < i1; ++i) {
+      const double xi = tx[i], yi = ty[i];
+      const std::size_t q0 = q;
+      out.first[i] = static_cast<std::uint32_t>(q0);
+      // Compaction without a branch (in a flow, whether a candidate is in is a coin toss for
+      // the branch predictor): every candidate is written, and kept if it is within 2h; r^2
+      // waits in w. Then W and F over the kept ones, a loop without a data-dependent branch.
+      for (std::uint32_t c = start_[i]; c < start_[i + 1]; ++c) {
+        const std::uint32_t j = j_[c];
+        const double dx = xi - x[j], dy = yi - y[j], r2 = dx * dx + dy * dy;
+        out.j[q] = j;
+        out.w[q] = r2;
+        q += r2 < r2max ? 1 : 0;
+      }
+      for (std::size_t k = q0; k < q; ++k)
+        kernel.w_and_f_inside(std::sqrt(out.w[k]), out.w[k], out.f[k]);
+      out.last[i] = static_cast<std::uint32_t>(q);
+    }
+    pairs += q - start_[i0];
+  }
+  out.n_pairs = pairs;
+}
+
+}  // namespace crownsph

@@ -13,9 +13,12 @@ namespace crownsph {
 
 namespace {
 
-// Cells of h (half the support): 5 x 5 cells hold ~56 candidates per particle at h = 1.5 d0,
-// against ~81 in 3 x 3 cells of 2h (docs/performance.md).
+// Cells of half the candidate reach: 5 x 5 cells, fewer candidates than 3 x 3 cells of the
+// reach (docs/performance.md).
 constexpr int kCellSplit = 2;
+// Skin of the Verlet lists, in units of h: candidates within (2 + skin) h; measured in
+// docs/performance.md.
+constexpr double kSkinOverH = 0.3;
 
 class PassTimer {  // adds the wall time of one pass to the statistics
  public:
@@ -70,7 +73,11 @@ void pack_initial_state(const FluidSet& f, double* y) {
 }
 
 RightHandSide::RightHandSide(const ModelParams& params, const Layout& layout)
-    : mp_(params), layout_(layout), kernel_(layout.h), nf_(layout.fluid.size()) {
+    : mp_(params),
+      layout_(layout),
+      kernel_(layout.h),
+      nf_(layout.fluid.size()),
+      skin_(kSkinOverH * layout.h) {
   const auto& W = layout.walls;
   P_.nf = nf_;
   P_.nw = W.size();
@@ -92,6 +99,13 @@ RightHandSide::RightHandSide(const ModelParams& params, const Layout& layout)
     P_.rho[nf_ + k] = mp_.rho0;
     P_.vol[nf_ + k] = W.mass / mp_.rho0;
   }
+  constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+  probe_x_.assign(P_.nw, nan);
+  probe_y_.assign(P_.nw, nan);
+  for (std::size_t k = 0; k < P_.nw; ++k)
+    if (W.kind[k] == Kind::WallI) probe_x_[k] = W.probe_x[k], probe_y_[k] = W.probe_y[k];
+  x_built_.assign(nf_, 0.0);
+  y_built_.assign(nf_, 0.0);
 }
 
 void RightHandSide::load(const double* y) {
@@ -107,15 +121,13 @@ void RightHandSide::load(const double* y) {
     P_.p[i] = mp_.p_of_rho(P_.rho[i]);
     P_.vol[i] = P_.m[i] / P_.rho[i];
   }
-  make_ghosts();
 }
 
-// Mirror images of every particle within one support of the plane x = 0.
-void RightHandSide::make_ghosts() {
+// Mirror images of every particle within `reach` of the plane x = 0.
+void RightHandSide::make_ghosts(double reach) {
   P_.ng = 0;
   P_.ghost_source.clear();
   if (!layout_.symmetry_plane) return;
-  const double reach = kernel_.support();
   const std::size_t base = nf_ + P_.nw;
   for (std::size_t s = 0; s < base; ++s)
     if (P_.x[s] < reach) P_.ghost_source.push_back(static_cast<std::uint32_t>(s));
@@ -128,17 +140,54 @@ void RightHandSide::make_ghosts() {
   mirror_state(P_);
 }
 
+// The lists still hold every pair within 2h if no fluid particle has moved more than skin / 2
+// since they were built (walls are fixed; images move with their sources). NaN: rebuild.
+bool RightHandSide::lists_valid() const {
+  if (!built_ || outside_built_ > 0) return false;
+  const double limit = 0.25 * skin_ * skin_;
+  double worst = 0.0;
+#pragma omp parallel for schedule(static) reduction(max : worst)
+  for (std::size_t i = 0; i < nf_; ++i) {
+    const double dx = P_.x[i] - x_built_[i], dy = P_.y[i] - y_built_[i], d2 = dx * dx + dy * dy;
+    worst = std::max(worst, d2 == d2 ? d2 : std::numeric_limits<double>::infinity());
+  }
+  return worst <= limit;
+}
+
+// Images within reach + skin / 2 of the plane: a superset that stays valid as long as the lists.
+void RightHandSide::rebuild_lists() {
+  const double reach = kernel_.support() + skin_;
+  make_ghosts(kernel_.support() + 0.5 * skin_);
+  cells_.build(P_.x.data(), P_.y.data(), P_.size(), layout_.search_box, reach, kCellSplit);
+  candidates_.build(cells_, P_.x.data(), P_.y.data(), P_.targets(), reach);
+  if (P_.nw > 0)  // the probes are fixed: the fluid may come skin / 2 nearer
+    probe_candidates_.build(cells_, probe_x_.data(), probe_y_.data(), P_.nw,
+                            kernel_.support() + 0.5 * skin_);
+  std::copy(P_.x.begin(), P_.x.begin() + static_cast<std::ptrdiff_t>(nf_), x_built_.begin());
+  std::copy(P_.y.begin(), P_.y.begin() + static_cast<std::ptrdiff_t>(nf_), y_built_.begin());
+  outside_built_ = cells_.outside();
+  built_ = true;
+  ++rebuilds_;
+}
+
 void RightHandSide::prepare(const double* y) {
   load(y);
+  if (lists_valid()) {
+    mirror_state(P_);  // the same images, at their sources' new state
+  } else {
+    PassTimer t(stats_, kPassLists);
+    rebuild_lists();
+  }
   {
     PassTimer t(stats_, kPassNeighbours);
-    cells_.build(P_.x.data(), P_.y.data(), P_.size(), layout_.search_box, kernel_.support(),
-                 kCellSplit);
-    build_neighbours(cells_, kernel_, P_.x.data(), P_.y.data(), P_.targets(), nl_);
+    candidates_.filter(kernel_, P_.x.data(), P_.y.data(), P_.x.data(), P_.y.data(), nl_);
+    if (P_.nw > 0)
+      probe_candidates_.filter(kernel_, probe_x_.data(), probe_y_.data(), P_.x.data(), P_.y.data(),
+                               probe_nl_);
   }
   if (P_.nw > 0) {
     PassTimer t(stats_, kPassWalls);
-    update_walls(P_, layout_.walls, nl_, cells_, kernel_, mp_);
+    update_walls(P_, layout_.walls, nl_, probe_nl_, mp_);
     mirror_state(P_);  // wall images take the new wall values
   }
 }

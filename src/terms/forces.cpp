@@ -54,14 +54,17 @@ ForceInfo force_kernel(const ParticleArrays& P, const NeighbourList& nl, const M
       const double inv_rj2 = P.inv_rho2[j];
       double iso = 0.0;  // coefficient of I in (8)
       if constexpr ((Mask & kPressure) != 0) iso -= pi + P.p_rho2[j];
-      const double ur = uij * xij + vij * yij;
-      if (ur < 0) {  // approaching: phi and Pi_ij (6), divisions only here
-        const double phi = h * ur / (xij * xij + yij * yij + eta2);
-        max_phi = std::max(max_phi, -phi);
-        if constexpr ((Mask & kArtVisc) != 0) {
-          const double rbar = 0.5 * (ri + rj);  // c_i = c_j = c
-          iso -= (-mp.alpha_pi * mp.c * phi + mp.beta_pi * phi * phi) / rbar;
-        }
+      // phi and Pi_ij (6) of approaching pairs, without a branch (in a flow half the pairs
+      // approach, a coin toss for the branch predictor) and with one division: Pi_ij =
+      // 2 h u (beta h u - alpha c d2) / (d2^2 (rho_i + rho_j)), d2 = r^2 + eta^2, u = min(u.r, 0).
+      const double hu = h * std::min(uij * xij + vij * yij, 0.0);
+      const double d2 = xij * xij + yij * yij + eta2;
+      if constexpr ((Mask & kArtVisc) != 0) {
+        const double rs = ri + rj, inv = 1.0 / (d2 * d2 * rs);
+        max_phi = std::max(max_phi, -hu * d2 * rs * inv);
+        iso -= 2.0 * hu * (mp.beta_pi * hu - mp.alpha_pi * mp.c * d2) * inv;
+      } else {
+        max_phi = std::max(max_phi, -hu / d2);
       }
       double fx = iso * gx, fy = iso * gyw;
       if constexpr ((Mask & kViscous) != 0) {

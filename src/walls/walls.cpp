@@ -33,7 +33,7 @@ Shepard shepard(const ParticleArrays& P, ForEach&& for_each) {
 }  // namespace
 
 void update_walls(ParticleArrays& P, const WallSet& walls, const NeighbourList& nl,
-                  const CellList& cells, const CubicSpline& kernel, const ModelParams& mp) {
+                  const NeighbourList& probes, const ModelParams& mp) {
   const std::size_t nf = P.nf, nw = P.nw;
   // R-particles first: the I-particles extrapolate through them.
 #pragma omp parallel for schedule(static)
@@ -47,17 +47,12 @@ void update_walls(ParticleArrays& P, const WallSet& walls, const NeighbourList& 
     P.u[i] = 0.0;  // no slip: the wall's velocity
     P.v[i] = 0.0;
   }
-  const double r2max = kernel.support() * kernel.support();
 #pragma omp parallel for schedule(static)
   for (std::size_t k = 0; k < nw; ++k) {
     if (walls.kind[k] != Kind::WallI) continue;
     const std::size_t i = nf + k;
-    const double px = walls.probe_x[k], py = walls.probe_y[k];
     const Shepard s = shepard(P, [&](auto&& f) {
-      cells.for_each_candidate(px, py, [&](std::uint32_t j) {
-        const double dx = px - P.x[j], dy = py - P.y[j], r2 = dx * dx + dy * dy;
-        if (r2 < r2max) f(j, kernel.w(std::sqrt(r2)));
-      });
+      for (std::uint32_t q = probes.first[k]; q < probes.last[k]; ++q) f(probes.j[q], probes.w[q]);
     });
     const double a = 1.0 + walls.ratio[k];  // L_I = L_F + (1 + d_I/d_F)(L_R - L_F)
     const std::size_t r = nf + static_cast<std::size_t>(walls.foot[k]);
