@@ -36,6 +36,7 @@ struct RunResult {
   IntegratorStats stats;
   double wall_seconds = 0, rhs_seconds = 0;
   long mls_applications = 0;
+  long list_rebuilds = 0;  // Verlet candidate lists rebuilt (docs/performance.md)
 };
 
 class Simulation {

@@ -289,6 +289,8 @@ int cmd_run(const Args& a) {
   std::printf("steps      %ld (%ld stability-limited), %ld rhs evaluations, %ld rejected\n",
               st.steps, st.stability_limited_steps, st.rhs_evals, st.error_test_failures);
   std::printf("dt         min %.4g, mean %.4g, max %.4g s\n", st.dt_min, st.dt_mean(), st.dt_max);
+  std::printf("lists      rebuilt %ld times (neighbour candidates, docs/performance.md)\n",
+              r.list_rebuilds);
   std::printf("wall time  %.2f s (%.2f s in the right-hand side, %.2f s elsewhere) on %d threads\n",
               r.wall_seconds, r.rhs_seconds, r.wall_seconds - r.rhs_seconds, omp_get_max_threads());
   std::printf("results    %s/particles.h5, particles.xdmf, diagnostics.csv, summary.json\n",

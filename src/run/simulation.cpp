@@ -206,6 +206,7 @@ RunResult Simulation::run(const RunOptions& opt) {
   }
   result.stats = integrator->stats();
   result.wall_seconds = omp_get_wtime() - t_start;
+  result.list_rebuilds = rhs_->rebuilds();
   const auto& ps = rhs_->stats();
   for (int p = 0; p < kPassCount; ++p)
     if (p != kPassMls) result.rhs_seconds += ps.seconds[p];
@@ -278,6 +279,7 @@ void write_summary(const std::string& dir, const Scene& s, const Layout& L, cons
     << ",\n  \"stability_limited_steps\": " << st.stability_limited_steps
     << ",\n  \"dt_min\": " << num(st.dt_min) << ",\n  \"dt_mean\": " << num(st.dt_mean())
     << ",\n  \"dt_max\": " << num(st.dt_max) << ",\n  \"mls_applications\": " << r.mls_applications
+    << ",\n  \"list_rebuilds\": " << r.list_rebuilds
     << ",\n  \"wall_time_s\": " << num(r.wall_seconds)
     << ",\n  \"rhs_time_s\": " << num(r.rhs_seconds) << ",\n  \"scene\": " << json_str(s.source)
     << "\n}\n";
