@@ -212,11 +212,10 @@ void bench_run(benchmark::State& st, const Case& c, int threads) {
   const PassStats before = s->f->stats();
   for (auto _ : st) {
     PredictorCorrector in(problem(*s), y_start.data(), t_start, 0.0);
-    const long e0 = s->f->evaluations();
     const double t0 = omp_get_wtime();
     while (in.stats().steps < 50) in.advance_to(in.time() + 1e-3);
     const double w = omp_get_wtime() - t0;
-    st.SetIterationTime(w / static_cast<double>(s->f->evaluations() - e0));
+    st.SetIterationTime(w);  // one iteration = 50 steps; ns/particle is per evaluation
     total += w;
   }
   const double evals = static_cast<double>(s->f->evaluations() - evals0);
