@@ -100,8 +100,8 @@ class CandidateLists {
   std::vector<std::uint32_t> j_;
 };
 
-// Builds `out` for targets 0..n_targets-1 over all n particles, deterministic and independent
-// of the number of threads (each target gathers its own list in cell order).
+// Builds `out` for targets 0..n_targets-1 over all n particles: a fresh search (cells built
+// with a reach of at least the support), the same lists as CandidateLists give.
 void build_neighbours(const CellList& cells, const CubicSpline& kernel, const double* x,
                       const double* y, std::size_t n_targets, NeighbourList& out);
 

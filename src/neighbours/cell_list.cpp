@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <numeric>
+#include <utility>
 
 #include "crownsph/neighbours.hpp"
 
@@ -46,70 +47,13 @@ void CellList::build(const double* x, const double* y, std::size_t n, const Box&
   start_[0] = 0;
 }
 
+// A fresh search: candidate lists with no skin, filtered at once.
 void build_neighbours(const CellList& cells, const CubicSpline& kernel, const double* x,
                       const double* y, std::size_t n_targets, NeighbourList& out) {
-  const double r2max = kernel.support() * kernel.support();
-  const double* xs = cells.sorted_x();
-  const double* ys = cells.sorted_y();
-  // One pass over the candidates. Each thread owns a contiguous block of targets and fills its
-  // block's slots densely from a start that bounds the pairs of the blocks before it (their
-  // candidate counts, one subtraction per row of candidate cells). Each target gathers its own
-  // list in cell order, so the lists, and every sum over them, do not depend on the number of
-  // threads. Measured alternatives, slower on 2 threads: counting the pairs in a first pass
-  // (the candidates are visited twice), per-thread buffers copied together (the copy doubles
-  // the memory traffic), one gap per target (the gaps spoil the locality of later passes).
-  out.first.resize(n_targets);
-  out.last.resize(n_targets);
-  std::size_t pairs = 0;
-#pragma omp parallel reduction(+ : pairs)
-  {
-    const std::size_t T = static_cast<std::size_t>(omp_get_num_threads());
-    const std::size_t t = static_cast<std::size_t>(omp_get_thread_num());
-    const std::size_t i0 = n_targets * t / T, i1 = n_targets * (t + 1) / T;
-#pragma omp single
-    out.block_start.assign(T + 1, 0);  // capacity kept: no allocation once warm
-    std::size_t candidates = 0;
-    for (std::size_t i = i0; i < i1; ++i)
-      cells.for_each_candidate_range(
-          x[i], y[i], [&](std::uint32_t k0, std::uint32_t k1) { candidates += k1 - k0; });
-    out.block_start[t + 1] = candidates;
-#pragma omp barrier
-#pragma omp single
-    {
-      for (std::size_t b = 0; b < T; ++b) out.block_start[b + 1] += out.block_start[b];
-      const std::size_t room = out.block_start[T];
-      if (out.j.size() < room) {  // grows only: no allocation once warm
-        out.j.resize(room);
-        out.w.resize(room);
-        out.f.resize(room);
-      }
-    }
-    std::size_t q = out.block_start[t];
-    for (std::size_t i = i0; i < i1; ++i) {
-      const double xi = x[i], yi = y[i];
-      out.first[i] = static_cast<std::uint32_t>(q);
-      cells.for_each_candidate_range(xi, yi, [&](std::uint32_t k0, std::uint32_t k1) {
-        for (std::uint32_t k = k0; k < k1; ++k) {
-          const double dx = xi - xs[k], dy = yi - ys[k], r2 = dx * dx + dy * dy;
-          if (r2 >= r2max) continue;
-          double w, f;
-          kernel.w_and_f_inside(std::sqrt(r2), w, f);
-          out.j[q] = cells.sorted(k);
-          out.w[q] = w;
-          out.f[q] = f;
-          ++q;
-        }
-      });
-      out.last[i] = static_cast<std::uint32_t>(q);
-    }
-    pairs += q - out.block_start[t];
-  }
-  out.n_pairs = pairs;
+  CandidateLists c;
+  c.build(cells, x, y, n_targets, kernel.support());
+  c.filter(kernel, x, y, x, y, out);
 }
-
-}  // namespace crownsph
-
-namespace crownsph {
 
 void CandidateLists::build(const CellList& cells, const double* tx, const double* ty,
                            std::size_t n_targets, double reach) {
