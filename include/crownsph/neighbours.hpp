@@ -75,7 +75,6 @@ struct NeighbourList {
   std::vector<std::uint32_t> j;
   std::vector<double> w, f;
   std::size_t n_pairs = 0;
-  std::vector<std::size_t> block_start;  // scratch of the build: each thread's first slot
   std::size_t pairs() const { return n_pairs; }
   std::uint32_t count(std::size_t i) const { return last[i] - first[i]; }
 };
