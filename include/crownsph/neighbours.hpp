@@ -1,6 +1,7 @@
 #pragma once
-// Cell-linked list with cells of the kernel support, and per-particle neighbour lists (CSR)
-// carrying the kernel value and gradient of each pair, so that every pass reuses them.
+// Cell-linked list; Verlet candidate lists built from it (reused while particles move less than
+// half the skin); and per-particle neighbour lists (CSR) filtered from the candidates at each
+// evaluation, carrying the kernel value and gradient of each pair, so that every pass reuses them.
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
