@@ -87,6 +87,7 @@ struct Case {
   std::string label, scene;
   std::vector<std::string> sets;
   bool shuffled = false;
+  double run_from = 0.0;  // > 0: a run/ benchmark restarts from the state at this time [s]
 };
 
 // Scenes are built on first use and kept (so that a filtered run builds only what it needs,
@@ -191,11 +192,11 @@ void bench_step(benchmark::State& st, const Case& c, int threads, std::string me
       static_cast<double>(in->stats().rhs_evals) / static_cast<double>(in->stats().steps);
 }
 
-// Evaluations inside a run: the dam break advanced by pc (adaptive step) to t = 0.15 s (the surge
-// running at ~4 m/s) once; each iteration then restarts pc from that state and takes 50 steps, so
-// that the Verlet lists are rebuilt as often as the flow makes them (plus once at the restart,
-// which makes the figure an upper bound): ns per particle per evaluation, and rebuilds per
-// evaluation. Both thread counts time the same 50 steps.
+// Evaluations inside a run: the scene advanced by pc (adaptive step) to Case::run_from once
+// (without MLS re-initialisation, which is a pass of its own); each iteration then restarts pc from
+// that state and takes 50 steps, so that the Verlet lists are rebuilt as often as the flow makes
+// them (plus once at the restart, which makes the figure an upper bound): ns per particle per
+// evaluation, and rebuilds per evaluation. Both thread counts time the same 50 steps.
 void bench_run(benchmark::State& st, const Case& c, int threads) {
   const auto s = setup_of(c);
   omp_set_num_threads(threads);
@@ -203,7 +204,7 @@ void bench_run(benchmark::State& st, const Case& c, int threads) {
   auto& [t_start, y_start] = start[c.label];
   if (y_start.empty()) {
     PredictorCorrector in(problem(*s), s->y.data(), 0.0, 0.0);  // adaptive, as in a run
-    in.advance_to(0.15);
+    in.advance_to(c.run_from);
     t_start = in.time();
     y_start.assign(in.state(), in.state() + s->y.size());
   }
@@ -229,6 +230,7 @@ void register_all() {
   std::vector<Case> cases{{"dam_break_d0.01", "dam_break", kDamBreakLikeForLike},
                           {"dam_break_d0.005", "dam_break", kDamBreakLikeForLike},
                           {"paper_case2_all_terms", "paper_case2", {}}};
+  cases[0].run_from = 0.15;    // the surge running at ~4 m/s
   cases[1].sets.push_back("resolution.d0=0.005");
   cases.push_back({"dam_break_d0.01_shuffled", "dam_break", kDamBreakLikeForLike, true});
   for (const auto& c : cases) {
@@ -240,7 +242,7 @@ void register_all() {
             rebuild)
             ->UseManualTime()
             ->Unit(benchmark::kMillisecond);
-      if (c.label == "dam_break_d0.01")
+      if (c.run_from > 0)
         benchmark::RegisterBenchmark(("run/" + c.label + suffix).c_str(), bench_run, c, threads)
             ->UseManualTime()
             ->Unit(benchmark::kMillisecond);
