@@ -88,7 +88,7 @@ void CandidateLists::build(const CellList& cells, const double* tx, const double
     // Index order (insertion sort: the cell order is nearly sorted on a lattice). It makes the
     // filtered lists, and every sum over them, independent of the positions at the build.
     for (std::uint32_t* p = b + 1; p < e; ++p)
-      for (std::uint32_t* q = p; q > b && q[-1] > q[0]; --q) std::swap(q[-1], q[0]);  // SORT
+      for (std::uint32_t* q = p; q > b && q[-1] > q[0]; --q) std::swap(q[-1], q[0]);
   }
 }
 
