@@ -27,6 +27,9 @@ find_package(toml11 REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS C CXX)
 
 add_compile_options(-Wall -Wextra)
+# Nothing reads errno after a math call; without this the compiler must keep every sqrt scalar
+# (to set errno on a negative argument) and cannot vectorise the kernel evaluations.
+add_compile_options(-fno-math-errno)
 if(CROWNSPH_NATIVE)
   include(CheckCXXCompilerFlag)
   check_cxx_compiler_flag(-march=native CROWNSPH_HAS_MARCH_NATIVE)

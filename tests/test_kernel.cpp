@@ -1,7 +1,9 @@
 // The cubic spline of MODEL.md section 2: normalisation, gradient, continuity, support.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "crownsph/kernel.hpp"
 
@@ -43,11 +45,35 @@ TEST(Kernel, BranchFreeFormMatchesThePiecewiseOne) {
   // w() and f() on the whole support, r = 0 and both sides of q = 1 included. Same operations
   // in the same order, so equal to a few ulp (FMA contraction may differ between the two).
   const CubicSpline k(0.7);
-  for (int s = 0; s < 2000; ++s) {
-    const double r = k.support() * s / 2000.0;
-    double w, f;
-    k.w_and_f_inside(r, w, f);
-    EXPECT_DOUBLE_EQ(w, k.w(r)) << "r = " << r;
-    EXPECT_DOUBLE_EQ(f, k.f(r)) << "r = " << r;
+  constexpr int n = 2000;
+  std::vector<double> w(n), f(n);
+  for (int s = 0; s < n; ++s) w[s] = std::pow(k.support() * s / n, 2);
+  k.w_and_f_inside(w.data(), f.data(), n);
+  for (int s = 0; s < n; ++s) {
+    const double r = k.support() * s / n;
+    EXPECT_DOUBLE_EQ(w[s], k.w(r)) << "r = " << r;
+    EXPECT_DOUBLE_EQ(f[s], k.f(r)) << "r = " << r;
   }
+}
+
+TEST(Kernel, BlockValuesDoNotDependOnTheSlot) {
+  // The block loop is vectorised: a pair may fall in a vector iteration or in the scalar
+  // remainder depending on where its list starts (which depends on the thread count). Both
+  // must give the same bits, or the right-hand side would depend on the number of threads.
+  const CubicSpline k(0.013);
+  constexpr int n = 37;
+  std::vector<double> r2(n);
+  for (int s = 0; s < n; ++s) r2[s] = std::pow(k.support() * (s + 0.31) / (n + 1), 2);
+  std::vector<double> w0 = r2, f0(n);
+  k.w_and_f_inside(w0.data(), f0.data(), n);
+  for (int offset = 1; offset < 9; ++offset)
+    for (int len : {1, 3, 7, 8, 9, 17, n - offset}) {
+      std::vector<double> w(n + offset, 0.0), f(n + offset, 0.0);
+      std::copy(r2.begin(), r2.begin() + len, w.begin() + offset);
+      k.w_and_f_inside(w.data() + offset, f.data() + offset, static_cast<std::size_t>(len));
+      for (int s = 0; s < len; ++s) {
+        EXPECT_EQ(w[offset + s], w0[s]) << "offset " << offset << ", length " << len;
+        EXPECT_EQ(f[offset + s], f0[s]) << "offset " << offset << ", length " << len;
+      }
+    }
 }

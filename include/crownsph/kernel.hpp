@@ -2,6 +2,7 @@
 // The 2D cubic-spline kernel of MODEL.md section 2 (with the corrected (2 - q)^3/6 branch).
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <numbers>
 
 namespace crownsph {
@@ -27,15 +28,23 @@ class CubicSpline {
     return 0.0;
   }
 
-  // W(r) and F(r) together for 0 <= r < 2h, the same values as w() and f(), without a branch:
-  // both pieces are computed and one is selected (in the neighbour build the q < 1 test is a
-  // coin toss that a branch predictor loses; measured faster, docs/performance.md).
-  void w_and_f_inside(double r, double& w, double& f) const {
-    const double q = r * inv_h_, t = 2.0 - q;
-    const double wi = w_in(q), wo = w_out(t), fi = f_in(q);
-    const double fo = f_out(t, std::max(r, h_));  // r >= h where it is selected
-    w = q < 1.0 ? wi : wo;
-    f = q < 1.0 ? fi : fo;
+  // W(r) and F(r), the values of w() and f(), for n pairs at once, from r^2 < (2h)^2 passed in w (overwritten with W).
+  // The constants are copied to locals (the arrays cannot alias them then) and the loop has no
+  // data-dependent branch (both pieces are computed and one is selected: the q < 1 test is a
+  // coin toss that a branch predictor loses), so that the compiler vectorises it, square root and division
+  // included (with -fno-math-errno; docs/performance.md). Vector and scalar iterations do the
+  // same IEEE operations, so a pair's values do not depend on where its slot lies.
+  void w_and_f_inside(double* w, double* f, std::size_t n) const {
+    const double inv_h = inv_h_, h = h_, norm = norm_, norm6 = norm6_, f_in = f_in_,
+                 f_out = f_out_;
+#pragma omp simd
+    for (std::size_t k = 0; k < n; ++k) {
+      const double r = std::sqrt(w[k]), q = r * inv_h, t = 2.0 - q;
+      const double wi = norm * (2.0 / 3.0 - q * q + 0.5 * q * q * q), wo = norm6 * t * t * t;
+      const double fi = f_in * (-2.0 + 1.5 * q), fo = f_out * t * t / std::max(r, h);
+      w[k] = q < 1.0 ? wi : wo;
+      f[k] = q < 1.0 ? fi : fo;
+    }
   }
 
   // F(r) = (dW/dr)/r, so that grad_i W_ij = F(|r_ij|) * r_ij. Finite at r -> 0 (F -> -2 norm/h^2).

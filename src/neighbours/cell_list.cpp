@@ -125,8 +125,7 @@ void CandidateLists::filter(const CubicSpline& kernel, const double* tx, const d
         out.w[q] = r2;
         q += r2 < r2max ? 1 : 0;
       }
-      for (std::size_t k = q0; k < q; ++k)
-        kernel.w_and_f_inside(std::sqrt(out.w[k]), out.w[k], out.f[k]);
+      kernel.w_and_f_inside(out.w.data() + q0, out.f.data() + q0, q - q0);
       out.last[i] = static_cast<std::uint32_t>(q);
     }
     pairs += q - start_[i0];

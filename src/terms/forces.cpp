@@ -32,8 +32,8 @@ ForceInfo force_kernel(const ParticleArrays& P, const NeighbourList& nl, const M
   double* dv = ydot + 3 * nf;
   double* drho = ydot + 4 * nf;
   const double h = mp.h, eta2 = 0.01 * h * h, gy = mp.gravity_on ? mp.gravity : 0.0;
-  double max_phi = 0.0, max_acc = 0.0;
-#pragma omp parallel for schedule(static) reduction(max : max_phi, max_acc)
+  double max_phi = 0.0, max_acc2 = 0.0;  // |a|^2: a square root per pass, not per particle
+#pragma omp parallel for schedule(static) reduction(max : max_phi, max_acc2)
   for (std::size_t i = 0; i < nf; ++i) {
     const double xi = P.x[i], yi = P.y[i], ui = P.u[i], vi = P.v[i], ri = P.rho[i];
     const double inv_ri2 = P.inv_rho2[i];
@@ -45,7 +45,8 @@ ForceInfo force_kernel(const ParticleArrays& P, const NeighbourList& nl, const M
     if constexpr ((Mask & kSurface) != 0)
       sxxi = P.sxx[i] * inv_ri2, sxyi = P.sxy[i] * inv_ri2, syyi = P.syy[i] * inv_ri2;
     double ax = 0, ay = 0, cont = 0, xu = 0, xv = 0;
-    for (std::uint32_t q = nl.first[i]; q < nl.last[i]; ++q) {
+    const std::uint32_t q0 = nl.first[i], q1 = nl.last[i];
+    for (std::uint32_t q = q0; q < q1; ++q) {
       const std::uint32_t j = nl.j[q];
       const double xij = xi - P.x[j], yij = yi - P.y[j];
       const double gx = nl.f[q] * xij, gyw = nl.f[q] * yij, mj = P.m[j], rj = P.rho[j];
@@ -93,9 +94,9 @@ ForceInfo force_kernel(const ParticleArrays& P, const NeighbourList& nl, const M
     drho[i] = ri * cont;
     dx[i] = ui - mp.xsph_epsilon * xu;
     dy[i] = vi - mp.xsph_epsilon * xv;
-    max_acc = std::max(max_acc, std::hypot(ax, ay));
+    max_acc2 = std::max(max_acc2, ax * ax + ay * ay);
   }
-  return {max_phi, max_acc};
+  return {max_phi, std::sqrt(max_acc2)};
 }
 
 using Kernel = ForceInfo (*)(const ParticleArrays&, const NeighbourList&, const ModelParams&,
