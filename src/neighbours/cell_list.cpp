@@ -110,22 +110,28 @@ void CandidateLists::filter(const CubicSpline& kernel, const double* tx, const d
     const std::size_t T = static_cast<std::size_t>(omp_get_num_threads());
     const std::size_t t = static_cast<std::size_t>(omp_get_thread_num());
     const std::size_t i0 = n_targets * t / T, i1 = n_targets * (t + 1) / T;
-    std::size_t q = start_[i0];
+    // Raw pointers: the stores to the lists then cannot alias start_ or j_ for the compiler.
+    const std::uint32_t* start = start_.data();
+    const std::uint32_t* cand = j_.data();
+    std::uint32_t* oj = out.j.data();
+    double* ow = out.w.data();
+    std::size_t q = start[i0];
     for (std::size_t i = i0; i < i1; ++i) {
       const double xi = tx[i], yi = ty[i];
       const std::size_t q0 = q;
       out.first[i] = static_cast<std::uint32_t>(q0);
       // Compaction without a branch (in a flow, whether a candidate is in is a coin toss for
       // the branch predictor): every candidate is written, and kept if it is within 2h; r^2
-      // waits in w. Then W and F over the kept ones, a loop without a data-dependent branch.
-      for (std::uint32_t c = start_[i]; c < start_[i + 1]; ++c) {
-        const std::uint32_t j = j_[c];
+      // waits in w. Then W and F over the kept ones, a vectorised loop.
+      const std::uint32_t c1 = start[i + 1];
+      for (std::uint32_t c = start[i]; c < c1; ++c) {
+        const std::uint32_t j = cand[c];
         const double dx = xi - x[j], dy = yi - y[j], r2 = dx * dx + dy * dy;
-        out.j[q] = j;
-        out.w[q] = r2;
+        oj[q] = j;
+        ow[q] = r2;
         q += r2 < r2max ? 1 : 0;
       }
-      kernel.w_and_f_inside(out.w.data() + q0, out.f.data() + q0, q - q0);
+      kernel.w_and_f_inside(ow + q0, out.f.data() + q0, q - q0);
       out.last[i] = static_cast<std::uint32_t>(q);
     }
     pairs += q - start_[i0];

@@ -32,6 +32,7 @@ ForceInfo force_kernel(const ParticleArrays& P, const NeighbourList& nl, const M
   double* dv = ydot + 3 * nf;
   double* drho = ydot + 4 * nf;
   const double h = mp.h, eta2 = 0.01 * h * h, gy = mp.gravity_on ? mp.gravity : 0.0;
+  const double beta2 = 2.0 * mp.beta_pi, alpha2c = 2.0 * mp.alpha_pi * mp.c;  // Pi_ij (6)
   double max_phi = 0.0, max_acc2 = 0.0;  // |a|^2: a square root per pass, not per particle
 #pragma omp parallel for schedule(static) reduction(max : max_phi, max_acc2)
   for (std::size_t i = 0; i < nf; ++i) {
@@ -47,43 +48,45 @@ ForceInfo force_kernel(const ParticleArrays& P, const NeighbourList& nl, const M
     double ax = 0, ay = 0, cont = 0, xu = 0, xv = 0;
     const std::uint32_t q0 = nl.first[i], q1 = nl.last[i];
     for (std::uint32_t q = q0; q < q1; ++q) {
+      // grad_i W_ij = F r_ij: F is factored out of every sum (fewer operations per pair).
       const std::uint32_t j = nl.j[q];
-      const double xij = xi - P.x[j], yij = yi - P.y[j];
-      const double gx = nl.f[q] * xij, gyw = nl.f[q] * yij, mj = P.m[j], rj = P.rho[j];
-      const double uij = ui - P.u[j], vij = vi - P.v[j];
-      cont += P.vol[j] * (uij * gx + vij * gyw);  // (4)
+      const double xij = xi - P.x[j], yij = yi - P.y[j], fq = nl.f[q], rj = P.rho[j];
+      const double uij = ui - P.u[j], vij = vi - P.v[j], ur = uij * xij + vij * yij;
+      cont += P.vol[j] * fq * ur;  // (4)
       const double inv_rj2 = P.inv_rho2[j];
       double iso = 0.0;  // coefficient of I in (8)
       if constexpr ((Mask & kPressure) != 0) iso -= pi + P.p_rho2[j];
       // phi and Pi_ij (6) of approaching pairs, without a branch (in a flow half the pairs
-      // approach, a coin toss for the branch predictor) and with one division: Pi_ij =
-      // 2 h u (beta h u - alpha c d2) / (d2^2 (rho_i + rho_j)), d2 = r^2 + eta^2, u = min(u.r, 0).
-      const double hu = h * std::min(uij * xij + vij * yij, 0.0);
+      // approach, a coin toss for the branch predictor) and with one division: with
+      // d2 = r^2 + eta^2, hu = h min(u.r, 0) and inv = 1 / (d2^2 (rho_i + rho_j)),
+      // phi = -hu / d2 = -hu inv d2 (rho_i + rho_j) and Pi_ij = 2 hu inv (beta hu - alpha c d2).
+      const double hu = h * std::min(ur, 0.0);
       const double d2 = xij * xij + yij * yij + eta2;
       if constexpr ((Mask & kArtVisc) != 0) {
-        const double rs = ri + rj, inv = 1.0 / (d2 * d2 * rs);
-        max_phi = std::max(max_phi, -hu * d2 * rs * inv);
-        iso -= 2.0 * hu * (mp.beta_pi * hu - mp.alpha_pi * mp.c * d2) * inv;
+        const double d2rs = d2 * (ri + rj), hu_inv = hu / (d2 * d2rs);
+        max_phi = std::max(max_phi, -hu_inv * d2rs);
+        iso -= hu_inv * (beta2 * hu - alpha2c * d2);
       } else {
         max_phi = std::max(max_phi, -hu / d2);
       }
-      double fx = iso * gx, fy = iso * gyw;
+      double fx = iso * xij, fy = iso * yij;
       if constexpr ((Mask & kViscous) != 0) {
         const double txx = txxi + P.txx[j] * inv_rj2, txy = txyi + P.txy[j] * inv_rj2,
                      tyy = tyyi + P.tyy[j] * inv_rj2;
-        fx += txx * gx + txy * gyw;
-        fy += txy * gx + tyy * gyw;
+        fx += txx * xij + txy * yij;
+        fy += txy * xij + tyy * yij;
       }
       if constexpr ((Mask & kSurface) != 0) {
         const double sxx = sxxi + P.sxx[j] * inv_rj2, sxy = sxyi + P.sxy[j] * inv_rj2,
                      syy = syyi + P.syy[j] * inv_rj2;
-        fx += sxx * gx + sxy * gyw;
-        fy += sxy * gx + syy * gyw;
+        fx += sxx * xij + sxy * yij;
+        fy += sxy * xij + syy * yij;
       }
-      ax += mj * fx;
-      ay += mj * fy;
+      const double mf = P.m[j] * fq;
+      ax += mf * fx;
+      ay += mf * fy;
       if constexpr ((Mask & kXsph) != 0) {
-        const double k = mj * nl.w[q] / (0.5 * (ri + rj));  // (9)
+        const double k = P.m[j] * nl.w[q] / (0.5 * (ri + rj));  // (9)
         xu += k * uij;
         xv += k * vij;
       }
