@@ -101,7 +101,7 @@ std::shared_ptr<Setup> setup_of(const Case& c) {
 
 void report(benchmark::State& st, const Setup& s, double seconds_per_iter) {
   const double nf = static_cast<double>(s.layout.fluid.size());
-  const double pairs = static_cast<double>(s.f->neighbours().pairs());
+  const double pairs = static_cast<double>(s.f->pairs());
   st.counters["fluid"] = nf;
   st.counters["pairs/particle"] = pairs / static_cast<double>(s.f->particles().targets());
   st.counters["ns/particle"] = 1e9 * seconds_per_iter / nf;

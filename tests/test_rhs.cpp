@@ -275,3 +275,32 @@ TEST(Rhs, ReusedListsGiveTheFreshAnswerBitForBit) {
     EXPECT_EQ(yd, ref) << "move " << move;
   }
 }
+
+TEST(Rhs, PairsFilteredOnTheFlyGiveTheStoredListsAnswerBitForBit) {
+  // Without physical viscosity and surface tension the force pass filters each particle's
+  // candidates itself instead of reading stored lists. Same pairs, same order, same kernel
+  // values: the same bits, on any number of threads, with walls (R and I), the symmetry
+  // plane's images, artificial viscosity, XSPH and gravity on.
+  const Scene s = load_scene_text(
+      kImpactBase + "symmetry_plane = true\nx_min = 0.0\nwalls = [\"bottom\", \"right\"]\n",
+      "half.toml", {"physics.viscosity=false", "physics.surface_tension=false"});
+  const Layout L = make_layout(s);
+  const auto y = disordered_state(L, 7);
+  std::vector<double> stored(5 * L.fluid.size());
+  {
+    RightHandSide f(model_params(s, L), L);
+    f.set_pairs_on_the_fly(false);
+    ASSERT_FALSE(f.pairs_on_the_fly());
+    f.evaluate(0, y.data(), stored.data());
+  }
+  const int saved = omp_get_max_threads();
+  for (int threads : {1, 2, 3}) {
+    omp_set_num_threads(threads);
+    RightHandSide f(model_params(s, L), L);
+    ASSERT_TRUE(f.pairs_on_the_fly());
+    std::vector<double> yd(stored.size());
+    f.evaluate(0, y.data(), yd.data());
+    EXPECT_EQ(yd, stored) << threads << " threads";
+  }
+  omp_set_num_threads(saved);
+}

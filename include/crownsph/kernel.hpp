@@ -28,15 +28,15 @@ class CubicSpline {
     return 0.0;
   }
 
-  // W(r) and F(r), the values of w() and f(), for n pairs at once, from r^2 < (2h)^2 passed in w (overwritten with W).
-  // The constants are copied to locals (the arrays cannot alias them then) and the loop has no
-  // data-dependent branch (both pieces are computed and one is selected: the q < 1 test is a
-  // coin toss that a branch predictor loses), so that the compiler vectorises it, square root and division
-  // included (with -fno-math-errno; docs/performance.md). Vector and scalar iterations do the
-  // same IEEE operations, so a pair's values do not depend on where its slot lies.
+  // W(r) and F(r), the values of w() and f(), for n pairs at once, from r^2 < (2h)^2 passed in w
+  // (overwritten with W). The constants are copied to locals (the arrays cannot alias them then)
+  // and the loop has no data-dependent branch (both pieces are computed and one is selected: the q
+  // < 1 test is a coin toss that a branch predictor loses), so that the compiler vectorises it,
+  // square root and division included (with -fno-math-errno; docs/performance.md). Vector and
+  // scalar iterations do the same IEEE operations, so a pair's values do not depend on where its
+  // slot lies.
   void w_and_f_inside(double* w, double* f, std::size_t n) const {
-    const double inv_h = inv_h_, h = h_, norm = norm_, norm6 = norm6_, f_in = f_in_,
-                 f_out = f_out_;
+    const double inv_h = inv_h_, h = h_, norm = norm_, norm6 = norm6_, f_in = f_in_, f_out = f_out_;
 #pragma omp simd
     for (std::size_t k = 0; k < n; ++k) {
       const double r = std::sqrt(w[k]), q = r * inv_h, t = 2.0 - q;
@@ -57,11 +57,19 @@ class CubicSpline {
 
  private:
   // The two pieces, q = r/h, t = 2 - q. Constants precomputed: no division but F's by r.
-  double w_in(double q) const { return norm_ * (2.0 / 3.0 - q * q + 0.5 * q * q * q); }
-  double w_out(double t) const { return norm6_ * t * t * t; }
+  double w_in(double q) const {
+    return norm_ * (2.0 / 3.0 - q * q + 0.5 * q * q * q);
+  }
+  double w_out(double t) const {
+    return norm6_ * t * t * t;
+  }
   // dW/dq / q = norm (-2 + 1.5 q) / h^2: no division by a small q.
-  double f_in(double q) const { return f_in_ * (-2.0 + 1.5 * q); }
-  double f_out(double t, double r) const { return f_out_ * t * t / r; }
+  double f_in(double q) const {
+    return f_in_ * (-2.0 + 1.5 * q);
+  }
+  double f_out(double t, double r) const {
+    return f_out_ * t * t / r;
+  }
 
   double h_, inv_h_, norm_;
   double norm6_;  // norm / 6

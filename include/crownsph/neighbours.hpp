@@ -88,16 +88,91 @@ struct NeighbourList {
 class CandidateLists {
  public:
   // Targets are points (tx[i], ty[i]), i < n_targets; a non-finite point gets no candidates.
+  // Targets from `fluid_only_from` on take only candidates j of kind[j] == Kind::Fluid (wall
+  // targets whose lists serve only the Shepard interpolation (11) of the fluid).
   void build(const CellList& cells, const double* tx, const double* ty, std::size_t n_targets,
-             double reach);
-  // The neighbours within the kernel's support at the current positions, with W and F.
+             double reach, const Kind* kind = nullptr,
+             std::size_t fluid_only_from = static_cast<std::size_t>(-1));
+  // The neighbours within the kernel's support at the current positions, with W and F, of the
+  // targets from `begin` on (those before get empty lists).
   void filter(const CubicSpline& kernel, const double* tx, const double* ty, const double* x,
-              const double* y, NeighbourList& out) const;
+              const double* y, NeighbourList& out, std::size_t begin = 0) const;
+
+  // The same for one target i at (xi, yi): writes its neighbours to j, w, f (room for
+  // candidates(i) each) and returns their number.
+  std::uint32_t filter_one(const CubicSpline& kernel, std::size_t i, double xi, double yi,
+                           const double* x, const double* y, std::uint32_t* j, double* w,
+                           double* f) const {
+    const double r2max = kernel.support() * kernel.support();
+    const std::uint32_t* cand = j_.data();
+    std::uint32_t n = 0;
+    // Compaction without a branch (in a flow, whether a candidate is in is a coin toss for the
+    // branch predictor): every candidate is written, and kept if it is within 2h; r^2 waits in
+    // w. Then W and F over the kept ones, a vectorised loop.
+    const std::uint32_t c1 = start_[i + 1];
+    for (std::uint32_t c = start_[i]; c < c1; ++c) {
+      const std::uint32_t k = cand[c];
+      const double dx = xi - x[k], dy = yi - y[k], r2 = dx * dx + dy * dy;
+      j[n] = k;
+      w[n] = r2;
+      n += r2 < r2max ? 1 : 0;
+    }
+    kernel.w_and_f_inside(w, f, n);
+    return n;
+  }
+
   std::size_t candidates() const { return j_.size(); }
+  std::uint32_t candidates(std::size_t i) const { return start_[i + 1] - start_[i]; }
+  std::uint32_t max_candidates() const { return max_count_; }
 
  private:
   std::vector<std::uint32_t> start_;  // n_targets + 1: target i owns j_[start_[i], start_[i+1])
   std::vector<std::uint32_t> j_;
+  std::uint32_t max_count_ = 0;
+};
+
+// Where the force pass reads the neighbours of each fluid particle: a filtered NeighbourList,
+// or the candidate lists filtered on the fly into a small per-thread scratch that stays in the
+// L1 cache. The second is for scenes in which no other pass needs the fluid's lists: the
+// filtered lists are then never written to memory and read back (docs/performance.md).
+class PairSource {
+ public:
+  struct Span {
+    const std::uint32_t* j;
+    const double* w;
+    const double* f;
+    std::uint32_t n;
+  };
+  struct Scratch {  // one per thread, room for the most candidates of any target
+    std::vector<std::uint32_t> j;
+    std::vector<double> w, f;
+  };
+
+  explicit PairSource(const NeighbourList& nl) : nl_(&nl) {}
+  // `scratch` holds one entry per thread that will call get(), each with room for
+  // c.max_candidates().
+  PairSource(const CandidateLists& c, const CubicSpline& k, const double* x, const double* y,
+             std::vector<Scratch>& scratch)
+      : c_(&c), k_(&k), x_(x), y_(y), scratch_(&scratch) {}
+
+  // The neighbours of fluid particle i, as seen by thread `thread`; valid until that thread's
+  // next call.
+  Span get(std::size_t i, int thread) const {
+    if (nl_ != nullptr)
+      return {nl_->j.data() + nl_->first[i], nl_->w.data() + nl_->first[i],
+              nl_->f.data() + nl_->first[i], nl_->count(i)};
+    Scratch& s = (*scratch_)[static_cast<std::size_t>(thread)];
+    const std::uint32_t n =
+        c_->filter_one(*k_, i, x_[i], y_[i], x_, y_, s.j.data(), s.w.data(), s.f.data());
+    return {s.j.data(), s.w.data(), s.f.data(), n};
+  }
+
+ private:
+  const NeighbourList* nl_ = nullptr;
+  const CandidateLists* c_ = nullptr;
+  const CubicSpline* k_ = nullptr;
+  const double *x_ = nullptr, *y_ = nullptr;
+  std::vector<Scratch>* scratch_ = nullptr;
 };
 
 // Builds `out` for targets 0..n_targets-1 over all n particles: a fresh search (cells built

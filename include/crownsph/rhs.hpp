@@ -62,7 +62,9 @@ class RightHandSide {
   Bounds bounds(double cfl, double force_coeff, double viscous_coeff, double capillary_coeff) const;
 
   const ParticleArrays& particles() const { return P_; }
-  const NeighbourList& neighbours() const { return nl_; }
+  // Neighbour pairs (self included) that the last evaluation summed over, of the fluid and
+  // the wall particles.
+  std::size_t pairs() const { return pairs_; }
   const PassStats& stats() const { return stats_; }
   const ForceInfo& last_info() const { return info_; }
   const ModelParams& params() const { return mp_; }
@@ -71,8 +73,18 @@ class RightHandSide {
   long rebuilds() const { return rebuilds_; }
   // The next evaluation rebuilds the candidate lists, as if particles had moved (benchmarks).
   void invalidate_lists() { built_ = false; }
+  // Whether the force pass filters the fluid's candidates on the fly (the default where no
+  // other pass needs the fluid's lists) or reads stored lists. Both give the same bits; the
+  // switch is for the test that checks it and for benchmarks.
+  void set_pairs_on_the_fly(bool on) { fused_ = on && can_fuse(); }
+  bool pairs_on_the_fly() const { return fused_; }
 
  private:
+  // fluid_lists: filter the fluid's neighbour lists too (not needed when the force pass,
+  // the only pass that uses them, filters its candidates on the fly).
+  void prepare(const double* y, bool fluid_lists);
+  void fit_scratch();
+  bool can_fuse() const { return !mp_.surface_tension && !mp_.viscosity; }
   void load(const double* y);
   void make_ghosts(double reach);
   bool lists_valid() const;
@@ -85,6 +97,11 @@ class RightHandSide {
   ParticleArrays P_;
   // Verlet lists: candidates within 2h + skin, rebuilt once a particle has moved skin / 2.
   double skin_;
+  // No pass but the forces needs the fluid's lists: the force pass filters the candidates of
+  // each particle into a per-thread scratch instead (PairSource).
+  bool fused_;
+  std::vector<PairSource::Scratch> scratch_;
+  std::size_t pairs_ = 0;
   CellList cells_;
   CandidateLists candidates_, probe_candidates_;
   std::vector<double> probe_x_, probe_y_;  // NaN for R-particles: they have no probe

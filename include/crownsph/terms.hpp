@@ -31,6 +31,7 @@ void viscous_stress_pass(ParticleArrays& P, const NeighbourList& nl, const Model
 struct ForceInfo {
   double max_phi = 0.0;    // max over approaching pairs of |phi_ij| (6) [m/s]
   double max_accel = 0.0;  // max |du/dt| [m/s^2]
+  std::size_t pairs = 0;   // fluid-particle neighbour pairs summed over, self included
 };
 
 // 1/rho^2 and p/rho^2 of every particle, once, instead of a division per pair in (8).
@@ -38,7 +39,7 @@ void pressure_factors(ParticleArrays& P);
 
 // Continuity (4), momentum (8) with the enabled terms, and XSPH (9): writes dy/dt of the
 // fluid particles in the state layout (x, y, u, v, rho blocks of nf). Needs pressure_factors.
-ForceInfo force_pass(const ParticleArrays& P, const NeighbourList& nl, const ModelParams& mp,
+ForceInfo force_pass(const ParticleArrays& P, const PairSource& pairs, const ModelParams& mp,
                      double* ydot);
 
 struct MlsStats {

@@ -190,7 +190,7 @@ int cmd_info(const Args& a) {
               estimate_memory_bytes(s, sim.layout()) / 1e9,
               estimate_disk_bytes(s, sim.layout()) / 1e6, s.output.times.size() + 1);
   std::printf("neighbours %.1f per particle\n",
-              static_cast<double>(sim.rhs().neighbours().pairs()) /
+              static_cast<double>(sim.rhs().pairs()) /
                   static_cast<double>(nf + sim.layout().walls.size()));
   return 0;
 }

@@ -1,5 +1,6 @@
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numeric>
 #include <utility>
@@ -56,17 +57,20 @@ void build_neighbours(const CellList& cells, const CubicSpline& kernel, const do
 }
 
 void CandidateLists::build(const CellList& cells, const double* tx, const double* ty,
-                           std::size_t n_targets, double reach) {
+                           std::size_t n_targets, double reach, const Kind* kind,
+                           std::size_t fluid_only_from) {
   const double r2max = reach * reach;
   const double* xs = cells.sorted_x();
   const double* ys = cells.sorted_y();
   // Visits the candidates of target i within reach, in cell order.
   auto each = [&](std::size_t i, auto&& f) {
     const double xi = tx[i], yi = ty[i];
+    const bool fluid_only = i >= fluid_only_from;
     cells.for_each_candidate_range(xi, yi, [&](std::uint32_t k0, std::uint32_t k1) {
       for (std::uint32_t k = k0; k < k1; ++k) {
         const double dx = xi - xs[k], dy = yi - ys[k];
-        if (dx * dx + dy * dy < r2max) f(cells.sorted(k));
+        const std::uint32_t j = cells.sorted(k);
+        if (dx * dx + dy * dy < r2max && (!fluid_only || kind[j] == Kind::Fluid)) f(j);
       }
     });
   };
@@ -78,26 +82,32 @@ void CandidateLists::build(const CellList& cells, const double* tx, const double
     each(i, [&](std::uint32_t) { ++c; });
     start_[i + 1] = c;
   }
-  for (std::size_t i = 0; i < n_targets; ++i) start_[i + 1] += start_[i];
+  max_count_ = 0;
+  for (std::size_t i = 0; i < n_targets; ++i) {
+    max_count_ = std::max(max_count_, start_[i + 1]);
+    start_[i + 1] += start_[i];
+  }
   j_.resize(start_[n_targets]);
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n_targets; ++i) {
     std::uint32_t* b = j_.data() + start_[i];
     std::uint32_t* e = b;
     each(i, [&](std::uint32_t j) { *e++ = j; });
-    // Index order (insertion sort: the cell order is nearly sorted on a lattice). It makes the
-    // filtered lists, and every sum over them, independent of the positions at the build.
-    for (std::uint32_t* p = b + 1; p < e; ++p)
-      for (std::uint32_t* q = p; q > b && q[-1] > q[0]; --q) std::swap(q[-1], q[0]);
+    // Index order: it makes the filtered lists, and every sum over them, independent of the
+    // positions at the build. (std::sort: an insertion sort took 1.5x as long in a run.)
+    std::sort(b, e);
   }
 }
 
 void CandidateLists::filter(const CubicSpline& kernel, const double* tx, const double* ty,
-                            const double* x, const double* y, NeighbourList& out) const {
+                            const double* x, const double* y, NeighbourList& out,
+                            std::size_t begin) const {
   const std::size_t n_targets = start_.size() - 1;
-  const double r2max = kernel.support() * kernel.support();
   out.first.resize(n_targets);
   out.last.resize(n_targets);
+  const std::size_t skipped = std::min(begin, n_targets);
+  std::fill_n(out.first.begin(), skipped, 0u);
+  std::fill_n(out.last.begin(), skipped, 0u);
   if (out.j.size() < j_.size()) {  // grows only: room for every candidate
     out.j.resize(j_.size());
     out.w.resize(j_.size());
@@ -109,29 +119,13 @@ void CandidateLists::filter(const CubicSpline& kernel, const double* tx, const d
   {
     const std::size_t T = static_cast<std::size_t>(omp_get_num_threads());
     const std::size_t t = static_cast<std::size_t>(omp_get_thread_num());
-    const std::size_t i0 = n_targets * t / T, i1 = n_targets * (t + 1) / T;
-    // Raw pointers: the stores to the lists then cannot alias start_ or j_ for the compiler.
-    const std::uint32_t* start = start_.data();
-    const std::uint32_t* cand = j_.data();
-    std::uint32_t* oj = out.j.data();
-    double* ow = out.w.data();
-    std::size_t q = start[i0];
+    const std::size_t m = n_targets - skipped;
+    const std::size_t i0 = skipped + m * t / T, i1 = skipped + m * (t + 1) / T;
+    std::size_t q = start_[i0];
     for (std::size_t i = i0; i < i1; ++i) {
-      const double xi = tx[i], yi = ty[i];
-      const std::size_t q0 = q;
-      out.first[i] = static_cast<std::uint32_t>(q0);
-      // Compaction without a branch (in a flow, whether a candidate is in is a coin toss for
-      // the branch predictor): every candidate is written, and kept if it is within 2h; r^2
-      // waits in w. Then W and F over the kept ones, a vectorised loop.
-      const std::uint32_t c1 = start[i + 1];
-      for (std::uint32_t c = start[i]; c < c1; ++c) {
-        const std::uint32_t j = cand[c];
-        const double dx = xi - x[j], dy = yi - y[j], r2 = dx * dx + dy * dy;
-        oj[q] = j;
-        ow[q] = r2;
-        q += r2 < r2max ? 1 : 0;
-      }
-      kernel.w_and_f_inside(ow + q0, out.f.data() + q0, q - q0);
+      out.first[i] = static_cast<std::uint32_t>(q);
+      q += filter_one(kernel, i, tx[i], ty[i], x, y, out.j.data() + q, out.w.data() + q,
+                      out.f.data() + q);
       out.last[i] = static_cast<std::uint32_t>(q);
     }
     pairs += q - start_[i0];

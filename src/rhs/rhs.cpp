@@ -77,7 +77,8 @@ RightHandSide::RightHandSide(const ModelParams& params, const Layout& layout)
       layout_(layout),
       kernel_(layout.h),
       nf_(layout.fluid.size()),
-      skin_(kSkinOverH * layout.h) {
+      skin_(kSkinOverH * layout.h),
+      fused_(can_fuse()) {
   const auto& W = layout.walls;
   P_.nf = nf_;
   P_.nw = W.size();
@@ -159,10 +160,13 @@ void RightHandSide::rebuild_lists() {
   const double reach = kernel_.support() + skin_;
   make_ghosts(kernel_.support() + 0.5 * skin_);
   cells_.build(P_.x.data(), P_.y.data(), P_.size(), layout_.search_box, reach, kCellSplit);
-  candidates_.build(cells_, P_.x.data(), P_.y.data(), P_.targets(), reach);
+  // The walls' lists serve the Shepard interpolation of the fluid (11), and with physical
+  // viscosity also the walls' velocity gradients, which need every neighbour.
+  candidates_.build(cells_, P_.x.data(), P_.y.data(), P_.targets(), reach, P_.kind.data(),
+                    mp_.viscosity ? P_.targets() : nf_);
   if (P_.nw > 0)  // the probes are fixed: the fluid may come skin / 2 nearer
     probe_candidates_.build(cells_, probe_x_.data(), probe_y_.data(), P_.nw,
-                            kernel_.support() + 0.5 * skin_);
+                            kernel_.support() + 0.5 * skin_, P_.kind.data(), 0);
   std::copy(P_.x.begin(), P_.x.begin() + static_cast<std::ptrdiff_t>(nf_), x_built_.begin());
   std::copy(P_.y.begin(), P_.y.begin() + static_cast<std::ptrdiff_t>(nf_), y_built_.begin());
   outside_built_ = cells_.outside();
@@ -171,6 +175,10 @@ void RightHandSide::rebuild_lists() {
 }
 
 void RightHandSide::prepare(const double* y) {
+  prepare(y, true);
+}
+
+void RightHandSide::prepare(const double* y, bool fluid_lists) {
   load(y);
   if (lists_valid()) {
     mirror_state(P_);  // the same images, at their sources' new state
@@ -180,7 +188,8 @@ void RightHandSide::prepare(const double* y) {
   }
   {
     PassTimer t(stats_, kPassNeighbours);
-    candidates_.filter(kernel_, P_.x.data(), P_.y.data(), P_.x.data(), P_.y.data(), nl_);
+    candidates_.filter(kernel_, P_.x.data(), P_.y.data(), P_.x.data(), P_.y.data(), nl_,
+                       fluid_lists ? 0 : nf_);
     if (P_.nw > 0)
       probe_candidates_.filter(kernel_, probe_x_.data(), probe_y_.data(), P_.x.data(), P_.y.data(),
                                probe_nl_);
@@ -192,8 +201,22 @@ void RightHandSide::prepare(const double* y) {
   }
 }
 
+// Room in each thread's scratch for the most candidates of any particle; grows only (when the
+// lists or the number of threads grow).
+void RightHandSide::fit_scratch() {
+  const auto threads = static_cast<std::size_t>(omp_get_max_threads());
+  const std::size_t n = candidates_.max_candidates();
+  if (scratch_.size() < threads) scratch_.resize(threads);
+  for (auto& s : scratch_)
+    if (s.j.size() < n) {
+      s.j.resize(n);
+      s.w.resize(n);
+      s.f.resize(n);
+    }
+}
+
 void RightHandSide::evaluate(double /*t*/, const double* y, double* ydot) {
-  prepare(y);
+  prepare(y, !fused_);
   if (mp_.surface_tension) {
     {
       PassTimer t(stats_, kPassColour);
@@ -216,7 +239,15 @@ void RightHandSide::evaluate(double /*t*/, const double* y, double* ydot) {
   }
   PassTimer t(stats_, kPassForces);
   pressure_factors(P_);
-  info_ = force_pass(P_, nl_, mp_, ydot);
+  if (fused_) {
+    fit_scratch();
+    info_ = force_pass(P_, PairSource(candidates_, kernel_, P_.x.data(), P_.y.data(), scratch_),
+                       mp_, ydot);
+    pairs_ = nl_.pairs() + info_.pairs;  // the walls' pairs and the fluid's
+  } else {
+    info_ = force_pass(P_, PairSource(nl_), mp_, ydot);
+    pairs_ = nl_.pairs();
+  }
   ++evaluations_;
 }
 
