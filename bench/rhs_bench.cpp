@@ -200,12 +200,17 @@ void bench_step(benchmark::State& st, const Case& c, int threads, std::string me
 void bench_run(benchmark::State& st, const Case& c, int threads) {
   const auto s = setup_of(c);
   omp_set_num_threads(threads);
-  static std::map<std::string, std::pair<double, std::vector<double>>> start;  // t, y
-  auto& [t_start, y_start] = start[c.label];
+  struct Start {
+    double t = 0, dt = 0;  // time and mean step of the run up to it [s]
+    std::vector<double> y;
+  };
+  static std::map<std::string, Start> start;
+  auto& [t_start, dt_start, y_start] = start[c.label];
   if (y_start.empty()) {
     PredictorCorrector in(problem(*s), s->y.data(), 0.0, 0.0);  // adaptive, as in a run
     in.advance_to(c.run_from);
     t_start = in.time();
+    dt_start = in.stats().dt_mean();
     y_start.assign(in.state(), in.state() + s->y.size());
   }
   double total = 0;
@@ -214,7 +219,7 @@ void bench_run(benchmark::State& st, const Case& c, int threads) {
   for (auto _ : st) {
     PredictorCorrector in(problem(*s), y_start.data(), t_start, 0.0);
     const double t0 = omp_get_wtime();
-    while (in.stats().steps < 50) in.advance_to(in.time() + 1e-3);
+    while (in.stats().steps < 50) in.advance_to(in.time() + 10 * dt_start);  // ~10 steps
     const double w = omp_get_wtime() - t0;
     st.SetIterationTime(w);  // one iteration = 50 steps; ns/particle is per evaluation
     total += w;
@@ -231,6 +236,7 @@ void register_all() {
                           {"dam_break_d0.005", "dam_break", kDamBreakLikeForLike},
                           {"paper_case2_all_terms", "paper_case2", {}}};
   cases[0].run_from = 0.15;    // the surge running at ~4 m/s
+  cases[2].run_from = 2.5e-4;  // 0.25 ms into the impact: the splash sheet forming
   cases[1].sets.push_back("resolution.d0=0.005");
   cases.push_back({"dam_break_d0.01_shuffled", "dam_break", kDamBreakLikeForLike, true});
   for (const auto& c : cases) {
