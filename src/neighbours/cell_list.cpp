@@ -76,7 +76,7 @@ void CandidateLists::build(const CellList& cells, const double* tx, const double
   };
   start_.resize(n_targets + 1);
   start_[0] = 0;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static, 256)  // chunks: wall targets have few candidates
   for (std::size_t i = 0; i < n_targets; ++i) {
     std::uint32_t c = 0;
     each(i, [&](std::uint32_t) { ++c; });
@@ -88,7 +88,7 @@ void CandidateLists::build(const CellList& cells, const double* tx, const double
     start_[i + 1] += start_[i];
   }
   j_.resize(start_[n_targets]);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static, 256)
   for (std::size_t i = 0; i < n_targets; ++i) {
     std::uint32_t* b = j_.data() + start_[i];
     std::uint32_t* e = b;
