@@ -6,8 +6,9 @@
 //
 // Scenes: the DualSPHysics-like dam break (1 m x 2 m column in a 4 m x 3 m tank; pressure,
 // artificial viscosity alpha = 0.02 and continuity only) at d0 = 0.01 and 0.005, and the
-// paper's case 2 with all its terms, all at their initial state. `scaling/` evaluates the
-// same dam break from 5 000 to 1 000 000 fluid particles on 2 threads. Each scene is set up
+// paper's case 2 with all its terms, at their initial state (rhs/, rhs_cached/) and in a run
+// (run/). `scaling/` evaluates the same dam break from 5 000 to 1 000 000 fluid particles on
+// 2 threads, with the lists rebuilt (scaling/) and reused (scaling_cached/). Each scene is set up
 // the first time a benchmark needs it, and its resident memory growth is reported as
 // bytes/particle (fluid and wall); a step benchmark reports the integrator's own growth.
 #include <benchmark/benchmark.h>
@@ -263,10 +264,12 @@ void register_all() {
   for (const char* d0 : {"0.02", "0.014", "0.01", "0.005", "0.0025", "0.0014"}) {
     Case c{std::string("dam_break_d0=") + d0, "dam_break", kDamBreakLikeForLike};
     c.sets.push_back(std::string("resolution.d0=") + d0);
-    benchmark::RegisterBenchmark(("scaling/" + c.label + "/threads:2").c_str(), bench_rhs, c, 2,
-                                 true)
-        ->UseManualTime()
-        ->Unit(benchmark::kMillisecond);
+    for (const bool rebuild : {true, false})  // scaling_cached/: the lists reused, as in a run
+      benchmark::RegisterBenchmark(
+          ((rebuild ? "scaling/" : "scaling_cached/") + c.label + "/threads:2").c_str(),
+          bench_rhs, c, 2, rebuild)
+          ->UseManualTime()
+          ->Unit(benchmark::kMillisecond);
   }
 }
 
