@@ -137,30 +137,54 @@ def elliptical(quick):
 
 
 def square(quick):
-    """Laplace pressure: both surface-tension forms at the resolutions; status and p_inside."""
+    """Laplace pressure: cases/square_drop.toml at L/20, L/40, L/80 (the test runs L/20), and the
+    stress form of MODEL.md as written at L/40 for comparison. Reports the time mean of the
+    inside pressure (r < R/2 about the centroid) over two windows, and the rms speed there."""
     d0s = [1e-4] if quick else [1e-4, 5e-5, 2.5e-5]
-    R = 2e-3 / np.sqrt(np.pi)
+    L = 2e-3
+    R = L / np.sqrt(np.pi)
+    laplace = 0.0728 / R
+    windows = [(0.015, 0.03), (0.03, 0.06)]
+    variants = [(f"L/{round(L / d0)}", [f"resolution.d0={d0}"]) for d0 in d0s]
+    if not quick:
+        variants.append(("stress form (7), L/40", ["physics.surface_form=stress", "physics.surface_delta=none",
+                                                   "physics.curvature_smoothing=0", "physics.normal_threshold=0.01"]))
     out = {}
-    fig, ax = plt.subplots(figsize=(5.5, 4))
-    for form in ("stress", "csf"):
-        for d0 in d0s:
-            path = os.path.join(RUNS, f"square_{form}_{d0}")
-            s = common.run("square_drop", path, [f"resolution.d0={d0}", f"physics.surface_form={form}"])
-            r = Run(os.path.join(path, "particles.h5"))
-            p_in = []
-            for i in range(len(r.times)):
-                f = r.frame(i)
-                c = np.hypot(f["x"], f["y"]) < 0.5 * R
-                p_in.append(f["p"][c].mean() if c.any() else np.nan)
-            out[f"{form} {d0}"] = {"status": s["status"], "message": s["message"], "t_end": float(r.times[-1]),
-                                   "p_inside_final": float(p_in[-1]), "laplace": 0.0728 / R}
-            ax.plot(r.times * 1e3, p_in, label=f"{form}, d0 = L/{round(2e-3 / d0)}")
-    ax.axhline(0.0728 / R, color="k", ls="--", label=r"$\sigma/R$")
-    ax.axhline(0.2267 * 0.0728 / R, color="k", ls=":", label=r"$0.227\,\sigma/R$ (band integral)")
-    ax.set_xlabel("t [ms]")
-    ax.set_ylabel("pressure inside [Pa]")
-    ax.set_title("Square drop: inside pressure")
-    ax.legend(fontsize=7)
+    fig, axs = plt.subplots(1, 2, figsize=(10, 4))
+    for label, sets in variants:
+        path = os.path.join(RUNS, "square_" + label.replace("/", "_").replace(" ", "_").replace(",", ""))
+        s = common.run("square_drop", path, sets)
+        r = Run(os.path.join(path, "particles.h5"))
+        p_in, rms = [], []
+        for i in range(len(r.times)):
+            f = r.frame(i)
+            x, y = f["x"] - f["x"].mean(), f["y"] - f["y"].mean()
+            c = np.hypot(x, y) < 0.5 * R
+            p_in.append(f["p"][c].mean() if c.any() else np.nan)
+            rms.append(float(np.sqrt(np.mean(f["u"] ** 2 + f["v"] ** 2))))
+        t = np.asarray(r.times)
+        p_in, rms = np.asarray(p_in), np.asarray(rms)
+        res = {"status": s["status"], "message": s["message"], "t_end": float(t[-1]), "laplace": laplace}
+        for a, b in windows:
+            w = (t >= a - 1e-9) & (t <= b + 1e-9)
+            if w.sum() < 2:
+                continue
+            key = f"{a * 1e3:.0f}-{b * 1e3:.0f} ms"
+            res[key] = {"p_inside_mean / (sigma/R)": float(np.nanmean(p_in[w]) / laplace),
+                        "frame std / (sigma/R)": float(np.nanstd(p_in[w]) / laplace),
+                        "rms speed min, max [m/s]": [float(rms[w].min()), float(rms[w].max())]}
+        out[label] = res
+        axs[0].plot(t * 1e3, p_in / laplace, label=label)
+        axs[1].semilogy(t * 1e3, np.maximum(rms, 1e-6) * 1e3, label=label)
+    axs[0].axhline(1.0, color="k", ls="--", label=r"$\sigma/R$")
+    axs[0].set_ylim(0, 2)
+    axs[0].set_xlabel("t [ms]")
+    axs[0].set_ylabel(r"inside pressure / ($\sigma/R$)")
+    axs[0].set_title("Square drop: inside pressure (r < R/2)")
+    axs[0].legend(fontsize=7)
+    axs[1].set_xlabel("t [ms]")
+    axs[1].set_ylabel("rms speed [mm/s]")
+    axs[1].set_title("Square drop: rms speed")
     common.save_figure(fig, os.path.join(common.figures_dir(), "validation_square_drop.png"), dpi=120)
     return out
 

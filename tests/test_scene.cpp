@@ -85,6 +85,12 @@ TEST(Scene, ImpossibleValues) {
             "t.toml:5: drop.diameter: must be a positive number, got -0.01");
   EXPECT_EQ(error_of(replace(kBase, "d0 = 0.001\n", "d0 = 0.001\nh_over_d0 = 0.8\n")),
             "t.toml:16: resolution.h_over_d0: must be >= 1, got 0.8");
+  // The curvature is smoothed in the csf form only: asking for it with the stress form (7),
+  // where there is no curvature, is a mistake, not a no-op.
+  EXPECT_EQ(error_of(kBase + "[physics]\ncurvature_smoothing = 2\n"),
+            "t.toml:20: physics.curvature_smoothing: applies to surface_form = \"csf\" only");
+  EXPECT_EQ(error_of(kBase + "[physics]\nnormal_threshold = 0.0\n"),
+            "t.toml:20: physics.normal_threshold: must be a positive number, got 0");
 }
 
 TEST(Scene, DropOverlapsFilmOrWall) {

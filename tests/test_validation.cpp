@@ -4,7 +4,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <numeric>
+#include <vector>
 
 #include "run_case.hpp"
 
@@ -156,6 +158,80 @@ TEST(Validation, EllipticalDrop) {
   EXPECT_NEAR(mean_p / mean_p_exact, 1.0, 0.15);
 }
 
+TEST(Validation, SquareDropRelaxesToTheLaplacePressure) {
+  // A 2 mm square under surface tension (cases/square_drop.toml: csf form, |n| rescaled by the
+  // flat band integral, smoothed curvature) at L/20, 60 ms. It must become a circle of the same
+  // area, come to rest, and hold p_inside - p_outside = sigma/R (2D Laplace), p_outside = 0.
+  const auto c = run_case("square_drop", {"resolution.d0=1e-4"});
+  ASSERT_EQ(c.result.status, "finished") << c.result.message;
+  const double L = 2e-3, R = L / std::sqrt(std::numbers::pi), laplace = 0.0728 / R;
+  struct Centred {  // fluid positions relative to their centroid
+    std::vector<double> x, y;
+  };
+  auto centred = [](const Frame& f) {
+    Centred c;
+    for (auto i : fluid_where(f, [](std::size_t) { return true; }))
+      c.x.push_back(f.x[i]), c.y.push_back(f.y[i]);
+    const double n = static_cast<double>(c.x.size());
+    const double cx = std::accumulate(c.x.begin(), c.x.end(), 0.0) / n,
+                 cy = std::accumulate(c.y.begin(), c.y.end(), 0.0) / n;
+    for (auto& v : c.x) v -= cx;
+    for (auto& v : c.y) v -= cy;
+    return c;
+  };
+  auto moment = [](const Centred& c) {  // <r^2>
+    double m = 0;
+    for (std::size_t i = 0; i < c.x.size(); ++i) m += c.x[i] * c.x[i] + c.y[i] * c.y[i];
+    return m / static_cast<double>(c.x.size());
+  };
+  // Same area, round: <r^2> of a uniform disc is R^2/2 = L^2/(2 pi), of the square L^2/6, so
+  // the ratio goes to 6/(2 pi) = 0.955. Mass is exact and the density changes by
+  // p/(rho c^2) < 0.3 %; the lattice's own discretisation of both shapes cancels in the ratio
+  // to O(d0^2/L^2). Measured 0.952 (the compressed surface band); the square is at 1.
+  const Centred last = centred(c.frames.back());
+  EXPECT_NEAR(moment(last) / moment(centred(c.frames.front())), 6.0 / (2 * std::numbers::pi), 0.01);
+  // Round: the outermost particle in each of 36 angular sectors lies within 5 % of R of the
+  // others' (measured 2.7 %; the square starts at 34 %).
+  std::vector<double> outer(36, 0.0);
+  for (std::size_t i = 0; i < last.x.size(); ++i) {
+    const double th = std::atan2(last.y[i], last.x[i]) + std::numbers::pi;
+    auto& o = outer[std::min<std::size_t>(
+        35, static_cast<std::size_t>(th / (2 * std::numbers::pi) * 36))];
+    o = std::max(o, std::hypot(last.x[i], last.y[i]));
+  }
+  const auto [lo, hi] = std::minmax_element(outer.begin(), outer.end());
+  EXPECT_LT((*hi - *lo) / R, 0.05);
+  // At rest: the rms speed has fallen to under a quarter of its peak while relaxing (measured
+  // 1.4 against 32 mm/s; the capillary speed sigma/mu is 1.5 m/s).
+  double peak = 0, end = 0;
+  for (const auto& f : c.frames) {
+    double s = 0;
+    for (std::size_t i = 0; i < f.size(); ++i) s += f.u[i] * f.u[i] + f.v[i] * f.v[i];
+    end = std::sqrt(s / static_cast<double>(f.size()));
+    peak = std::max(peak, end);
+  }
+  EXPECT_LT(end, 0.25 * peak);
+  // Laplace: the mean pressure over r < R/2, averaged over the 16 frames from 30 ms on (the
+  // drop still rings acoustically by a few Pa), against sigma/R = 64.5 Pa. Measured +11 % here
+  // and +6 % at L/40 (docs/validation.md); single frames range over +5 ... +18 %, and another
+  // compiler's last bits take the run along another trajectory, so the bound is 20 %. It still
+  // fails the stress form of MODEL.md as written (0.11 sigma/R) and csf without the
+  // rescaling (0.23 sigma/R).
+  double p_sum = 0;
+  int frames = 0;
+  for (const auto& f : c.frames) {
+    if (f.time < 0.03) continue;
+    double p = 0;
+    const auto in =
+        fluid_where(f, [&](std::size_t i) { return std::hypot(f.x[i], f.y[i]) < 0.5 * R; });
+    for (auto i : in) p += f.p[i];
+    p_sum += p / static_cast<double>(in.size());
+    ++frames;
+  }
+  ASSERT_GT(frames, 10);
+  EXPECT_NEAR(p_sum / frames / laplace, 1.0, 0.2);
+}
+
 TEST(Validation, DropImpactCoarse) {
   const auto c = run_case("paper_case2_coarse", {"output.end_time=1e-3", "output.interval=2.5e-4"});
   ASSERT_EQ(c.result.status, "finished") << c.result.message;
@@ -186,7 +262,8 @@ TEST(Validation, DropImpactRunsWithEveryIntegrator) {
           << method << " " << mode;  // one row per step
       // The per-step columns add up to the run's totals.
       EXPECT_EQ(c.step_log_rejected, c.result.stats.error_test_failures) << method << " " << mode;
-      EXPECT_EQ(c.step_log_limited, c.result.stats.stability_limited_steps) << method << " " << mode;
+      EXPECT_EQ(c.step_log_limited, c.result.stats.stability_limited_steps)
+          << method << " " << mode;
       expect_no_wall_crossing(c);
     }
   }

@@ -16,6 +16,7 @@ struct ParticleArrays {
   std::vector<double> colour;               // smoothed colour a^ (surface tension)
   std::vector<double> sxx, sxy, syy;        // surface stress phi (7)
   std::vector<double> nx, ny, nmag, kappa;  // unit normal, scaled |n|, curvature (csf form)
+  std::vector<double> kappa_prev;           // curvature before a smoothing pass (csf form)
   std::vector<double> txx, txy, tyy;        // viscous stress tau = 2 mu eps
   std::vector<double> inv_rho2, p_rho2;     // 1 / rho^2 and p / rho^2, per particle for (8)
   std::size_t size() const { return nf + nw + ng; }
@@ -28,6 +29,8 @@ struct ModelParams {
   double alpha_pi, beta_pi, xsph_epsilon, deviatoric;
   double h, d0;
   double surface_scale;  // multiplies |n| in the surface stress: 1, or 1/(band integral)
+  double normal_threshold;  // zeta h: a particle has a normal where |n| > zeta [-]
+  int curvature_smoothing;  // Shepard passes over the curvature (csf form)
   bool pressure, viscosity, artificial_viscosity, surface_tension, gravity_on, xsph, mls;
   bool surface_csf;   // curvature form instead of the stress form (7)
   bool wall_tension;  // wall particles may take negative pressure (MODEL.md: yes)
@@ -41,6 +44,7 @@ void mirror_state(ParticleArrays& P);
 void mirror_colour(ParticleArrays& P);
 void mirror_surface_stress(ParticleArrays& P);
 void mirror_normals(ParticleArrays& P);
+void mirror_curvature(ParticleArrays& P);
 void mirror_viscous_stress(ParticleArrays& P);
 
 }  // namespace crownsph

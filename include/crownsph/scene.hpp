@@ -58,6 +58,11 @@ struct PhysicsSpec {
   std::string surface_delta = "none";
   // "stress" (7), the model as written; or "csf": Morris 2000's curvature form, sigma kappa n.
   std::string surface_form = "stress";
+  // zeta h, the threshold on |n| below which a particle has no normal (MODEL.md: 0.01).
+  double normal_threshold = 0.01;
+  // csf form: passes of a Shepard average of the curvature over the neighbours that have a
+  // normal (docs/validation.md, square drop). 0: none, the curvature as computed.
+  int curvature_smoothing = 0;
 };
 
 struct IntegratorSpec {

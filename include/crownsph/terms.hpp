@@ -11,9 +11,10 @@ namespace crownsph {
 void colour_pass(ParticleArrays& P, const NeighbourList& nl);
 
 // The integral of |n| across a flat free surface of the square lattice (in units where the
-// colour jumps by 1): the fraction of the unit jump that the smoothed colour of a free surface
-// captures. About 0.23 at h/d0 = 1.5 (a two-phase interface would give 1).
-double flat_surface_band_integral(double h_over_d0);
+// colour jumps by 1), over the rows where |n| exceeds the threshold zeta = normal_threshold / h:
+// the fraction of the unit jump that the smoothed colour of a free surface captures. About 0.23
+// at h/d0 = 1.5 (a two-phase interface would give 1).
+double flat_surface_band_integral(double h_over_d0, double normal_threshold);
 
 // Normals n_i = sum_j V_j (a^_j - a^_i) grad W_ij and surface stress phi_i (7).
 // With the csf form it stores the unit normal and |n| instead of phi.
@@ -22,6 +23,10 @@ void surface_stress_pass(ParticleArrays& P, const NeighbourList& nl, const Model
 // csf form: kappa_i = -sum_j V_j (n^_j - n^_i).grad W_ij / sum_j V_j W_ij over the particles j
 // that have a normal (Morris 2000's correction for the truncated support near the surface).
 void curvature_pass(ParticleArrays& P, const NeighbourList& nl);
+
+// csf form: one pass of kappa_i <- sum_j V_j W_ij kappa_j / sum_j V_j W_ij over the particles j
+// (self included) that have a normal; needs the images' curvature (mirror_curvature).
+void smooth_curvature(ParticleArrays& P, const NeighbourList& nl);
 
 // Velocity gradient, strain rate with the deviatoric factor, tau = 2 mu eps, for fluid and wall
 // particles. Physical viscosity only.

@@ -39,7 +39,9 @@ class PassTimer {  // adds the wall time of one pass to the statistics
 ModelParams model_params(const Scene& s, const Layout& L) {
   const auto& ph = s.physics;
   const double scale =
-      ph.surface_delta == "flat" ? 1.0 / flat_surface_band_integral(s.h_over_d0) : 1.0;
+      ph.surface_delta == "flat"
+          ? 1.0 / flat_surface_band_integral(s.h_over_d0, ph.normal_threshold)
+          : 1.0;
   return {s.fluid.rho0,
           s.fluid.c,
           s.fluid.mu,
@@ -52,6 +54,8 @@ ModelParams model_params(const Scene& s, const Layout& L) {
           L.h,
           L.d0,
           scale,
+          ph.normal_threshold,
+          ph.curvature_smoothing,
           ph.pressure,
           ph.viscosity && s.fluid.mu > 0,
           ph.artificial_viscosity,
@@ -87,7 +91,7 @@ RightHandSide::RightHandSide(const ModelParams& params, const Layout& layout)
   const std::size_t cap = layout.symmetry_plane ? 2 * base : base;
   for (auto* a : {&P_.x,   &P_.y,      &P_.u,   &P_.v,    &P_.rho,   &P_.p,        &P_.m,
                   &P_.vol, &P_.colour, &P_.sxx, &P_.sxy,  &P_.syy,   &P_.txx,      &P_.txy,
-                  &P_.tyy, &P_.nx,     &P_.ny,  &P_.nmag, &P_.kappa, &P_.inv_rho2, &P_.p_rho2})
+                  &P_.tyy, &P_.nx,     &P_.ny,  &P_.nmag, &P_.kappa, &P_.inv_rho2, &P_.p_rho2, &P_.kappa_prev})
     a->assign(cap, 0.0);
   P_.kind.assign(cap, Kind::Fluid);
   P_.ghost_source.reserve(base);
@@ -228,6 +232,10 @@ void RightHandSide::evaluate(double /*t*/, const double* y, double* ydot) {
     if (mp_.surface_csf) {
       mirror_normals(P_);
       curvature_pass(P_, nl_);
+      for (int k = 0; k < mp_.curvature_smoothing; ++k) {
+        mirror_curvature(P_);
+        smooth_curvature(P_, nl_);
+      }
     } else {
       mirror_surface_stress(P_);
     }
@@ -315,6 +323,10 @@ void mirror_normals(ParticleArrays& P) {
     P.ny[g] = P.ny[s];
     P.nmag[g] = P.nmag[s];
   });
+}
+
+void mirror_curvature(ParticleArrays& P) {
+  for_ghosts(P, [&](std::size_t g, std::size_t s) { P.kappa[g] = P.kappa[s]; });
 }
 
 void mirror_viscous_stress(ParticleArrays& P) {

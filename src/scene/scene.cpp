@@ -191,6 +191,12 @@ void read_physics(TableReader& t, Scene& s) {
   p.surface_form = t.string("surface_form", p.surface_form);
   one_of(t, "surface_form", p.surface_form, {"stress", "csf"});
   if (!(p.xsph_epsilon >= 0 && p.xsph_epsilon <= 1)) t.fail("xsph_epsilon", "must lie in [0, 1]");
+  p.normal_threshold = t.number("normal_threshold", p.normal_threshold);
+  positive(t, "normal_threshold", p.normal_threshold);
+  p.curvature_smoothing = t.integer("curvature_smoothing", p.curvature_smoothing);
+  if (p.curvature_smoothing < 0) t.fail("curvature_smoothing", "must be >= 0");
+  if (p.curvature_smoothing > 0 && p.surface_form != "csf")
+    t.fail("curvature_smoothing", "applies to surface_form = \"csf\" only");
 }
 
 void read_integrator(TableReader& t, Scene& s) {

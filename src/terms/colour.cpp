@@ -1,4 +1,5 @@
 // Surface tension (7), Morris 2000: smoothed colour, normals, surface stress.
+#include <algorithm>
 #include <cmath>
 
 #include "crownsph/terms.hpp"
@@ -15,7 +16,7 @@ void colour_pass(ParticleArrays& P, const NeighbourList& nl) {
   for (std::size_t i = P.nf; i < P.nf + P.nw; ++i) P.colour[i] = 1.0;
 }
 
-double flat_surface_band_integral(double h_over_d0) {
+double flat_surface_band_integral(double h_over_d0, double normal_threshold) {
   // Lattice d0 = 1, rows y = 0, -1, -2, ... (top row y = 0), columns |x| <= 12: deep and wide
   // enough that the central column sees a full support below the band. Same sums as the passes.
   const CubicSpline k(h_over_d0);
@@ -26,7 +27,7 @@ double flat_surface_band_integral(double h_over_d0) {
       for (int i = -w; i <= w; ++i) a += k.w(std::hypot(x - i, y - j));
     return a;
   };
-  const double zeta = 0.01 / h_over_d0;
+  const double zeta = normal_threshold / h_over_d0;  // in units of 1/d0
   double integral = 0;
   for (int j = 0; j >= -depth + static_cast<int>(2 * h_over_d0) + 2; --j) {
     const double ai = colour(0, j);
@@ -42,7 +43,7 @@ double flat_surface_band_integral(double h_over_d0) {
 }
 
 void surface_stress_pass(ParticleArrays& P, const NeighbourList& nl, const ModelParams& mp) {
-  const double zeta = 0.01 / mp.h;  // |n| threshold of MODEL.md section 2
+  const double zeta = mp.normal_threshold / mp.h;  // |n| threshold (MODEL.md section 2: 0.01/h)
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < P.nf; ++i) {
     double nx = 0, ny = 0;
@@ -92,6 +93,24 @@ void curvature_pass(ParticleArrays& P, const NeighbourList& nl) {
       norm += P.vol[j] * nl.w[q];
     }
     P.kappa[i] = norm > 0 ? -div / norm : 0.0;
+  }
+}
+
+void smooth_curvature(ParticleArrays& P, const NeighbourList& nl) {
+  const std::size_t n = P.size();
+  std::copy(P.kappa.begin(), P.kappa.begin() + static_cast<std::ptrdiff_t>(n), P.kappa_prev.begin());
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < P.nf; ++i) {
+    if (P.nmag[i] == 0.0) continue;
+    double sk = 0, sw = 0;
+    for (std::uint32_t q = nl.first[i]; q < nl.last[i]; ++q) {
+      const std::uint32_t j = nl.j[q];
+      if (P.nmag[j] == 0.0) continue;  // walls have none
+      const double vw = P.vol[j] * nl.w[q];
+      sk += vw * P.kappa_prev[j];
+      sw += vw;
+    }
+    P.kappa[i] = sk / sw;  // sw > 0: i itself has a normal
   }
 }
 
