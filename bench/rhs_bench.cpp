@@ -266,8 +266,8 @@ void register_all() {
     c.sets.push_back(std::string("resolution.d0=") + d0);
     for (const bool rebuild : {true, false})  // scaling_cached/: the lists reused, as in a run
       benchmark::RegisterBenchmark(
-          ((rebuild ? "scaling/" : "scaling_cached/") + c.label + "/threads:2").c_str(),
-          bench_rhs, c, 2, rebuild)
+          ((rebuild ? "scaling/" : "scaling_cached/") + c.label + "/threads:2").c_str(), bench_rhs,
+          c, 2, rebuild)
           ->UseManualTime()
           ->Unit(benchmark::kMillisecond);
   }

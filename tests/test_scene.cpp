@@ -163,8 +163,8 @@ TEST(Scene, OverridingOutputTimesReplacesTheOtherForm) {
   const Scene a = load_scene_text(kBase, "t.toml", {"output.times=[0.002, 0.005]"});
   ASSERT_EQ(a.output.times.size(), 3u);  // the two times and end_time
   EXPECT_DOUBLE_EQ(a.output.times[0], 0.002);
-  const Scene b = load_scene_text(kBase, "t.toml",
-                                  {"output.times=[0.002, 0.005]", "output.interval=0.005"});
+  const Scene b =
+      load_scene_text(kBase, "t.toml", {"output.times=[0.002, 0.005]", "output.interval=0.005"});
   EXPECT_EQ(b.output.times.size(), 2u);
   EXPECT_DOUBLE_EQ(b.output.times[0], 0.005);
 }

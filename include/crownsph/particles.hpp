@@ -28,7 +28,7 @@ struct ModelParams {
   double rho0, c, mu, sigma, gravity;
   double alpha_pi, beta_pi, xsph_epsilon, deviatoric;
   double h, d0;
-  double surface_scale;  // multiplies |n| in the surface stress: 1, or 1/(band integral)
+  double surface_scale;     // multiplies |n| in the surface stress: 1, or 1/(band integral)
   double normal_threshold;  // zeta h: a particle has a normal where |n| > zeta [-]
   int curvature_smoothing;  // Shepard passes over the curvature (csf form)
   bool pressure, viscosity, artificial_viscosity, surface_tension, gravity_on, xsph, mls;

@@ -38,10 +38,9 @@ class PassTimer {  // adds the wall time of one pass to the statistics
 
 ModelParams model_params(const Scene& s, const Layout& L) {
   const auto& ph = s.physics;
-  const double scale =
-      ph.surface_delta == "flat"
-          ? 1.0 / flat_surface_band_integral(s.h_over_d0, ph.normal_threshold)
-          : 1.0;
+  const double scale = ph.surface_delta == "flat"
+                           ? 1.0 / flat_surface_band_integral(s.h_over_d0, ph.normal_threshold)
+                           : 1.0;
   return {s.fluid.rho0,
           s.fluid.c,
           s.fluid.mu,
@@ -89,9 +88,10 @@ RightHandSide::RightHandSide(const ModelParams& params, const Layout& layout)
   const std::size_t base = nf_ + P_.nw;
   // Room for the largest possible ghost set (every particle mirrored): no allocation later.
   const std::size_t cap = layout.symmetry_plane ? 2 * base : base;
-  for (auto* a : {&P_.x,   &P_.y,      &P_.u,   &P_.v,    &P_.rho,   &P_.p,        &P_.m,
-                  &P_.vol, &P_.colour, &P_.sxx, &P_.sxy,  &P_.syy,   &P_.txx,      &P_.txy,
-                  &P_.tyy, &P_.nx,     &P_.ny,  &P_.nmag, &P_.kappa, &P_.inv_rho2, &P_.p_rho2, &P_.kappa_prev})
+  for (auto* a :
+       {&P_.x,      &P_.y,    &P_.u,     &P_.v,        &P_.rho,    &P_.p,         &P_.m,   &P_.vol,
+        &P_.colour, &P_.sxx,  &P_.sxy,   &P_.syy,      &P_.txx,    &P_.txy,       &P_.tyy, &P_.nx,
+        &P_.ny,     &P_.nmag, &P_.kappa, &P_.inv_rho2, &P_.p_rho2, &P_.kappa_prev})
     a->assign(cap, 0.0);
   P_.kind.assign(cap, Kind::Fluid);
   P_.ghost_source.reserve(base);

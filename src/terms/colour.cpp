@@ -98,7 +98,8 @@ void curvature_pass(ParticleArrays& P, const NeighbourList& nl) {
 
 void smooth_curvature(ParticleArrays& P, const NeighbourList& nl) {
   const std::size_t n = P.size();
-  std::copy(P.kappa.begin(), P.kappa.begin() + static_cast<std::ptrdiff_t>(n), P.kappa_prev.begin());
+  std::copy(P.kappa.begin(), P.kappa.begin() + static_cast<std::ptrdiff_t>(n),
+            P.kappa_prev.begin());
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < P.nf; ++i) {
     if (P.nmag[i] == 0.0) continue;
