@@ -8,6 +8,7 @@ usage: /usr/bin/python3 compare/validation.py [--quick] [--force]
 import argparse
 import json
 import os
+import re
 
 import matplotlib
 
@@ -152,7 +153,7 @@ def square(quick):
     out = {}
     fig, axs = plt.subplots(1, 2, figsize=(10, 4))
     for label, sets in variants:
-        path = os.path.join(RUNS, "square_" + label.replace("/", "_").replace(" ", "_").replace(",", ""))
+        path = os.path.join(RUNS, "square_" + re.sub(r"[^A-Za-z0-9]+", "_", label).strip("_"))
         s = common.run("square_drop", path, sets)
         r = Run(os.path.join(path, "particles.h5"))
         p_in, rms = [], []
