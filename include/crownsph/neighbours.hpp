@@ -143,13 +143,24 @@ class PairSource {
     const double* f;
     std::uint32_t n;
   };
-  struct Scratch {  // one per thread, room for the most candidates of any target
+  // One per thread: room for the most candidates of any target, and kPad spare elements (64
+  // bytes or more) on either side, so that no cache line holds live data of two threads'
+  // buffers (they are small heap blocks, often adjacent: measured 1.5x slower on 2 threads
+  // when two shared a line).
+  struct Scratch {
+    static constexpr std::size_t kPad = 16;
     std::vector<std::uint32_t> j;
     std::vector<double> w, f;
+    void fit(std::size_t n) {
+      if (j.size() >= n + 2 * kPad) return;
+      j.resize(n + 2 * kPad);
+      w.resize(n + 2 * kPad);
+      f.resize(n + 2 * kPad);
+    }
   };
 
   explicit PairSource(const NeighbourList& nl) : nl_(&nl) {}
-  // `scratch` holds one entry per thread that will call get(), each with room for
+  // `scratch` holds one entry per thread that will call get(), each fit to
   // c.max_candidates().
   PairSource(const CandidateLists& c, const CubicSpline& k, const double* x, const double* y,
              std::vector<Scratch>& scratch)
@@ -162,9 +173,10 @@ class PairSource {
       return {nl_->j.data() + nl_->first[i], nl_->w.data() + nl_->first[i],
               nl_->f.data() + nl_->first[i], nl_->count(i)};
     Scratch& s = (*scratch_)[static_cast<std::size_t>(thread)];
-    const std::uint32_t n =
-        c_->filter_one(*k_, i, x_[i], y_[i], x_, y_, s.j.data(), s.w.data(), s.f.data());
-    return {s.j.data(), s.w.data(), s.f.data(), n};
+    std::uint32_t* j = s.j.data() + Scratch::kPad;
+    double *w = s.w.data() + Scratch::kPad, *f = s.f.data() + Scratch::kPad;
+    const std::uint32_t n = c_->filter_one(*k_, i, x_[i], y_[i], x_, y_, j, w, f);
+    return {j, w, f, n};
   }
 
  private:

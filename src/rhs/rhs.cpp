@@ -211,12 +211,7 @@ void RightHandSide::fit_scratch() {
   const auto threads = static_cast<std::size_t>(omp_get_max_threads());
   const std::size_t n = candidates_.max_candidates();
   if (scratch_.size() < threads) scratch_.resize(threads);
-  for (auto& s : scratch_)
-    if (s.j.size() < n) {
-      s.j.resize(n);
-      s.w.resize(n);
-      s.f.resize(n);
-    }
+  for (auto& s : scratch_) s.fit(n);
 }
 
 void RightHandSide::evaluate(double /*t*/, const double* y, double* ydot) {
