@@ -98,8 +98,8 @@ class CandidateLists {
   void filter(const CubicSpline& kernel, const double* tx, const double* ty, const double* x,
               const double* y, NeighbourList& out, std::size_t begin = 0) const;
 
-  // The same for one target i at (xi, yi): writes its neighbours to j, w, f (room for
-  // candidates(i) each) and returns their number.
+  // The same for one target i at (xi, yi): writes its neighbours to j, w, f (room for its
+  // candidates, at most max_candidates(), each) and returns their number.
   std::uint32_t filter_one(const CubicSpline& kernel, std::size_t i, double xi, double yi,
                            const double* x, const double* y, std::uint32_t* j, double* w,
                            double* f) const {
@@ -122,7 +122,6 @@ class CandidateLists {
   }
 
   std::size_t candidates() const { return j_.size(); }
-  std::uint32_t candidates(std::size_t i) const { return start_[i + 1] - start_[i]; }
   std::uint32_t max_candidates() const { return max_count_; }
 
  private:
