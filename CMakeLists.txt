@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.24)
-# C is enabled as well as C++: SUNDIALS' OpenMP vector target links OpenMP::OpenMP_C.
+# C is enabled as well as C++: SUNDIALS' CMake package config looks for OpenMP::OpenMP_C.
 project(crownsph VERSION 0.1.0 LANGUAGES C CXX)
 
 set(CMAKE_CXX_STANDARD 20)
@@ -67,6 +67,7 @@ add_library(crownsph_lib
   src/terms/forces.cpp
   src/terms/mls.cpp
   src/rhs/rhs.cpp
+  src/parallel/thread_governor.cpp
   src/integrators/predictor_corrector.cpp
   src/integrators/sundials.cpp
   src/integrators/arkode_erk.cpp
@@ -82,7 +83,7 @@ add_library(crownsph_lib
 set_target_properties(crownsph_lib PROPERTIES OUTPUT_NAME crownsph)
 target_include_directories(crownsph_lib PUBLIC include ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(crownsph_lib PUBLIC
-  SUNDIALS::arkode SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::nvecopenmp
+  SUNDIALS::arkode SUNDIALS::cvode SUNDIALS::nvecserial
   Eigen3::Eigen hdf5::hdf5 toml11::toml11 OpenMP::OpenMP_CXX)
 
 add_executable(crownsph src/cli/main.cpp src/cli/progress.cpp)

@@ -194,6 +194,7 @@ def mls_effect(st, sc, tols, pc_divs):
         for tol in tols:
             jobs.append((mode, "Dormand-Prince 5", tol, st.run(sc, f"mls_{mode}_DP5_{tol}_nobound", v + erk_alone("DORMAND_PRINCE_7_4_5", tol))))
         if mode != "MLS reset":  # pc and CVODE edit the state between steps: no reset variant
+            v = [x for x in v if "mls_mode" not in x]  # an ARKODE key: refused by pc and CVODE
             for k in pc_divs:
                 jobs.append((mode, "pc (fixed dt)", k, st.run(sc, f"mls_{mode}_pc_{k}", v + [f"integrator.dt={sc.dt_bound / k}"])))
             for tol in tols:

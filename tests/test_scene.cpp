@@ -87,8 +87,9 @@ TEST(Scene, ImpossibleValues) {
             "t.toml:16: resolution.h_over_d0: must be >= 1, got 0.8");
   // The curvature is smoothed in the csf form only: asking for it with the stress form (7),
   // where there is no curvature, is a mistake, not a no-op.
-  EXPECT_EQ(error_of(kBase + "[physics]\ncurvature_smoothing = 2\n"),
-            "t.toml:20: physics.curvature_smoothing: applies to surface_form = \"csf\" only");
+  EXPECT_EQ(
+      error_of(kBase + "[physics]\ncurvature_smoothing = 2\n"),
+      "t.toml:20: physics.curvature_smoothing: not used by physics.surface_form = \"stress\"");
   EXPECT_EQ(error_of(kBase + "[physics]\nnormal_threshold = 0.0\n"),
             "t.toml:20: physics.normal_threshold: must be a positive number, got 0");
 }
@@ -132,9 +133,10 @@ TEST(Scene, SuspiciousValuesWarnOnce) {
 
 TEST(Scene, OverridesFromTheCommandLine) {
   const Scene s = load_scene_text(
-      kBase, "t.toml", {"integrator.rtol=1e-6", "integrator.method=pc", "resolution.d0=5e-4"});
+      kBase, "t.toml",
+      {"integrator.rtol=1e-6", "integrator.method=arkode-erk", "resolution.d0=5e-4"});
   EXPECT_DOUBLE_EQ(s.integrator.rtol, 1e-6);
-  EXPECT_EQ(s.integrator.method, "pc");
+  EXPECT_EQ(s.integrator.method, "arkode-erk");
   EXPECT_DOUBLE_EQ(s.d0, 5e-4);
   EXPECT_EQ(error_of(kBase, {"fluid.rho0=dense"}),
             "--set[1]:1: fluid.rho0: expected a number, got \"dense\"");

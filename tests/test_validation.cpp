@@ -250,10 +250,10 @@ TEST(Validation, DropImpactRunsWithEveryIntegrator) {
   for (const std::string method : {"pc", "arkode-erk", "cvode-adams"}) {
     for (const std::string mode : {"hook", "reset"}) {
       if (mode == "reset" && method != "arkode-erk") continue;
-      const auto c =
-          run_case("paper_case2_coarse",
-                   {"integrator.method=" + method, "integrator.mls_mode=" + mode,
-                    "integrator.step_log=true", "output.end_time=2e-4", "output.interval=1e-4"});
+      std::vector<std::string> sets = {"integrator.method=" + method, "integrator.step_log=true",
+                                       "output.end_time=2e-4", "output.interval=1e-4"};
+      if (method == "arkode-erk") sets.push_back("integrator.mls_mode=" + mode);
+      const auto c = run_case("paper_case2_coarse", sets);
       EXPECT_EQ(c.result.status, "finished") << method << ": " << c.result.message;
       EXPECT_GT(c.result.stats.steps, 0) << method;
       // MLS re-initialisation on exactly every K-th accepted step (K = 20).

@@ -5,14 +5,22 @@
 
 namespace crownsph {
 
-// Bad scene input: names the file, the line and the key. Exit status 2.
+// Bad scene input: names the file, the line and the key ("FILE:LINE: KEY: what"). Exit status
+// 2. Input that has no line (a command-line option about a folder, a file that cannot be opened)
+// passes line 0 and reads "PLACE: KEY: what".
 class InputError : public std::runtime_error {
  public:
   InputError(const std::string& file, int line, const std::string& key, const std::string& what)
-      : std::runtime_error(one_line(file + ":" + std::to_string(line) + ": " + key + ": " + what)) {
-  }
+      : std::runtime_error(message(file, line, key, what)) {}
 
  private:
+  static std::string message(const std::string& file, int line, const std::string& key,
+                             const std::string& what) {
+    std::string m = file;
+    if (line > 0) m.append(":").append(std::to_string(line));
+    m.append(": ").append(key).append(": ").append(what);
+    return one_line(std::move(m));
+  }
   // One line, of bounded length, whatever the input quoted in it (found by fuzzing).
   static std::string one_line(std::string s) {
     for (char& c : s)

@@ -1,6 +1,7 @@
 #pragma once
 // A validated description of one run, in SI units (docs/scene-format.md lists every key).
 #include <array>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -88,13 +89,20 @@ struct OutputSpec {
 struct LimitsSpec {
   double max_density_deviation = 0.1;  // stop when max |rho/rho0 - 1| exceeds it
   long max_particles = 5'000'000;
-  double max_memory_gb = 16.0;  // refuse a run whose memory estimate exceeds it [GB]
+  double max_memory_gb = 16.0;     // refuse a run whose memory estimate exceeds it [GB]
+  long max_steps = 1'000'000'000;  // refuse a run estimated to need more steps; stop at it
 };
 
 struct Derived {   // printed at start and echoed in summary.json
   double U = 0.0;  // impact / reference speed [m/s]
   double We = 0.0, Oh = 0.0, H_star = 0.0;
   double h = 0.0;  // smoothing length [m]
+};
+
+// Where a key was given: its file (or "--set[k]" for the k-th override) and line.
+struct Place {
+  std::string file;
+  int line = 0;
 };
 
 struct Scene {
@@ -112,8 +120,14 @@ struct Scene {
   OutputSpec output;
   LimitsSpec limits;
   Derived derived;
-  std::vector<std::string> warnings;  // legal but suspicious values, printed once
-  std::vector<std::string> notes;     // derived values worth printing
+  std::vector<std::string> warnings;    // legal but suspicious values, printed once
+  std::vector<std::string> notes;       // derived values worth printing
+  std::map<std::string, Place> places;  // every dotted key and table given -> where
+
+  // The place of a dotted key: its own line, else its table's, else the file's first line.
+  Place place_of(const std::string& key) const;
+  // Throws InputError naming `key` at place_of(key).
+  [[noreturn]] void fail(const std::string& key, const std::string& what) const;
 };
 
 // Reads, overrides (each "a.b.c=value") and validates. Throws InputError.

@@ -26,6 +26,10 @@ struct RunOptions {
   // Set (to the signal number) by a signal handler: the run finishes its step, writes a frame
   // and stops with status "interrupted" and exit code 128 + signal.
   const std::atomic<int>* stop_signal = nullptr;
+  // Threads: at most OpenMP's count (OMP_NUM_THREADS), fewer while other processes keep cores
+  // busy (parallel/thread_governor.hpp); false: exactly OpenMP's count (--fixed-threads).
+  bool adaptive_threads = true;
+  std::function<void(const std::string&)> on_note;  // one-line notes (thread count changes)
 };
 
 struct RunResult {
@@ -37,6 +41,8 @@ struct RunResult {
   double wall_seconds = 0, rhs_seconds = 0;
   long mls_applications = 0;
   long list_rebuilds = 0;  // Verlet candidate lists rebuilt (docs/performance.md)
+  int max_threads = 1, cores = 1;
+  std::vector<double> seconds_at_threads;  // [n]: wall seconds spent on n threads
 };
 
 class Simulation {

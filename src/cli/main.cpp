@@ -29,8 +29,8 @@ namespace {
 const char* kUsage = R"(crownsph - SPH drop impact on a liquid film
 
 usage:
-  crownsph run SCENE.toml [--out DIR] [--set KEY=VALUE ...] [--overwrite]
-  crownsph run --resume DIR [SCENE.toml] [--set KEY=VALUE ...] [--force]
+  crownsph run SCENE.toml [--out DIR] [--set KEY=VALUE ...] [--overwrite] [--fixed-threads]
+  crownsph run --resume DIR [SCENE.toml] [--set KEY=VALUE ...] [--force] [--fixed-threads]
   crownsph info SCENE.toml [--set KEY=VALUE ...]
   crownsph diff RUN_A RUN_B [--time T]
   crownsph --help | --version
@@ -45,7 +45,9 @@ diff   RMS and maximum differences of the fluid state between two runs of the sa
 Ctrl-C / TERM  finishes the step, writes a frame, exits 130 / 143; a second one exits at once
 --set  overrides any scene key, e.g. --set integrator.cfl=0.2 --set resolution.d0=1e-4
 
-Threads: OMP_NUM_THREADS (default: all cores). Exit status: 0 finished, 1 usage,
+Threads: at most OMP_NUM_THREADS (default: all cores), fewer while other processes keep
+cores busy (a note says so); --fixed-threads keeps exactly OMP_NUM_THREADS.
+Exit status: 0 finished, 1 usage,
 2 bad scene input, 3 the run went unstable, 4 a system error (file, HDF5),
 130 / 143 interrupted by Ctrl-C / TERM.
 )";
@@ -53,7 +55,7 @@ Threads: OMP_NUM_THREADS (default: all cores). Exit status: 0 finished, 1 usage,
 struct Args {
   std::string command, scene, out, resume;
   std::vector<std::string> sets;
-  bool overwrite = false, force = false;
+  bool overwrite = false, force = false, fixed_threads = false;
 };
 
 Args parse_args(int argc, char** argv) {
@@ -78,6 +80,8 @@ Args parse_args(int argc, char** argv) {
       a.resume = value();
     else if (s == "--force")
       a.force = true;
+    else if (s == "--fixed-threads")
+      a.fixed_threads = true;
     else if (!s.empty() && s[0] == '-')
       throw std::invalid_argument("unknown option " + s);
     else if (a.scene.empty())
@@ -189,9 +193,9 @@ int cmd_info(const Args& a) {
   std::printf("memory     ~%.2f GB estimated; disk ~%.1f MB for %zu frames\n",
               estimate_memory_bytes(s, sim.layout()) / 1e9,
               estimate_disk_bytes(s, sim.layout()) / 1e6, s.output.times.size() + 1);
-  std::printf("neighbours %.1f per particle\n",
-              static_cast<double>(sim.rhs().pairs()) /
-                  static_cast<double>(nf + sim.layout().walls.size()));
+  std::printf(
+      "neighbours %.1f per particle\n",
+      static_cast<double>(sim.rhs().pairs()) / static_cast<double>(nf + sim.layout().walls.size()));
   return 0;
 }
 
@@ -232,6 +236,21 @@ Scene scene_for_run(const Args& a, const std::string& out) {
   return now;
 }
 
+// "2 threads", or "1-2 threads (2: 1.2 s, 1: 3.4 s)" when the load changed the count.
+std::string thread_use(const RunResult& r) {
+  std::string used, most;
+  int n_used = 0;
+  for (std::size_t n = r.seconds_at_threads.size(); n-- > 1;) {
+    if (r.seconds_at_threads[n] <= 0) continue;
+    char b[64];
+    std::snprintf(b, sizeof b, "%s%zu: %.1f s", n_used ? ", " : "", n, r.seconds_at_threads[n]);
+    used += b;
+    ++n_used;
+  }
+  most = std::to_string(r.max_threads) + (r.max_threads == 1 ? " thread" : " threads");
+  return n_used > 1 ? "up to " + most + " (" + used + ")" : most;
+}
+
 bool finished_run(const std::string& out) {
   std::ifstream in(out + "/summary.json");
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
@@ -253,8 +272,8 @@ int cmd_run(const Args& a) {
   std::printf("memory     ~%.2f GB estimated (limits.max_memory_gb = %.3g); disk ~%.1f MB\n",
               mem / 1e9, s.limits.max_memory_gb, estimate_disk_bytes(s, sim.layout()) / 1e6);
   if (mem > s.limits.max_memory_gb * 1e9)
-    throw InputError(s.file, 0, "limits.max_memory_gb",
-                     "the run needs ~" + std::to_string(mem / 1e9) + " GB, above the limit");
+    s.fail("limits.max_memory_gb",
+           "the run needs ~" + std::to_string(mem / 1e9) + " GB, above the limit");
   if (a.resume.empty() && fs::exists(out / fs::path("summary.json")) && !a.overwrite)
     throw InputError(
         out, 0, "--out",
@@ -278,6 +297,8 @@ int cmd_run(const Args& a) {
   opt.resume = !a.resume.empty();
   opt.stop_signal = &g_stop_signal;
   opt.on_progress = [&](const Progress& p) { progress.update(p); };
+  opt.adaptive_threads = !a.fixed_threads;
+  opt.on_note = [&](const std::string& msg) { progress.note(msg); };
   const RunResult r = sim.run(opt);
   progress.finish();
   const auto& st = r.stats;
@@ -291,8 +312,8 @@ int cmd_run(const Args& a) {
   std::printf("dt         min %.4g, mean %.4g, max %.4g s\n", st.dt_min, st.dt_mean(), st.dt_max);
   std::printf("lists      rebuilt %ld times (neighbour candidates, docs/performance.md)\n",
               r.list_rebuilds);
-  std::printf("wall time  %.2f s (%.2f s in the right-hand side, %.2f s elsewhere) on %d threads\n",
-              r.wall_seconds, r.rhs_seconds, r.wall_seconds - r.rhs_seconds, omp_get_max_threads());
+  std::printf("wall time  %.2f s (%.2f s in the right-hand side, %.2f s elsewhere) on %s\n",
+              r.wall_seconds, r.rhs_seconds, r.wall_seconds - r.rhs_seconds, thread_use(r).c_str());
   std::printf("results    %s/particles.h5, particles.xdmf, diagnostics.csv, summary.json\n",
               out.c_str());
   return r.exit_code;

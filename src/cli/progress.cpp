@@ -35,6 +35,11 @@ void ProgressDisplay::update(const Progress& p) {
   printed_ = true;
 }
 
+void ProgressDisplay::note(const std::string& msg) {
+  std::fprintf(stderr, "%snote: %s\n", tty_ && printed_ ? "\r\033[K" : "", msg.c_str());
+  last_print_ = -1e9;
+}
+
 void ProgressDisplay::finish() {
   if (tty_ && printed_) std::fprintf(stderr, "\n");
 }

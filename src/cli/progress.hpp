@@ -1,5 +1,7 @@
 #pragma once
 // Progress display: a bar on a terminal, a plain line every few seconds otherwise.
+#include <string>
+
 #include "crownsph/simulation.hpp"
 
 namespace crownsph::cli {
@@ -9,6 +11,8 @@ class ProgressDisplay {
   ProgressDisplay();
   void update(const Progress& p);
   void finish();
+  // A one-line note on stderr that does not tear the bar (it is redrawn at the next update).
+  void note(const std::string& msg);
 
  private:
   bool tty_;

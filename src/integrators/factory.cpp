@@ -14,7 +14,7 @@ void check_integrator_choice(const Scene& s) {
   try {
     erk_table_name(in.table);
   } catch (const std::invalid_argument& e) {
-    throw InputError(s.file, 0, "integrator.table", e.what());
+    s.fail("integrator.table", e.what());
   }
 }
 

@@ -1,7 +1,5 @@
 #include "crownsph/integrators/sundials.hpp"
 
-#include <omp.h>
-
 #include "crownsph/error.hpp"
 
 namespace crownsph::sun {
@@ -11,9 +9,7 @@ Context::Context() {
 }
 
 Vector::Vector(std::size_t n, const Context& ctx) : n_(n) {
-  const int threads = omp_get_max_threads();
-  const auto len = static_cast<sunindextype>(n);
-  v_ = threads > 1 ? N_VNew_OpenMP(len, threads, ctx.get()) : N_VNew_Serial(len, ctx.get());
+  v_ = N_VNew_Serial(static_cast<sunindextype>(n), ctx.get());
   if (!v_) throw SystemError("cannot allocate an N_Vector of " + std::to_string(n));
 }
 

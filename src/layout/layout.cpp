@@ -222,9 +222,8 @@ Layout make_layout(const Scene& s) {
                   L.domain.y_max + margin};
   const auto total = static_cast<long>(L.fluid.size() + L.walls.size());
   if (total > s.limits.max_particles)
-    throw InputError(s.file, 0, "limits.max_particles",
-                     std::to_string(total) + " particles exceed the limit " +
-                         std::to_string(s.limits.max_particles));
+    s.fail("limits.max_particles", std::to_string(total) + " particles exceed the limit " +
+                                       std::to_string(s.limits.max_particles));
   return L;
 }
 

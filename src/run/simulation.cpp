@@ -11,6 +11,7 @@
 #include "crownsph/diagnostics.hpp"
 #include "crownsph/error.hpp"
 #include "crownsph/io/output.hpp"
+#include "crownsph/parallel/thread_governor.hpp"
 #include "crownsph/version.hpp"
 
 namespace crownsph {
@@ -76,8 +77,12 @@ StartPoint load_resume_point(const std::string& dir, const Layout& layout, std::
 
 RunResult Simulation::run(const RunOptions& opt) {
   const double t_start = omp_get_wtime();
+  ThreadGovernor threads(omp_get_max_threads(), opt.adaptive_threads);
+  threads.on_change = opt.on_note;
   RunResult result;
   result.status = "running";
+  result.max_threads = threads.max_threads();
+  result.cores = threads.cores();
   const std::size_t nf = layout_.fluid.size();
   std::vector<double> y0(5 * nf);
   StartPoint start;
@@ -109,7 +114,10 @@ RunResult Simulation::run(const RunOptions& opt) {
 
   OdeProblem pb;
   pb.size = y0.size();
-  pb.rhs = [this](double t, const double* y, double* yd) { rhs_->evaluate(t, y, yd); };
+  pb.rhs = [this, &threads](double t, const double* y, double* yd) {
+    threads.update();
+    rhs_->evaluate(t, y, yd);
+  };
   pb.stable_dt = [this, &ig]() {
     return rhs_->bounds(ig.cfl, ig.force_coeff, ig.viscous_coeff, ig.capillary_coeff).min();
   };
@@ -207,6 +215,7 @@ RunResult Simulation::run(const RunOptions& opt) {
   result.stats = integrator->stats();
   result.wall_seconds = omp_get_wtime() - t_start;
   result.list_rebuilds = rhs_->rebuilds();
+  result.seconds_at_threads = threads.seconds_at();
   const auto& ps = rhs_->stats();
   for (int p = 0; p < kPassCount; ++p)
     if (p != kPassMls) result.rhs_seconds += ps.seconds[p];
@@ -273,8 +282,11 @@ void write_summary(const std::string& dir, const Scene& s, const Layout& L, cons
     << ", \"film_thickness [m]\": " << num(s.film.thickness) << ", \"drop_center [m]\": ["
     << num(s.drop.center[0]) << ", " << num(s.drop.center[1]) << "]"
     << "},\n  \"integrator\": " << json_str(s.integrator.method)
-    << ",\n  \"threads\": " << omp_get_max_threads() << ",\n  \"steps\": " << st.steps
-    << ",\n  \"rhs_evals\": " << st.rhs_evals
+    << ",\n  \"threads\": " << r.max_threads << ",\n  \"cores\": " << r.cores
+    << ",\n  \"seconds_on_threads\": {";
+  for (std::size_t n = 1; n < r.seconds_at_threads.size(); ++n)
+    j << (n > 1 ? ", " : "") << '"' << n << "\": " << num(r.seconds_at_threads[n]);
+  j << "},\n  \"steps\": " << st.steps << ",\n  \"rhs_evals\": " << st.rhs_evals
     << ",\n  \"error_test_failures\": " << st.error_test_failures
     << ",\n  \"stability_limited_steps\": " << st.stability_limited_steps
     << ",\n  \"dt_min\": " << num(st.dt_min) << ",\n  \"dt_mean\": " << num(st.dt_mean())

@@ -195,8 +195,8 @@ void read_physics(TableReader& t, Scene& s) {
   positive(t, "normal_threshold", p.normal_threshold);
   p.curvature_smoothing = t.integer("curvature_smoothing", p.curvature_smoothing);
   if (p.curvature_smoothing < 0) t.fail("curvature_smoothing", "must be >= 0");
-  if (p.curvature_smoothing > 0 && p.surface_form != "csf")
-    t.fail("curvature_smoothing", "applies to surface_form = \"csf\" only");
+  if (t.has("curvature_smoothing") && p.surface_form != "csf")
+    t.fail("curvature_smoothing", "not used by physics.surface_form = \"" + p.surface_form + "\"");
 }
 
 void read_integrator(TableReader& t, Scene& s) {
@@ -274,6 +274,96 @@ void read_limits(TableReader& t, Scene& s) {
   s.limits.max_particles = static_cast<long>(mp);
   s.limits.max_memory_gb = t.number("max_memory_gb", s.limits.max_memory_gb);
   positive(t, "max_memory_gb", s.limits.max_memory_gb);
+  const double ms = t.number("max_steps", static_cast<double>(s.limits.max_steps));
+  positive(t, "max_steps", ms);
+  if (ms > 1e15) t.fail("max_steps", "must be at most 1e15");
+  s.limits.max_steps = static_cast<long>(ms);
+}
+
+// A fixed step that could never reach the end time (dt = 1e-300) is refused before the run.
+void check_fixed_step(Scene& s, TableReader& integ_t) {
+  const double dt = s.integrator.dt;
+  if (!(dt > 0) || s.integrator.method == "cvode-adams") return;
+  const double steps = s.output.end_time / dt;
+  if (!(steps <= static_cast<double>(s.limits.max_steps)))
+    integ_t.fail(
+        "dt", "a fixed step of " + fmt(dt) + " s needs ~" + fmt(steps) +
+                  " steps to reach output.end_time = " + fmt(s.output.end_time) +
+                  " s, above limits.max_steps = " + fmt(static_cast<double>(s.limits.max_steps)));
+}
+
+// A key that the scene's choices leave unused is refused (docs/scene-format.md lists which
+// keys each method and term reads): it would otherwise be silently ignored. One exception:
+// where the choice that leaves it unused was made on the command line (--set
+// integrator.method=cvode-adams on a scene file that gives a pc key), the file's key is only
+// warned about, so that a scene file can be run with another method or with a term off.
+struct Unused {
+  Scene& s;
+  void operator()(TableReader& t, const std::string& key, bool used, TableReader& choice_t,
+                  const std::string& choice_key, const std::string& because) const {
+    if (used || !t.has(key)) return;
+    if (choice_t.from_override(choice_key) && !t.from_override(key)) {
+      s.warnings.push_back(t.dotted(key) + " (line " + std::to_string(t.line_of(key)) +
+                           ") is not used by " + because + ": ignored");
+      return;
+    }
+    t.fail(key, "not used by " + because);
+  }
+};
+
+std::string quoted(const std::string& key, const std::string& v) {
+  return key + " = \"" + v + "\"";
+}
+
+// Which integrator keys each method reads: pc, adaptive ERK, fixed-step ERK, CVODE. The step
+// bound's keys (cfl, *_coeff) serve pc and adaptive ERK with integrator.stability_limit.
+void check_unused_integrator_keys(Scene& s, TableReader& t) {
+  struct Use {
+    const char* key;
+    bool pc, erk, erk_fixed, cvode;
+  };
+  static constexpr Use kUse[] = {
+      {"table", false, true, true, false},         {"mls_mode", false, true, true, false},
+      {"controller", false, true, false, false},   {"stability_limit", false, true, false, false},
+      {"rtol", false, true, false, true},          {"atol_scale", false, true, false, true},
+      {"max_order", false, false, false, true},    {"dt", true, true, true, false},
+      {"cfl", true, true, false, false},           {"force_coeff", true, true, false, false},
+      {"viscous_coeff", true, true, false, false}, {"capillary_coeff", true, true, false, false}};
+  const auto& i = s.integrator;
+  const Unused unused{s};
+  const bool erk = i.method == "arkode-erk", fixed = erk && i.dt > 0;
+  for (const Use& u : kUse) {
+    const bool bound_key = std::string(u.key) == "cfl" || std::string(u.key).ends_with("_coeff");
+    const bool by_method = i.method == "pc" ? u.pc : erk ? u.erk : u.cvode;
+    if (!by_method) {
+      unused(t, u.key, false, t, "method", quoted("integrator.method", i.method));
+    } else if (fixed && !u.erk_fixed) {
+      unused(t, u.key, false, t, "dt", "integrator.dt > 0 (a fixed step)");
+    } else if (erk && bound_key && !i.stability_limit) {
+      unused(t, u.key, false, t, "stability_limit", "integrator.stability_limit = false");
+    }
+  }
+}
+
+void check_unused_physics_keys(Scene& s, TableReader& t) {
+  const auto& p = s.physics;
+  const Unused unused{s};
+  const bool tension = p.surface_tension && s.fluid.sigma > 0;
+  const bool viscous = p.viscosity && s.fluid.mu > 0;
+  for (const char* k : {"alpha_pi", "beta_pi"})
+    unused(t, k, p.artificial_viscosity, t, "artificial_viscosity",
+           "physics.artificial_viscosity = false");
+  unused(t, "xsph_epsilon", p.xsph, t, "xsph", "physics.xsph = false");
+  unused(t, "mls_every", p.mls, t, "mls", "physics.mls = false");
+  for (const char* k : {"surface_form", "surface_delta", "normal_threshold", "curvature_smoothing"})
+    unused(t, k, tension, t, "surface_tension",
+           p.surface_tension ? "surface tension with fluid.sigma = 0"
+                             : "physics.surface_tension = false");
+  unused(t, "deviatoric", viscous, t, "viscosity",
+         p.viscosity ? "viscosity with fluid.mu = 0" : "physics.viscosity = false");
+  const auto& d = s.domain;
+  unused(t, "wall_tension", d.wall_bottom || d.wall_left || d.wall_right || d.wall_top, t,
+         "wall_tension", "a domain without walls");
 }
 
 // Film top row y (lattice row y_min + n d0 with n = round(H/d0)).
@@ -397,9 +487,28 @@ void check_geometry(Scene& s, TableReader& drop_t, TableReader& film_t, TableRea
     root.fail("drop", "the scene has no liquid: give a [drop], a [film] or a [[block]]");
 }
 
+// Records where every key and table stands, for errors raised after the reading.
+void record_places(const toml::value& v, const std::string& prefix, const std::string& file,
+                   std::map<std::string, Place>& out) {
+  const auto loc = v.location();
+  if (!prefix.empty() && loc.line() > 0) {
+    const std::string f = loc.file_name();
+    out[prefix] = {f.empty() || f == "unknown file" ? file : f, static_cast<int>(loc.line())};
+  }
+  if (v.is_table()) {
+    for (const auto& [k, e] : v.as_table())
+      record_places(e, prefix.empty() ? k : prefix + "." + k, file, out);
+  } else if (v.is_array()) {
+    for (std::size_t i = 0; i < v.as_array().size(); ++i)
+      if (v.as_array()[i].is_table())
+        record_places(v.as_array()[i], prefix + "[" + std::to_string(i) + "]", file, out);
+  }
+}
+
 Scene build(const toml::value& root_value, const std::string& file, const std::string& source) {
   Scene s;
   s.file = file;
+  record_places(root_value, "", file, s.places);
   s.name = std::filesystem::path(file).stem().string();
   s.source = source;
   TableReader root(root_value, "", file);
@@ -422,13 +531,18 @@ Scene build(const toml::value& root_value, const std::string& file, const std::s
   read_film(film_t, s, paper, paper_t);
   read_blocks(root, s);
   read_domain(dom_t, s);
-  read_physics(root.table("physics"), s);
-  read_integrator(root.table("integrator"), s);
+  TableReader& phys_t = root.table("physics");
+  TableReader& integ_t = root.table("integrator");
+  read_physics(phys_t, s);
+  read_integrator(integ_t, s);
   read_output(out_t, s);
   read_limits(root.table("limits"), s);
+  check_fixed_step(s, integ_t);
   derive(s, paper, fluid_t);
   check_geometry(s, drop_t, film_t, root);
   root.reject_unknown();
+  check_unused_integrator_keys(s, integ_t);
+  check_unused_physics_keys(s, phys_t);
   return s;
 }
 
@@ -522,7 +636,7 @@ Scene load_from_stream(std::istream& in, const std::string& file,
   } catch (const std::exception& e) {  // anything else a strange file provokes: still one line
     std::string msg = e.what();
     msg = msg.substr(0, msg.find('\n'));
-    throw InputError(file, 0, "(scene)", msg);
+    throw InputError(file, 1, "(scene)", msg);
   }
 }
 
@@ -536,6 +650,20 @@ void flatten(const toml::value& v, const std::string& prefix,
 }
 
 }  // namespace
+
+Place Scene::place_of(const std::string& key) const {
+  for (std::string k = key;;) {
+    if (auto it = places.find(k); it != places.end()) return it->second;
+    const auto dot = k.rfind('.');
+    if (dot == std::string::npos) return {file, 1};
+    k.resize(dot);
+  }
+}
+
+void Scene::fail(const std::string& key, const std::string& what) const {
+  const Place p = place_of(key);
+  throw InputError(p.file, p.line, key, what);
+}
 
 std::vector<std::string> scene_differences(const std::string& a, const std::string& b) {
   std::istringstream ia(a), ib(b);

@@ -34,6 +34,10 @@ int TableReader::line_of(const std::string& key) const {
   return table_ ? static_cast<int>(std::max<std::uint_least32_t>(1, table_->location().line())) : 1;
 }
 
+bool TableReader::from_override(const std::string& key) const {
+  return has(key) && file_of(table_->as_table().at(key), file_).rfind("--set[", 0) == 0;
+}
+
 void TableReader::fail(const std::string& key, const std::string& what) const {
   std::string file = file_;
   if (has(key)) file = file_of(table_->as_table().at(key), file_);

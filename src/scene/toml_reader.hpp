@@ -37,6 +37,8 @@ class TableReader {
   // An error about `key` at the line where it stands (or the table's line when absent).
   [[noreturn]] void fail(const std::string& key, const std::string& what) const;
   int line_of(const std::string& key) const;
+  // Whether `key` is given and came from a --set override rather than the scene file.
+  bool from_override(const std::string& key) const;
   std::string dotted(const std::string& key) const {
     return prefix_.empty() ? key : prefix_ + "." + key;
   }

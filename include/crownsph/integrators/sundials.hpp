@@ -1,6 +1,5 @@
 #pragma once
 // RAII for SUNDIALS handles, and one place where return codes are checked.
-#include <nvector/nvector_openmp.h>
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
 
@@ -22,8 +21,10 @@ class Context {
   SUNContext ctx_ = nullptr;
 };
 
-// The state vector: serial for one thread, OpenMP with the run's thread count otherwise.
-// Layout (rhs.hpp): five blocks of nf doubles, x | y | u | v | rho.
+// The state vector, serial: the integrators' vector operations are a few percent of a step
+// (docs/performance.md), and serial sums make ARKODE's and CVODE's error norms, and so their
+// step sizes, independent of the thread count, which the run changes with the machine's load
+// (parallel/thread_governor.hpp). Layout (rhs.hpp): five blocks of nf doubles, x | y | u | v | rho.
 class Vector {
  public:
   Vector(std::size_t n, const Context& ctx);
