@@ -14,6 +14,7 @@ add_executable(crownsph_tests
   test_fuzz_regressions.cpp
   test_crown.cpp
   test_validation.cpp
+  test_threads.cpp
 )
 target_link_libraries(crownsph_tests PRIVATE crownsph_lib GTest::gtest_main)
 target_compile_definitions(crownsph_tests PRIVATE

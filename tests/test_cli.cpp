@@ -116,3 +116,21 @@ TEST(Cli, DiffOfTwoRuns) {
   fs::remove_all(a);
   fs::remove_all(b);
 }
+
+// Issue 15, items 2 and 4 through the command: the step bound at t = 0 makes an end time that
+// would take more than limits.max_steps steps an input error (exit 2, the key's real line), and
+// the memory limit names its line, not line 0.
+TEST(Cli, ImpossibleRunsAreRefusedBeforeTheyStart) {
+  const std::string scene = src("cases/paper_case2_coarse.toml");
+  Result r = run("run " + scene +
+                 " --set output.end_time=1e3 --set output.interval=100 --out /nonexistent/x");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("--set[1]:1: output.end_time: reaching 1e+03 s with the explicit step "
+                          "bound at t = 0"),
+            std::string::npos)
+      << r.output;
+  r = run("run " + scene + " --set limits.max_memory_gb=0.001 --out /nonexistent/x");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("--set[1]:1: limits.max_memory_gb: the run needs"), std::string::npos)
+      << r.output;
+}

@@ -170,3 +170,89 @@ TEST(Scene, OverridingOutputTimesReplacesTheOtherForm) {
   EXPECT_EQ(b.output.times.size(), 2u);
   EXPECT_DOUBLE_EQ(b.output.times[0], 0.005);
 }
+
+// Issue 15, item 3: a key that the chosen method or a switched-off term does not read is an
+// error, not a silent no-op; the message names the key's line and the choice that leaves it
+// unused (docs/scene-format.md, "Keys each choice reads").
+TEST(Scene, KeysTheChoicesDoNotReadAreRefused) {
+  const std::string pc = kBase + "[integrator]\nmethod = \"pc\"\n";  // method on line 20
+  EXPECT_EQ(error_of(pc + "table = \"FOO\"\n"),
+            "t.toml:21: integrator.table: not used by integrator.method = \"pc\"");
+  for (const char* key : {"mls_mode = \"hook\"", "controller = \"PI\"", "rtol = 1e-6"})
+    EXPECT_NE(error_of(pc + key + "\n").find("not used by integrator.method = \"pc\""),
+              std::string::npos)
+        << key;
+  const std::string cv = kBase + "[integrator]\nmethod = \"cvode-adams\"\n";
+  EXPECT_EQ(error_of(cv + "dt = 1e-6\n"),
+            "t.toml:21: integrator.dt: not used by integrator.method = \"cvode-adams\"");
+  EXPECT_EQ(error_of(cv + "cfl = 0.2\n"),
+            "t.toml:21: integrator.cfl: not used by integrator.method = \"cvode-adams\"");
+  const std::string erk = kBase + "[integrator]\nmethod = \"arkode-erk\"\n";
+  EXPECT_EQ(error_of(erk + "dt = 1e-5\nrtol = 1e-6\n"),
+            "t.toml:22: integrator.rtol: not used by integrator.dt > 0 (a fixed step)");
+  EXPECT_EQ(error_of(erk + "stability_limit = false\ncfl = 0.5\n"),
+            "t.toml:22: integrator.cfl: not used by integrator.stability_limit = false");
+  // What each method reads is accepted.
+  EXPECT_EQ(error_of(erk + "table = \"HEUN_EULER_2_1_2\"\nrtol = 1e-6\ncontroller = \"PI\"\n"),
+            "(no error)");
+  EXPECT_EQ(error_of(cv + "rtol = 1e-6\nmax_order = 5\n"), "(no error)");
+  // Terms that are off: their parameters are refused.
+  const std::string phys = kBase + "[physics]\n";  // line 19
+  EXPECT_EQ(error_of(phys + "xsph = false\nxsph_epsilon = 0.3\n"),
+            "t.toml:21: physics.xsph_epsilon: not used by physics.xsph = false");
+  EXPECT_EQ(error_of(phys + "mls = false\nmls_every = 5\n"),
+            "t.toml:21: physics.mls_every: not used by physics.mls = false");
+  EXPECT_EQ(error_of(phys + "artificial_viscosity = false\nalpha_pi = 0.1\n"),
+            "t.toml:21: physics.alpha_pi: not used by physics.artificial_viscosity = false");
+  // kBase has sigma = 0 and mu = 0: no surface tension and no viscosity to configure.
+  EXPECT_EQ(error_of(phys + "surface_form = \"csf\"\n"),
+            "t.toml:20: physics.surface_form: not used by surface tension with fluid.sigma = 0");
+  EXPECT_EQ(error_of(phys + "deviatoric = \"2d\"\n"),
+            "t.toml:20: physics.deviatoric: not used by viscosity with fluid.mu = 0");
+}
+
+// A method or switch chosen on the command line leaves the scene file's keys for other choices
+// only warned about (a scene file can be run with another method); a key given on the command
+// line that the choice ignores is still an error.
+TEST(Scene, ChoicesOverriddenOnTheCommandLineWarnAboutTheFilesKeys) {
+  const std::string pc = kBase + "[integrator]\nmethod = \"pc\"\ncfl = 0.2\n";
+  const Scene s = load_scene_text(pc, "t.toml", {"integrator.method=cvode-adams"});
+  ASSERT_EQ(s.warnings.size(), 1u);
+  EXPECT_EQ(s.warnings[0],
+            "integrator.cfl (line 21) is not used by integrator.method = \"cvode-adams\": ignored");
+  EXPECT_EQ(error_of(pc, {"integrator.method=cvode-adams", "integrator.dt=1e-6"}),
+            "--set[2]:1: integrator.dt: not used by integrator.method = \"cvode-adams\"");
+}
+
+// Issue 15, item 2: a fixed step that would need more than limits.max_steps steps is refused
+// before anything runs (1e-300 s ran for ever).
+TEST(Scene, ImpossibleFixedStepsAreRefused) {
+  EXPECT_EQ(error_of(kBase, {"integrator.dt=1e-300"}),
+            "--set[1]:1: integrator.dt: a fixed step of 1e-300 s needs ~1e+298 steps to reach "
+            "output.end_time = 0.01 s, above limits.max_steps = 1e+09");
+  // 0.01 s / 1e-7 s = 1e5 steps: refused under a limit of 1e4, accepted under the default.
+  EXPECT_NE(error_of(kBase, {"integrator.dt=1e-7", "limits.max_steps=1e4"}).find("1e+05 steps"),
+            std::string::npos);
+  EXPECT_EQ(error_of(kBase, {"integrator.dt=1e-7"}), "(no error)");
+  EXPECT_EQ(error_of(kBase, {"limits.max_steps=0"}),
+            "--set[1]:1: limits.max_steps: must be a positive number, got 0");
+}
+
+// Issue 15, item 4: errors raised after the reading name the key's own line, or its table's
+// when the key is absent (the memory limit said line 0).
+TEST(Scene, PlacesAreRealLines) {
+  const Scene s = load_scene_text(kBase + "[limits]\nmax_memory_gb = 2\n", "t.toml",
+                                  {"integrator.method=arkode-erk", "integrator.table=FOO"});
+  EXPECT_EQ(s.place_of("limits.max_memory_gb").line, 20);
+  EXPECT_EQ(s.place_of("limits.max_particles").line, 19);  // absent: its table [limits]
+  EXPECT_EQ(s.place_of("physics.mls").file, "t.toml");     // absent table: the file's top
+  EXPECT_EQ(s.place_of("physics.mls").line, 1);
+  EXPECT_EQ(s.place_of("output.end_time").line, 17);
+  EXPECT_EQ(s.place_of("integrator.table").file, "--set[2]");
+  try {
+    s.fail("limits.max_memory_gb", "the run needs more");
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "t.toml:20: limits.max_memory_gb: the run needs more");
+  }
+}

@@ -51,6 +51,11 @@ class Simulation {
   const Layout& layout() const { return layout_; }
   RightHandSide& rhs() { return *rhs_; }
   RunResult run(const RunOptions& options);
+  // The explicit step bound (MODEL.md section 4) at the initial state [s]: one evaluation.
+  double initial_step_bound();
+  // Refuses (InputError naming output.end_time) a run whose step bound at t = 0 would need more
+  // than limits.max_steps steps to reach the end time; fixed steps are checked with the scene.
+  void check_step_count();
 
  private:
   Frame make_frame(const double* y, double t, long step, double dt);

@@ -267,6 +267,7 @@ int cmd_run(const Args& a) {
   if (out.empty()) out = "runs/" + s.name;
   Simulation sim(s);           // builds the layout: input errors surface before anything is written
   check_integrator_choice(s);  // the integrator choice is input too
+  sim.check_step_count();
   print_scene(s, sim.layout());
   const double mem = estimate_memory_bytes(s, sim.layout());
   std::printf("memory     ~%.2f GB estimated (limits.max_memory_gb = %.3g); disk ~%.1f MB\n",

@@ -22,6 +22,27 @@ Simulation::Simulation(const Scene& scene) : scene_(scene), layout_(make_layout(
   rhs_ = std::make_unique<RightHandSide>(model_params(scene, layout_), layout_);
 }
 
+double Simulation::initial_step_bound() {
+  const std::size_t nf = layout_.fluid.size();
+  std::vector<double> y(5 * nf), yd(5 * nf);
+  pack_initial_state(layout_.fluid, y.data());
+  rhs_->evaluate(0.0, y.data(), yd.data());
+  const auto& ig = scene_.integrator;
+  return rhs_->bounds(ig.cfl, ig.force_coeff, ig.viscous_coeff, ig.capillary_coeff).min();
+}
+
+void Simulation::check_step_count() {
+  if (scene_.integrator.dt > 0) return;
+  const double dt = initial_step_bound(), end = scene_.output.end_time;
+  const double steps = end / dt, limit = static_cast<double>(scene_.limits.max_steps);
+  if (!(steps <= limit)) {
+    std::ostringstream m;
+    m << std::setprecision(3) << "reaching " << end << " s with the explicit step bound at t = 0, "
+      << dt << " s, needs ~" << steps << " steps, above limits.max_steps = " << limit;
+    scene_.fail("output.end_time", m.str());
+  }
+}
+
 Frame Simulation::make_frame(const double* y, double t, long step, double dt) {
   rhs_->prepare(y);  // wall values and pressures of this state
   const auto& P = rhs_->particles();
@@ -137,6 +158,9 @@ RunResult Simulation::run(const RunOptions& opt) {
     };
   }
   pb.after_step = [&](double t, double* y, long step) {
+    if (step > scene_.limits.max_steps)
+      throw RunError("stopped at t = " + std::to_string(t) + " s: limits.max_steps = " +
+                     std::to_string(scene_.limits.max_steps) + " steps taken");
     if (auto bad = find_blow_up(layout_, y, rho0, scene_.limits.max_density_deviation)) {
       std::ostringstream s;
       s << "unstable at t = " << std::setprecision(6) << t << " s, step " << step << ": " << *bad;
