@@ -74,6 +74,7 @@ add_library(crownsph_lib
   src/integrators/cvode_adams.cpp
   src/integrators/factory.cpp
   src/io/hdf5.cpp
+  src/io/file.cpp
   src/io/output.cpp
   src/analysis/diagnostics.cpp
   src/analysis/state_diff.cpp

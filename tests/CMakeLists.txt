@@ -15,6 +15,7 @@ add_executable(crownsph_tests
   test_crown.cpp
   test_validation.cpp
   test_threads.cpp
+  test_faults.cpp
 )
 target_link_libraries(crownsph_tests PRIVATE crownsph_lib GTest::gtest_main)
 target_compile_definitions(crownsph_tests PRIVATE

@@ -33,9 +33,9 @@ struct RunOptions {
 };
 
 struct RunResult {
-  std::string status;  // "finished" | "unstable" | "interrupted"
+  std::string status;  // "finished" | "unstable" | "interrupted" | "failed" (a write failed)
   std::string message;
-  int exit_code = 0;         // 0, 3 unstable, 128 + signal interrupted
+  int exit_code = 0;         // 0, 3 unstable, 4 failed, 128 + signal interrupted
   double resumed_from = -1;  // time of the frame a resumed run started from [s]
   IntegratorStats stats;
   double wall_seconds = 0, rhs_seconds = 0;

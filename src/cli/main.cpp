@@ -17,6 +17,7 @@
 
 #include "crownsph/analysis/state_diff.hpp"
 #include "crownsph/error.hpp"
+#include "crownsph/io/file.hpp"
 #include "crownsph/simulation.hpp"
 #include "crownsph/version.hpp"
 #include "progress.hpp"
@@ -127,6 +128,24 @@ void print_scene(const Scene& s, const Layout& L) {
 double estimate_disk_bytes(const Scene& s, const Layout& L) {
   const double particles = static_cast<double>(L.fluid.size() + L.walls.size());
   return static_cast<double>(s.output.times.size() + 1) * (particles * (6 * 8 + 8 + 1) + 20e3);
+}
+
+// A run whose frames would not fit on the output's file system is refused before it starts
+// (exit 4): it would stop at a full disk hours later. --force runs it anyway.
+void check_free_space(const Scene& s, const Layout& L, const std::string& out, const Args& a) {
+  double need = estimate_disk_bytes(s, L);
+  if (!a.resume.empty() && fs::exists(out + "/particles.h5")) {  // only the frames still to come
+    const double total = static_cast<double>(s.output.times.size() + 1);
+    need *= std::max(0.0, total - static_cast<double>(count_frames(out))) / total;
+  }
+  const double free = free_bytes(out);
+  if (free < 0 || need <= free || a.force) return;
+  char msg[300];
+  std::snprintf(msg, sizeof msg,
+                "the run needs ~%.1f MB for its frames, and the file system of %s has %.1f MB "
+                "free (pass --force to start anyway)",
+                need / 1e6, out.c_str(), free / 1e6);
+  throw SystemError(msg);
 }
 
 int cmd_diff(int argc, char** argv) {
@@ -289,6 +308,7 @@ int cmd_run(const Args& a) {
     t.close();
     fs::remove(probe);
   }
+  check_free_space(s, sim.layout(), out, a);
   std::printf("output     %s%s\n", out.c_str(), a.resume.empty() ? "" : " (resuming)");
   std::fflush(stdout);
   install_signal_handlers();

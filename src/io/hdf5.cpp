@@ -50,7 +50,7 @@ std::vector<T> read_array(hid_t group, const std::string& name, hid_t type) {
   const int rank = H5Sget_simple_extent_ndims(space.get());
   if (rank != 1) throw SystemError("HDF5: dataset " + name + " is not one-dimensional");
   hsize_t n = 0;
-  H5Sget_simple_extent_dims(space.get(), &n, nullptr);
+  check(H5Sget_simple_extent_dims(space.get(), &n, nullptr), "extent of " + name);
   std::vector<T> out(n);
   if (n > 0)
     check(H5Dread(set.get(), type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()), "read " + name);
@@ -79,6 +79,23 @@ Handle create_file(const std::string& path) {
   return Handle(
       check(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), "create " + path),
       H5Fclose);
+}
+
+Handle create_memory_file(const std::string& name) {
+  Handle fapl(check(H5Pcreate(H5P_FILE_ACCESS), "file access list"), H5Pclose);
+  check(H5Pset_fapl_core(fapl.get(), std::size_t{1} << 20, 0), "core driver for " + name);
+  return Handle(
+      check(H5Fcreate(name.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get()), "create " + name),
+      H5Fclose);
+}
+
+std::string image(hid_t file) {
+  check(H5Fflush(file, H5F_SCOPE_GLOBAL), "flush");
+  const ssize_t n = H5Fget_file_image(file, nullptr, 0);
+  check(static_cast<hid_t>(n), "file image size");
+  std::string bytes(static_cast<std::size_t>(n), '\0');
+  check(static_cast<hid_t>(H5Fget_file_image(file, bytes.data(), bytes.size())), "file image");
+  return bytes;
 }
 
 Handle open_file(const std::string& path, bool writable) {
@@ -110,8 +127,9 @@ std::vector<std::string> children(hid_t group) {
         H5Lget_name_by_idx(group, ".", H5_INDEX_NAME, H5_ITER_INC, k, nullptr, 0, H5P_DEFAULT);
     check(static_cast<hid_t>(len), "link name");
     std::string name(static_cast<std::size_t>(len), '\0');
-    H5Lget_name_by_idx(group, ".", H5_INDEX_NAME, H5_ITER_INC, k, name.data(), name.size() + 1,
-                       H5P_DEFAULT);
+    check(static_cast<hid_t>(H5Lget_name_by_idx(group, ".", H5_INDEX_NAME, H5_ITER_INC, k,
+                                                name.data(), name.size() + 1, H5P_DEFAULT)),
+          "link name");
     out.push_back(name);
   }
   return out;
@@ -152,7 +170,7 @@ std::size_t length(hid_t g, const std::string& name) {
   hsize_t n = 0;
   if (H5Sget_simple_extent_ndims(space.get()) != 1)
     throw SystemError("HDF5: dataset " + name + " is not one-dimensional");
-  H5Sget_simple_extent_dims(space.get(), &n, nullptr);
+  check(H5Sget_simple_extent_dims(space.get(), &n, nullptr), "extent of " + name);
   return static_cast<std::size_t>(n);
 }
 
@@ -174,7 +192,9 @@ std::int64_t read_attr_int(hid_t o, const std::string& n) {
 std::string read_attr_string(hid_t o, const std::string& n) {
   Handle a(check(H5Aopen(o, n.c_str(), H5P_DEFAULT), "open attribute " + n), H5Aclose);
   Handle type(check(H5Aget_type(a.get()), "attribute type"), H5Tclose);
-  std::string s(H5Tget_size(type.get()), '\0');
+  const std::size_t size = H5Tget_size(type.get());
+  if (size == 0) throw SystemError("HDF5: size of the type of attribute " + n + " failed");
+  std::string s(size, '\0');
   check(H5Aread(a.get(), type.get(), s.data()), "read attribute " + n);
   return s.substr(0, s.find('\0'));
 }

@@ -40,9 +40,8 @@ bool frame_complete(const std::string& file) {
 }
 
 void write_frame_file(const std::string& path, const Frame& f) {
-  const std::string tmp = path + ".tmp";
+  h5::Handle file = h5::create_memory_file(path);
   {
-    h5::Handle file = h5::create_file(tmp);
     const hid_t g = file.get();
     h5::attr(g, "format", std::string(kFormat));
     h5::attr(g, "time", f.time);
@@ -57,11 +56,8 @@ void write_frame_file(const std::string& path, const Frame& f) {
     h5::write(g, "rho", f.rho, "kg/m^3");
     h5::write(g, "p", f.p, "Pa");
     h5::attr(g, "complete", std::int64_t{1});
-    h5::flush(g);
   }
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) throw SystemError("cannot rename " + tmp + ": " + ec.message());
+  write_file_atomically(path, h5::image(file.get()));
 }
 }  // namespace
 
@@ -89,15 +85,13 @@ OutputWriter::OutputWriter(const std::string& dir, bool append) : dir_(dir) {
       kept += line + "\n";
     write_file_atomically(dir + "/diagnostics.csv", kept);
   }
-  csv_.open(dir + "/diagnostics.csv", append ? std::ios::app : std::ios::trunc);
-  if (!csv_) throw SystemError("cannot write " + dir + "/diagnostics.csv");
+  csv_ = AppendFile(dir + "/diagnostics.csv", !append);
   if (!append) {
-    csv_
-        << "t [s],step,dt [s],n_fluid,mass [kg/m],kinetic_energy [J/m],potential_energy [J/m],"
-           "max_density_deviation [-],fluid_past_walls,wall_time [s],crown_outer [m],crown_inner "
-           "[m],"
-           "crown_full_width [m],crown_half_width [m],crown_height [m],cavity_depth [m],droplets\n";
-    csv_.flush();
+    csv_.append(
+        "t [s],step,dt [s],n_fluid,mass [kg/m],kinetic_energy [J/m],potential_energy [J/m],"
+        "max_density_deviation [-],fluid_past_walls,wall_time [s],crown_outer [m],crown_inner "
+        "[m],"
+        "crown_full_width [m],crown_half_width [m],crown_height [m],cavity_depth [m],droplets\n");
   }
 }
 
@@ -115,9 +109,9 @@ void OutputWriter::write_frame(const Frame& f) {
 }
 
 void OutputWriter::write_master() const {
-  const std::string path = dir_ + "/particles.h5", tmp = path + ".tmp";
+  const std::string path = dir_ + "/particles.h5";
+  h5::Handle file = h5::create_memory_file(path);
   {
-    h5::Handle file = h5::create_file(tmp);
     h5::attr(file.get(), "format", std::string(kFormat));
     for (const auto& [name, value] : attributes_) h5::attr(file.get(), name, value);
     h5::attr(file.get(), "frames", static_cast<std::int64_t>(times_.size()));
@@ -127,28 +121,27 @@ void OutputWriter::write_master() const {
                                    H5P_DEFAULT, H5P_DEFAULT),
                 "external link to " + frame_file(k));
   }
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) throw SystemError("cannot rename " + tmp + ": " + ec.message());
+  write_file_atomically(path, h5::image(file.get()));
 }
 
 void OutputWriter::write_diagnostics(const DiagnosticsRow& r) {
-  csv_ << std::setprecision(10) << r.t << ',' << r.step << ',' << r.dt << ',' << r.n_fluid << ','
-       << r.mass << ',' << r.kinetic << ',' << r.potential << ',' << r.max_density_dev << ','
-       << r.past_walls << ',' << r.wall_time;
+  std::ostringstream row;  // one record, appended whole
+  row << std::setprecision(10) << r.t << ',' << r.step << ',' << r.dt << ',' << r.n_fluid << ','
+      << r.mass << ',' << r.kinetic << ',' << r.potential << ',' << r.max_density_dev << ','
+      << r.past_walls << ',' << r.wall_time;
   const auto& c = r.crown;
   if (r.has_crown) {  // right-hand side positions; blank fields before the crown rises
     for (double v :
          {c.outer_right, c.inner_right, c.full_width, c.half_width, c.height, c.cavity_depth}) {
-      csv_ << ',';
-      if (c.crown) csv_ << v;
+      row << ',';
+      if (c.crown) row << v;
     }
-    csv_ << ',' << c.droplets;
+    row << ',' << c.droplets;
   } else {
-    csv_ << ",,,,,,,";
+    row << ",,,,,,,";
   }
-  csv_ << '\n';
-  csv_.flush();
+  row << '\n';
+  csv_.append(row.str());
 }
 
 void OutputWriter::write_xdmf() const {
@@ -180,19 +173,6 @@ void OutputWriter::write_xdmf() const {
   }
   x << "</Grid>\n</Domain>\n</Xdmf>\n";
   write_file_atomically(dir_ + "/particles.xdmf", x.str());
-}
-
-void write_file_atomically(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary);
-    out << text;
-    out.flush();
-    if (!out) throw SystemError("cannot write " + tmp);
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) throw SystemError("cannot rename " + tmp + ": " + ec.message());
 }
 
 std::size_t count_frames(const std::string& path) {

@@ -10,6 +10,7 @@
 
 #include "crownsph/diagnostics.hpp"
 #include "crownsph/error.hpp"
+#include "crownsph/io/file.hpp"
 #include "crownsph/io/output.hpp"
 #include "crownsph/parallel/thread_governor.hpp"
 #include "crownsph/version.hpp"
@@ -235,6 +236,11 @@ RunResult Simulation::run(const RunOptions& opt) {
     }
     result.exit_code = 3;
     last_frame(*integrator);
+  } catch (const SystemError& e) {  // a write failed: every file keeps its last complete state
+    result.status = "failed";
+    result.message = std::string(e.what()) + "; every frame written before is kept: once the " +
+                     "cause is gone, continue with crownsph run --resume " + opt.out_dir;
+    result.exit_code = 4;
   }
   result.stats = integrator->stats();
   result.wall_seconds = omp_get_wtime() - t_start;
@@ -243,7 +249,11 @@ RunResult Simulation::run(const RunOptions& opt) {
   const auto& ps = rhs_->stats();
   for (int p = 0; p < kPassCount; ++p)
     if (p != kPassMls) result.rhs_seconds += ps.seconds[p];
-  write_summary(opt.out_dir, scene_, layout_, result);
+  try {
+    write_summary(opt.out_dir, scene_, layout_, result);
+  } catch (const SystemError&) {
+    if (result.exit_code != 4) throw;  // the summary keeps its last complete state ("running")
+  }
   return result;
 }
 

@@ -30,6 +30,11 @@ class Handle {
 };
 
 Handle create_file(const std::string& path);
+// A file held in memory (the core driver, no backing store), written to disk by the caller as
+// image(file) through write_file_atomically: HDF5 itself never meets a full disk (HDF5 1.10
+// left a file half-closed on ENOSPC and crashed at exit closing it again).
+Handle create_memory_file(const std::string& name);
+std::string image(hid_t file);
 Handle open_file(const std::string& path, bool writable);
 Handle create_group(hid_t parent, const std::string& name);
 Handle open_group(hid_t parent, const std::string& name);

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "crownsph/analysis/crown.hpp"
+#include "crownsph/io/file.hpp"
 #include "crownsph/io/hdf5.hpp"
 
 namespace crownsph {
@@ -53,7 +54,7 @@ class OutputWriter {
   void write_master() const;
   void write_xdmf() const;
   std::string dir_;
-  std::ofstream csv_;
+  AppendFile csv_;
   std::vector<std::pair<std::string, double>> attributes_;
   std::vector<double> times_;
   std::vector<std::size_t> sizes_;
@@ -66,8 +67,5 @@ std::size_t count_frames(const std::string& path);
 Frame read_frame(const std::string& path, std::size_t index);
 // The time of a frame [s], without reading its particles.
 double frame_time(const std::string& path, std::size_t index);
-
-// Writes `text` to `path` through a temporary file and a rename, so it is never torn.
-void write_file_atomically(const std::string& path, const std::string& text);
 
 }  // namespace crownsph
