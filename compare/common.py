@@ -15,8 +15,18 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 BINARY = os.path.join(ROOT, "build", "crownsph")
 
 
+def usable_cores():
+    """The cores this process may run on (its affinity set)."""
+    return len(os.sched_getaffinity(0))
+
+
 def run(scene, out, sets=(), threads=None, force=False, quiet=True):
     """Runs `crownsph run` unless `out` already holds a finished run of the same command.
+
+    `threads`: OMP_NUM_THREADS of the run, always set, so that concurrent runs never ask for
+    more threads than there are cores: a script running `jobs` runs at once passes
+    usable_cores() // jobs (or 1); None means all usable cores, for a run alone. Each run also
+    gives up threads to other processes that keep cores busy (docs/performance.md).
 
     The cache key is the scene text and the overrides (the parameters of the run), not the
     binary: after changing the solver, pass force=True (the scripts' --force) to recompute. Each
@@ -35,8 +45,7 @@ def run(scene, out, sets=(), threads=None, force=False, quiet=True):
     for s in sets:
         cmd += ["--set", s]
     env = dict(os.environ)
-    if threads:
-        env["OMP_NUM_THREADS"] = str(threads)
+    env["OMP_NUM_THREADS"] = str(threads or usable_cores())
     print("running:", " ".join(os.path.relpath(c, ROOT) if c.startswith(ROOT) else c for c in cmd), flush=True)
     if quiet:
         res = subprocess.run(cmd, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)

@@ -55,6 +55,11 @@ class Scene:
 
 class Study:
     def __init__(self, force, jobs):
+        # One thread per run (the wall-time charts compare methods on 1 thread), and no more
+        # runs at once than cores: concurrent runs never oversubscribe the machine.
+        if jobs > common.usable_cores():
+            print(f"--jobs {jobs} on {common.usable_cores()} cores: running {common.usable_cores()} at a time")
+            jobs = common.usable_cores()
         self.force, self.jobs, self.pool = force, jobs, cf.ThreadPoolExecutor(max_workers=jobs)
         self.frames = {}
 

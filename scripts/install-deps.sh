@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages crownsph needs, only those that are missing.
 # Cheap when nothing is missing: one dpkg query, no apt-get call.
+#   --full: also what scripts/test.sh --full needs (clang and its sanitizer and libFuzzer
+#   runtimes, for scripts/fuzz.sh).
 set -euo pipefail
 
 PACKAGES=(
@@ -9,6 +11,9 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
   python3-numpy python3-matplotlib python3-h5py
 )
+if [ "${1:-}" = "--full" ]; then
+  PACKAGES+=(clang libclang-rt-14-dev)
+fi
 
 missing=()
 for p in "${PACKAGES[@]}"; do

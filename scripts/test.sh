@@ -1,11 +1,46 @@
 #!/usr/bin/env bash
-# The README's second command (and CI's): install what is missing, build with warnings as
-# errors, run the whole GoogleTest suite through ctest.
+# The README's second command: install what is missing, build with warnings as errors, run the
+# whole GoogleTest suite through ctest.
+#
+#   ./scripts/test.sh          the quick suite (~1 min after the build)
+#   ./scripts/test.sh --full   what CI runs (.ci/run): the quick suite, then the suite again
+#                              built with AddressSanitizer and UndefinedBehaviorSanitizer, then
+#                              60 s of fuzzing the scene reader from its corpus (~15 min)
 set -euo pipefail
 cd "$(dirname "$0")/.."
-./scripts/install-deps.sh
-./scripts/build.sh -DCROWNSPH_WERROR=ON
-cd build
+full=0
+case "${1:-}" in
+  "") ;;
+  --full) full=1 ;;
+  *) echo "usage: scripts/test.sh [--full]" >&2; exit 1 ;;
+esac
+./scripts/install-deps.sh $([ "$full" = 1 ] && echo --full)
+log=$(mktemp)
+trap 'rm -f "$log"' EXIT
+
 # Two tests at a time, one OpenMP thread each: the 2-core machine is not oversubscribed.
-# (The thread-independence test sets its own thread counts.)
-OMP_NUM_THREADS=1 ctest -j 2 --output-on-failure
+# (The thread-independence tests set their own thread counts.)
+suite() {
+  (cd "$1" && OMP_NUM_THREADS=1 ctest -j 2 --output-on-failure) | tee -a "$log"
+}
+
+./scripts/build.sh -DCROWNSPH_WERROR=ON
+suite build
+[ "$full" = 1 ] || exit 0
+
+echo "== the suite under AddressSanitizer and UndefinedBehaviorSanitizer (build-asan/)"
+# -O1: a third less build time than -O2 for the same checks. No -Werror: GCC 12 warns
+# falsely inside its own AVX-512 headers when sanitizing.
+cmake -S . -B build-asan -DCROWNSPH_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g" "-DCMAKE_C_FLAGS_RELWITHDEBINFO=-O1 -g" \
+  -DCROWNSPH_BUILD_BENCHMARKS=OFF >/dev/null
+cmake --build build-asan -j "$(nproc)"
+suite build-asan
+
+echo "== fuzzing the scene reader for 60 s (build-fuzz/)"
+./scripts/fuzz.sh 60
+
+# One closing line for the whole run: the tests of both suites, and the fuzzer as one more.
+passed=$(grep -oE '[0-9]+% tests passed, [0-9]+ tests failed out of [0-9]+' "$log" |
+  awk '{t += $NF; f += $4} END {print t - f}')
+echo "full: $((passed + 1)) passed, 0 failed"

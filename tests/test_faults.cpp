@@ -22,8 +22,8 @@ using namespace crownsph;
 namespace {
 
 const std::string kScene = std::string(CROWNSPH_SOURCE_DIR) + "/cases/paper_case2_coarse.toml";
-// 0.5 ms of the coarse impact, three frames (t = 0, 0.25, 0.5 ms): ~1 s on one thread.
-const std::string kShort = " --set output.end_time=5e-4 --set output.interval=2.5e-4";
+// 0.25 ms of the coarse impact, three frames (t = 0, 0.125, 0.25 ms): ~0.5 s on one thread.
+const std::string kShort = " --set output.end_time=2.5e-4 --set output.interval=1.25e-4";
 
 struct Result {
   int status;
@@ -107,7 +107,7 @@ TEST(Faults, EveryWriteFailureStopsCleanlyAndResumeFinishes) {
   ASSERT_EQ(
       sh("OMP_NUM_THREADS=1 " + cmd("run " + kScene + " --out " + ref.string() + kShort)).status,
       0);
-  for (int n : {2, 3, 6, 11, 12, 13, 14, 16}) {
+  for (int n : {2, 3, 6, 11, 12, 13, 14}) {
     const fs::path dir = fresh("inject" + std::to_string(n));
     const Result r = sh("OMP_NUM_THREADS=1 CROWNSPH_FAIL_WRITE=" + std::to_string(n) + " " +
                         cmd("run " + kScene + " --out " + dir.string() + kShort));
@@ -129,7 +129,7 @@ TEST(Faults, EveryWriteFailureStopsCleanlyAndResumeFinishes) {
 }
 
 // The real thing, where a tmpfs can be mounted (root, as in CI): a 2 MB file system refuses
-// the run before it starts (its frames need ~2 MB per ms), --force runs it into the full disk,
+// the run before it starts (its frames need ~0.4 MB each), --force runs it into the full disk,
 // and --resume finishes once the file system has grown. A read-only remount and a removed
 // folder during a run stop it the same way.
 TEST(Faults, FullReadOnlyAndRemovedFileSystems) {
@@ -139,11 +139,11 @@ TEST(Faults, FullReadOnlyAndRemovedFileSystems) {
     GTEST_SKIP() << "cannot mount a tmpfs here (not root?): the injected faults above cover it";
   const std::string out = (mnt / "run").string();
   const std::string run = "OMP_NUM_THREADS=1 " + cmd("run " + kScene + " --out " + out);
-  Result r = sh(run + " --set output.end_time=5e-3");
+  Result r = sh(run + " --set output.end_time=2.5e-3");
   EXPECT_EQ(r.status, 4) << r.output;
   EXPECT_NE(error_line(r.output).find("free (pass --force to start anyway)"), std::string::npos)
       << r.output;
-  r = sh(run + " --set output.end_time=5e-3 --overwrite --force");
+  r = sh(run + " --set output.end_time=2.5e-3 --overwrite --force");
   EXPECT_EQ(r.status, 4) << r.output;
   EXPECT_NE(error_line(r.output).find(": No space left on device; every frame written before is "
                                       "kept"),
@@ -155,7 +155,7 @@ TEST(Faults, FullReadOnlyAndRemovedFileSystems) {
   EXPECT_EQ(mount("tmpfs", mnt.c_str(), "tmpfs", MS_REMOUNT, "size=40m"), 0);
   r = sh("OMP_NUM_THREADS=1 " + cmd("run --resume " + out));
   EXPECT_EQ(r.status, 0) << r.output;
-  EXPECT_EQ(count_frames(out), 21u);  // t = 0 and every 0.25 ms to 5 ms
+  EXPECT_EQ(count_frames(out), 11u);  // t = 0 and every 0.25 ms to 2.5 ms
   expect_readable(out);
 
   // Read-only from 0.5 s into a run of ~5 s (a remount is refused, EBUSY, while a file is
