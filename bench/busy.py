@@ -1,14 +1,15 @@
 #!/usr/bin/python3
 """Wall time of a run on a busy machine: 1 and 2 threads, with 0, 1 and 2 other busy processes.
 
-    /usr/bin/python3 bench/busy.py [--reps 5] [--busy 0 1 2] [--fixed] [--json FILE]
+    /usr/bin/python3 bench/busy.py [--reps 5] [--busy 0 1 2] [--fixed] [--passive] [--json FILE]
 
 The run is issue 15's test case, the coarse case 2 to 0.5 ms with default settings
 (`crownsph run cases/paper_case2_coarse.toml --set output.end_time=5e-4`). Each busy process
 is a shell loop that never sleeps. For each load it runs the 1- and 2-thread runs in turn
 (`reps` times each, so that drifts of the machine hit both alike) and prints the medians and
 the ratio 2 threads / 1 thread. --fixed passes --fixed-threads (the run keeps OMP_NUM_THREADS
-whatever the load: what crownsph did before the thread governor).
+whatever the load: what crownsph did before the thread governor); --passive sets
+OMP_WAIT_POLICY=passive (threads sleep at barriers instead of spinning).
 """
 import argparse
 import json
@@ -23,11 +24,13 @@ BINARY = os.path.join(ROOT, "build", "crownsph")
 SCENE = os.path.join(ROOT, "cases", "paper_case2_coarse.toml")
 
 
-def timed_run(threads, fixed, out):
+def timed_run(threads, fixed, passive, out):
     cmd = [BINARY, "run", SCENE, "--set", "output.end_time=5e-4", "--out", out, "--overwrite"]
     if fixed:
         cmd.append("--fixed-threads")
     env = dict(os.environ, OMP_NUM_THREADS=str(threads))
+    if passive:
+        env["OMP_WAIT_POLICY"] = "passive"
     t0 = time.perf_counter()
     subprocess.run(cmd, env=env, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     wall = time.perf_counter() - t0
@@ -40,6 +43,7 @@ def main():
     ap.add_argument("--reps", type=int, default=5)
     ap.add_argument("--busy", type=int, nargs="+", default=[0, 1, 2])
     ap.add_argument("--fixed", action="store_true")
+    ap.add_argument("--passive", action="store_true")
     ap.add_argument("--json")
     a = ap.parse_args()
     rows = []
@@ -51,7 +55,7 @@ def main():
                 used = []
                 for _ in range(a.reps):
                     for th in (1, 2):
-                        wall, on = timed_run(th, a.fixed, os.path.join(tmp, f"b{busy}t{th}"))
+                        wall, on = timed_run(th, a.fixed, a.passive, os.path.join(tmp, f"b{busy}t{th}"))
                         times[th].append(wall)
                         if th == 2:
                             used.append(on)
@@ -68,7 +72,7 @@ def main():
                   flush=True)
     if a.json:
         with open(a.json, "w") as f:
-            json.dump({"fixed_threads": a.fixed, "reps": a.reps, "rows": rows}, f, indent=1)
+            json.dump({"fixed_threads": a.fixed, "passive": a.passive, "reps": a.reps, "rows": rows}, f, indent=1)
 
 
 if __name__ == "__main__":
