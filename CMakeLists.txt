@@ -62,6 +62,7 @@ add_library(crownsph_lib
   src/layout/layout.cpp
   src/neighbours/cell_list.cpp
   src/walls/walls.cpp
+  src/ghosts/ghosts.cpp
   src/terms/colour.cpp
   src/terms/velocity_gradient.cpp
   src/terms/forces.cpp

@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "crownsph/ghosts.hpp"
 #include "crownsph/scene.hpp"
 
 namespace crownsph {
@@ -47,6 +48,7 @@ struct Layout {
   Box domain;      // leaving it stops the run
   Box search_box;  // the cell list's box: domain plus wall rows and one support
   bool symmetry_plane = false;
+  GhostSpec ghosts;  // symmetry plane and periodic axes
   double d0 = 0.0, h = 0.0;
   int wall_rows = 0;  // I-rows behind each wall: ceil(2h/d0)
 };

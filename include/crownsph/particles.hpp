@@ -1,6 +1,6 @@
 #pragma once
 // Everything one evaluation of f(t, y) sees, structure of arrays: fluid particles [0, nf),
-// wall particles [nf, nf + nw), mirror images across the symmetry plane [nf + nw, n).
+// wall particles [nf, nf + nw), ghosts (mirror and periodic images, ghosts.hpp) [nf + nw, n).
 #include <cstdint>
 #include <vector>
 
@@ -12,7 +12,6 @@ struct ParticleArrays {
   std::size_t nf = 0, nw = 0, ng = 0;
   std::vector<double> x, y, u, v, rho, p, m, vol;  // vol = m / rho
   std::vector<Kind> kind;
-  std::vector<std::uint32_t> ghost_source;  // ng entries: the particle each ghost mirrors
   std::vector<double> colour;               // smoothed colour a^ (surface tension)
   std::vector<double> sxx, sxy, syy;        // surface stress phi (7)
   std::vector<double> nx, ny, nmag, kappa;  // unit normal, scaled |n|, curvature (csf form)
@@ -21,6 +20,14 @@ struct ParticleArrays {
   std::vector<double> inv_rho2, p_rho2;     // 1 / rho^2 and p / rho^2, per particle for (8)
   std::size_t size() const { return nf + nw + ng; }
   std::size_t targets() const { return nf + nw; }  // particles that own a neighbour list
+  // Room for n particles in every array (new entries zero, Kind::Fluid).
+  void resize(std::size_t n) {
+    for (auto* a :
+         {&x,   &y,   &u,   &v,   &rho, &p,  &m,    &vol,   &colour,   &sxx,    &sxy,
+          &syy, &txx, &txy, &tyy, &nx,  &ny, &nmag, &kappa, &inv_rho2, &p_rho2, &kappa_prev})
+      a->resize(n, 0.0);
+    kind.resize(n, Kind::Fluid);
+  }
 };
 
 // The physical constants and switches the terms need (from the Scene).
@@ -37,14 +44,5 @@ struct ModelParams {
   double p_of_rho(double rho) const { return c * c * (rho - rho0); }  // (1)
   double rho_of_p(double p) const { return rho0 + p / (c * c); }      // inverse of (1)
 };
-
-// Mirror images across x = 0: x and the x-components of vectors change sign, and so do the
-// off-diagonal components of tensors; scalars are copied.
-void mirror_state(ParticleArrays& P);
-void mirror_colour(ParticleArrays& P);
-void mirror_surface_stress(ParticleArrays& P);
-void mirror_normals(ParticleArrays& P);
-void mirror_curvature(ParticleArrays& P);
-void mirror_viscous_stress(ParticleArrays& P);
 
 }  // namespace crownsph

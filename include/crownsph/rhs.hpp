@@ -6,6 +6,7 @@
 #include <array>
 #include <cstddef>
 
+#include "crownsph/ghosts.hpp"
 #include "crownsph/kernel.hpp"
 #include "crownsph/layout.hpp"
 #include "crownsph/neighbours.hpp"
@@ -86,15 +87,17 @@ class RightHandSide {
   void fit_scratch();
   bool can_fuse() const { return !mp_.surface_tension && !mp_.viscosity; }
   void load(const double* y);
-  void make_ghosts(double reach);
+  void wrap_periodic(const double* y);
   bool lists_valid() const;
-  void rebuild_lists();
+  void rebuild_lists(const double* y);
 
   ModelParams mp_;
   const Layout& layout_;
   CubicSpline kernel_;
   std::size_t nf_;
   ParticleArrays P_;
+  Ghosts ghosts_;
+  std::vector<double> shift_x_, shift_y_;  // periodic wraps of each fluid particle since t = 0 [m]
   // Verlet lists: candidates within 2h + skin, rebuilt once a particle has moved skin / 2.
   double skin_;
   // No pass but the forces needs the fluid's lists: the force pass filters the candidates of

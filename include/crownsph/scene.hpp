@@ -41,7 +41,8 @@ struct BlockSpec {
 struct DomainSpec {
   double x_min = -1, x_max = 1, y_min = 0, y_max = 1;  // [m]
   bool wall_bottom = false, wall_left = false, wall_right = false, wall_top = false;
-  bool symmetry_plane = false;  // mirror plane at x = 0 replacing the half x < 0
+  bool symmetry_plane = false;                  // mirror plane at x = 0 replacing the half x < 0
+  bool periodic_x = false, periodic_y = false;  // a particle leaving one side enters the other
 };
 
 struct PhysicsSpec {

@@ -51,8 +51,14 @@ std::optional<std::string> find_blow_up(const Layout& L, const double* y, double
       return s.str();
     }
   }
-  for (std::size_t i = 0; i < n; ++i)
-    if (!L.domain.contains(y[i], y[n + i])) return where(i) + ": left the domain";
+  // On a periodic axis the state holds unwrapped positions: no side to leave through.
+  const Box& b = L.domain;
+  const bool px = L.ghosts.periodic_x, py = L.ghosts.periodic_y;
+  for (std::size_t i = 0; i < n; ++i) {
+    const bool in_x = px || (y[i] >= b.x_min && y[i] <= b.x_max);
+    const bool in_y = py || (y[n + i] >= b.y_min && y[n + i] <= b.y_max);
+    if (!(in_x && in_y)) return where(i) + ": left the domain";
+  }
   return std::nullopt;
 }
 

@@ -201,6 +201,8 @@ Layout make_layout(const Scene& s) {
   L.d0 = s.d0;
   L.h = s.h_over_d0 * s.d0;
   L.symmetry_plane = s.domain.symmetry_plane;
+  L.ghosts = {s.domain.symmetry_plane, s.domain.periodic_x, s.domain.periodic_y, s.domain.x_min,
+              s.domain.x_max,          s.domain.y_min,      s.domain.y_max};
   L.wall_rows = static_cast<int>(std::ceil(2.0 * L.h / s.d0 - 1e-9));
   L.lines = snap_walls(s);
   LatticeFill fill;

@@ -80,21 +80,15 @@ RightHandSide::RightHandSide(const ModelParams& params, const Layout& layout)
       layout_(layout),
       kernel_(layout.h),
       nf_(layout.fluid.size()),
+      ghosts_(layout.ghosts),
       skin_(kSkinOverH * layout.h),
       fused_(can_fuse()) {
   const auto& W = layout.walls;
   P_.nf = nf_;
   P_.nw = W.size();
-  const std::size_t base = nf_ + P_.nw;
-  // Room for the largest possible ghost set (every particle mirrored): no allocation later.
-  const std::size_t cap = layout.symmetry_plane ? 2 * base : base;
-  for (auto* a :
-       {&P_.x,      &P_.y,    &P_.u,     &P_.v,        &P_.rho,    &P_.p,         &P_.m,   &P_.vol,
-        &P_.colour, &P_.sxx,  &P_.sxy,   &P_.syy,      &P_.txx,    &P_.txy,       &P_.tyy, &P_.nx,
-        &P_.ny,     &P_.nmag, &P_.kappa, &P_.inv_rho2, &P_.p_rho2, &P_.kappa_prev})
-    a->assign(cap, 0.0);
-  P_.kind.assign(cap, Kind::Fluid);
-  P_.ghost_source.reserve(base);
+  // Ghosts get room when they are first chosen (Ghosts::select), and more only when more are
+  // needed than ever before.
+  P_.resize(nf_ + P_.nw);
   std::fill(P_.m.begin(), P_.m.begin() + nf_, layout.fluid.mass);
   for (std::size_t k = 0; k < P_.nw; ++k) {
     P_.x[nf_ + k] = W.x[k];
@@ -111,6 +105,8 @@ RightHandSide::RightHandSide(const ModelParams& params, const Layout& layout)
     if (W.kind[k] == Kind::WallI) probe_x_[k] = W.probe_x[k], probe_y_[k] = W.probe_y[k];
   x_built_.assign(nf_, 0.0);
   y_built_.assign(nf_, 0.0);
+  shift_x_.assign(nf_, 0.0);
+  shift_y_.assign(nf_, 0.0);
 }
 
 void RightHandSide::load(const double* y) {
@@ -118,8 +114,8 @@ void RightHandSide::load(const double* y) {
   const std::size_t n = nf_;
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
-    P_.x[i] = y[i];
-    P_.y[i] = y[n + i];
+    P_.x[i] = y[i] + shift_x_[i];  // shifts: periodic wraps, fixed between rebuilds
+    P_.y[i] = y[n + i] + shift_y_[i];
     P_.u[i] = y[2 * n + i];
     P_.v[i] = y[3 * n + i];
     P_.rho[i] = y[4 * n + i];
@@ -128,21 +124,25 @@ void RightHandSide::load(const double* y) {
   }
 }
 
-// Mirror images of every particle within `reach` of the plane x = 0.
-void RightHandSide::make_ghosts(double reach) {
-  P_.ng = 0;
-  P_.ghost_source.clear();
-  if (!layout_.symmetry_plane) return;
-  const std::size_t base = nf_ + P_.nw;
-  for (std::size_t s = 0; s < base; ++s)
-    if (P_.x[s] < reach) P_.ghost_source.push_back(static_cast<std::uint32_t>(s));
-  P_.ng = P_.ghost_source.size();
-  for (std::size_t g = 0; g < P_.ng; ++g) {
-    const std::uint32_t s = P_.ghost_source[g];
-    P_.kind[base + g] = P_.kind[s];
-    P_.m[base + g] = P_.m[s];
+// A fluid particle that has left the periodic box through one side re-enters through the other:
+// its position in f is moved by a whole period, here only, so that between rebuilds positions
+// change continuously (the Verlet test sees the move, not the wrap) and the state y itself, which
+// the integrators see, never jumps.
+void RightHandSide::wrap_periodic(const double* y) {
+  const GhostSpec& g = ghosts_.spec();
+  if (!g.periodic_x && !g.periodic_y) return;
+  for (std::size_t i = 0; i < nf_; ++i) {
+    if (g.periodic_x) {
+      shift_x_[i] += ghosts_.wrap_x(P_.x[i]) - P_.x[i];
+      shift_x_[i] = g.length_x() * std::round(shift_x_[i] / g.length_x());  // whole periods
+      P_.x[i] = y[i] + shift_x_[i];
+    }
+    if (g.periodic_y) {
+      shift_y_[i] += ghosts_.wrap_y(P_.y[i]) - P_.y[i];
+      shift_y_[i] = g.length_y() * std::round(shift_y_[i] / g.length_y());
+      P_.y[i] = y[nf_ + i] + shift_y_[i];
+    }
   }
-  mirror_state(P_);
 }
 
 // The lists still hold every pair within 2h if no fluid particle has moved more than skin / 2
@@ -159,10 +159,11 @@ bool RightHandSide::lists_valid() const {
   return worst <= limit;
 }
 
-// Images within reach + skin / 2 of the plane: a superset that stays valid as long as the lists.
-void RightHandSide::rebuild_lists() {
+// Ghosts within reach + skin / 2 of an edge: a superset that stays valid as long as the lists.
+void RightHandSide::rebuild_lists(const double* y) {
   const double reach = kernel_.support() + skin_;
-  make_ghosts(kernel_.support() + 0.5 * skin_);
+  wrap_periodic(y);
+  ghosts_.select(P_, kernel_.support() + 0.5 * skin_);
   cells_.build(P_.x.data(), P_.y.data(), P_.size(), layout_.search_box, reach, kCellSplit);
   // The walls' lists serve the Shepard interpolation of the fluid (11), and with physical
   // viscosity also the walls' velocity gradients, which need every neighbour.
@@ -185,10 +186,10 @@ void RightHandSide::prepare(const double* y) {
 void RightHandSide::prepare(const double* y, bool fluid_lists) {
   load(y);
   if (lists_valid()) {
-    mirror_state(P_);  // the same images, at their sources' new state
+    ghosts_.refresh_state(P_);  // the same ghosts, at their sources' new state
   } else {
     PassTimer t(stats_, kPassLists);
-    rebuild_lists();
+    rebuild_lists(y);
   }
   {
     PassTimer t(stats_, kPassNeighbours);
@@ -201,7 +202,7 @@ void RightHandSide::prepare(const double* y, bool fluid_lists) {
   if (P_.nw > 0) {
     PassTimer t(stats_, kPassWalls);
     update_walls(P_, layout_.walls, nl_, probe_nl_, mp_);
-    mirror_state(P_);  // wall images take the new wall values
+    ghosts_.refresh_state(P_);  // wall ghosts take the new wall values
   }
 }
 
@@ -220,25 +221,27 @@ void RightHandSide::evaluate(double /*t*/, const double* y, double* ydot) {
     {
       PassTimer t(stats_, kPassColour);
       colour_pass(P_, nl_);
-      mirror_colour(P_);
+      ghosts_.refresh(P_, {{&P_.colour, Parity::Even}});
     }
     PassTimer t(stats_, kPassNormals);
     surface_stress_pass(P_, nl_, mp_);
     if (mp_.surface_csf) {
-      mirror_normals(P_);
+      ghosts_.refresh(P_,
+                      {{&P_.nx, Parity::Odd}, {&P_.ny, Parity::Even}, {&P_.nmag, Parity::Even}});
       curvature_pass(P_, nl_);
       for (int k = 0; k < mp_.curvature_smoothing; ++k) {
-        mirror_curvature(P_);
+        ghosts_.refresh(P_, {{&P_.kappa, Parity::Even}});
         smooth_curvature(P_, nl_);
       }
     } else {
-      mirror_surface_stress(P_);
+      ghosts_.refresh(P_,
+                      {{&P_.sxx, Parity::Even}, {&P_.sxy, Parity::Odd}, {&P_.syy, Parity::Even}});
     }
   }
   if (mp_.viscosity) {
     PassTimer t(stats_, kPassGradients);
     viscous_stress_pass(P_, nl_, mp_);
-    mirror_viscous_stress(P_);
+    ghosts_.refresh(P_, {{&P_.txx, Parity::Even}, {&P_.txy, Parity::Odd}, {&P_.tyy, Parity::Even}});
   }
   PassTimer t(stats_, kPassForces);
   pressure_factors(P_);
@@ -276,60 +279,6 @@ RightHandSide::Bounds RightHandSide::bounds(double cfl, double force_coeff, doub
     b.capillary =
         capillary_coeff * std::sqrt(mp_.rho0 * h * h * h / (2.0 * std::numbers::pi * mp_.sigma));
   return b;
-}
-
-// --- mirror images ---------------------------------------------------------------------
-
-namespace {
-template <class F>
-void for_ghosts(ParticleArrays& P, F&& f) {
-  const std::size_t base = P.nf + P.nw;
-  for (std::size_t g = 0; g < P.ng; ++g) f(base + g, P.ghost_source[g]);
-}
-}  // namespace
-
-void mirror_state(ParticleArrays& P) {
-  for_ghosts(P, [&](std::size_t g, std::size_t s) {
-    P.x[g] = -P.x[s];
-    P.y[g] = P.y[s];
-    P.u[g] = -P.u[s];
-    P.v[g] = P.v[s];
-    P.rho[g] = P.rho[s];
-    P.p[g] = P.p[s];
-    P.vol[g] = P.vol[s];
-  });
-}
-
-void mirror_colour(ParticleArrays& P) {
-  for_ghosts(P, [&](std::size_t g, std::size_t s) { P.colour[g] = P.colour[s]; });
-}
-
-void mirror_surface_stress(ParticleArrays& P) {
-  for_ghosts(P, [&](std::size_t g, std::size_t s) {
-    P.sxx[g] = P.sxx[s];
-    P.sxy[g] = -P.sxy[s];
-    P.syy[g] = P.syy[s];
-  });
-}
-
-void mirror_normals(ParticleArrays& P) {
-  for_ghosts(P, [&](std::size_t g, std::size_t s) {
-    P.nx[g] = -P.nx[s];
-    P.ny[g] = P.ny[s];
-    P.nmag[g] = P.nmag[s];
-  });
-}
-
-void mirror_curvature(ParticleArrays& P) {
-  for_ghosts(P, [&](std::size_t g, std::size_t s) { P.kappa[g] = P.kappa[s]; });
-}
-
-void mirror_viscous_stress(ParticleArrays& P) {
-  for_ghosts(P, [&](std::size_t g, std::size_t s) {
-    P.txx[g] = P.txx[s];
-    P.txy[g] = -P.txy[s];
-    P.tyy[g] = P.tyy[s];
-  });
 }
 
 }  // namespace crownsph

@@ -60,6 +60,9 @@ Frame Simulation::make_frame(const double* y, double t, long step, double dt) {
   }
   f.x.assign(P.x.begin(), P.x.begin() + n);
   f.y.assign(P.y.begin(), P.y.begin() + n);
+  const Ghosts ghosts(layout_.ghosts);  // frames hold positions inside the periodic box
+  for (std::size_t i = 0; i < P.nf; ++i)
+    f.x[i] = ghosts.wrap_x(f.x[i]), f.y[i] = ghosts.wrap_y(f.y[i]);
   f.u.assign(P.u.begin(), P.u.begin() + n);
   f.v.assign(P.v.begin(), P.v.begin() + n);
   f.rho.assign(P.rho.begin(), P.rho.begin() + n);

@@ -157,6 +157,41 @@ void read_domain(TableReader& t, Scene& s) {
     if (d.x_min != 0.0) t.fail("x_min", "must be 0 with a symmetry plane (the plane is x = 0)");
     if (d.wall_left) t.fail("walls", "a left wall and a symmetry plane exclude each other");
   }
+  for (const auto& a : t.strings("periodic")) {
+    if (a == "x")
+      d.periodic_x = true;
+    else if (a == "y")
+      d.periodic_y = true;
+    else
+      t.fail("periodic", "'" + a + "' is not one of: x, y");
+  }
+  if (d.periodic_x && (d.wall_left || d.wall_right))
+    t.fail("periodic", "a periodic x has no side walls: remove \"left\" and \"right\" from walls");
+  if (d.periodic_y && (d.wall_bottom || d.wall_top))
+    t.fail("periodic", "a periodic y has no bottom or top wall: remove them from walls");
+  if (d.periodic_x && d.symmetry_plane)
+    t.fail("periodic", "a periodic x and a symmetry plane exclude each other");
+}
+
+// A periodic length must hold a whole number of lattice columns (rows), so that the lattice
+// continues across the seam, and at least two kernel supports, so that no particle sees itself.
+void check_periodic(Scene& s, TableReader& t) {
+  const auto& d = s.domain;
+  const double support = 2.0 * s.h_over_d0 * s.d0;
+  for (int axis = 0; axis < 2; ++axis) {
+    if (!(axis == 0 ? d.periodic_x : d.periodic_y)) continue;
+    const double lo = axis == 0 ? d.x_min : d.y_min, hi = axis == 0 ? d.x_max : d.y_max;
+    const std::string name = axis == 0 ? "x" : "y";
+    if (hi - lo < 2.0 * support)
+      t.fail("periodic", "the periodic length in " + name + ", " + fmt(hi - lo) +
+                             " m, is shorter than two kernel supports (" + fmt(2.0 * support) +
+                             " m)");
+    for (const double v : {lo / s.d0, (hi - lo) / s.d0})
+      if (std::abs(v - std::round(v)) > 1e-6)
+        t.fail("periodic", "the periodic " + name + " range [" + fmt(lo) + ", " + fmt(hi) +
+                               "] m must start and span whole multiples of d0 = " + fmt(s.d0) +
+                               " m");
+  }
 }
 
 void read_resolution(TableReader& t, Scene& s) {
@@ -538,6 +573,7 @@ Scene build(const toml::value& root_value, const std::string& file, const std::s
   read_output(out_t, s);
   read_limits(root.table("limits"), s);
   check_fixed_step(s, integ_t);
+  check_periodic(s, dom_t);
   derive(s, paper, fluid_t);
   check_geometry(s, drop_t, film_t, root);
   root.reject_unknown();
