@@ -88,6 +88,14 @@ void expect_readable(const fs::path& dir) {
     EXPECT_NE(e.path().extension(), ".tmp") << "left behind: " << e.path();
 }
 
+// Until the run writing into `dir` has written frame k (a sanitizer build starts slowly).
+void wait_for_frame(const std::string& dir, int k) {
+  char name[32];
+  std::snprintf(name, sizeof name, "/frames/%06d.h5", k);
+  for (int n = 0; n < 12000 && !fs::exists(dir + name); ++n)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+}
+
 fs::path fresh(const std::string& name) {
   const fs::path d =
       fs::temp_directory_path() / ("crownsph_faults_" + name + "_" + std::to_string(getpid()));
@@ -158,10 +166,11 @@ TEST(Faults, FullReadOnlyAndRemovedFileSystems) {
   EXPECT_EQ(count_frames(out), 11u);  // t = 0 and every 0.25 ms to 2.5 ms
   expect_readable(out);
 
-  // Read-only from 0.5 s into a run of ~5 s (a remount is refused, EBUSY, while a file is
-  // open for writing: tried again until it lands between two writes).
+  // Read-only once the run has written its second frame (a remount is refused, EBUSY, while a
+  // file is open for writing: tried again until it lands between two writes).
+  fs::remove_all(out);  // so that the frame waited for is the new run's
   std::thread ro([&] {
-    std::this_thread::sleep_for(std::chrono::milliseconds(500));
+    wait_for_frame(out, 1);
     int rc = -1;
     for (int k = 0; k < 200 && rc != 0; ++k) {
       rc = mount("tmpfs", mnt.c_str(), "tmpfs", MS_REMOUNT | MS_RDONLY, "size=40m");
@@ -176,9 +185,10 @@ TEST(Faults, FullReadOnlyAndRemovedFileSystems) {
   expect_readable(out);
   EXPECT_EQ(mount("tmpfs", mnt.c_str(), "tmpfs", MS_REMOUNT, "size=40m"), 0);
 
-  // The output folder removed 0.5 s into a run.
+  // The output folder removed once the run has written its second frame.
+  fs::remove_all(out);
   std::thread rm([&] {
-    std::this_thread::sleep_for(std::chrono::milliseconds(500));
+    wait_for_frame(out, 1);
     fs::remove_all(out);
   });
   r = sh(run + " --set output.end_time=3e-3 --overwrite");

@@ -8,7 +8,9 @@
 
 namespace crownsph {
 
-DiagnosticsRow diagnose(const Layout& layout, const double* y, double rho0, double gravity);
+// gx, gy: the body force [m/s^2] (the potential energy is -m g.r; on a periodic axis the
+// positions are unwrapped, so the work a body force along it did).
+DiagnosticsRow diagnose(const Layout& layout, const double* y, double rho0, double gx, double gy);
 
 // The first thing wrong with the state, or nothing: a non-finite value, a density deviation
 // beyond max_dev, or a fluid particle outside the domain. Names the particle and its place.

@@ -32,6 +32,7 @@ struct WallSet {
   std::vector<Kind> kind;
   std::vector<int> foot;  // R index (into this set) for I-particles, own index for R
   std::vector<double> probe_x, probe_y, ratio;  // ratio = d_I/d_F
+  std::vector<double> u, v;  // the wall's velocity at R-particles [m/s] (0 at I-particles)
   double mass = 0.0;
   std::size_t size() const { return x.size(); }
 };

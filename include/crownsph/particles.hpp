@@ -32,7 +32,7 @@ struct ParticleArrays {
 
 // The physical constants and switches the terms need (from the Scene).
 struct ModelParams {
-  double rho0, c, mu, sigma, gravity;
+  double rho0, c, mu, sigma, gravity, gravity_x;  // body force (gravity_x, gravity) [m/s^2]
   double alpha_pi, beta_pi, xsph_epsilon, deviatoric;
   double h, d0;
   double surface_scale;     // multiplies |n| in the surface stress: 1, or 1/(band integral)

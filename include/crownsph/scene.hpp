@@ -12,7 +12,8 @@ struct FluidProps {
   double mu = 0.0;         // dynamic viscosity [Pa s]
   double sigma = 0.0;      // surface tension coefficient [N/m]
   double c = 0.0;          // speed of sound of the equation of state (1) [m/s]
-  double gravity = -9.81;  // vertical gravitational acceleration [m/s^2]
+  double gravity = -9.81;  // vertical gravitational acceleration (body force) [m/s^2]
+  double gravity_x = 0.0;  // horizontal body force per unit mass [m/s^2] (a pressure gradient)
 };
 
 struct DropSpec {
@@ -43,6 +44,9 @@ struct DomainSpec {
   bool wall_bottom = false, wall_left = false, wall_right = false, wall_top = false;
   bool symmetry_plane = false;                  // mirror plane at x = 0 replacing the half x < 0
   bool periodic_x = false, periodic_y = false;  // a particle leaving one side enters the other
+  // Tangential velocity of each wall [m/s] (R-particles carry it; the wall stays in place).
+  std::array<double, 2> bottom_velocity{0, 0}, top_velocity{0, 0}, left_velocity{0, 0},
+      right_velocity{0, 0};
 };
 
 struct PhysicsSpec {

@@ -5,7 +5,7 @@
 
 namespace crownsph {
 
-DiagnosticsRow diagnose(const Layout& L, const double* y, double rho0, double gravity) {
+DiagnosticsRow diagnose(const Layout& L, const double* y, double rho0, double gx, double gy) {
   const std::size_t n = L.fluid.size();
   const double m = L.fluid.mass;
   DiagnosticsRow r{};
@@ -15,7 +15,7 @@ DiagnosticsRow diagnose(const Layout& L, const double* y, double rho0, double gr
   for (std::size_t i = 0; i < n; ++i) {
     const double u = y[2 * n + i], v = y[3 * n + i];
     ke += 0.5 * m * (u * u + v * v);
-    pe += -m * gravity * y[n + i];  // g < 0 points down: PE = m |g| y
+    pe += -m * (gx * y[i] + gy * y[n + i]);  // g < 0 points down: PE = m |g| y
     dev = std::max(dev, std::abs(y[4 * n + i] / rho0 - 1.0));
   }
   const double k = L.symmetry_plane ? 2.0 : 1.0;

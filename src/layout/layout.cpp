@@ -170,6 +170,12 @@ void make_walls(const Scene& s, const WallLines& w, int rows, WallSet& ws) {
         ws.x.push_back(x);
         ws.y.push_back(y);
         ws.kind.push_back(Kind::WallR);
+        const auto& vel = y <= w.bottom + e ? d.bottom_velocity
+                          : y >= w.top - e  ? d.top_velocity
+                          : x <= w.left + e ? d.left_velocity
+                                            : d.right_velocity;
+        ws.u.push_back(vel[0]);
+        ws.v.push_back(vel[1]);
         ws.foot.push_back(static_cast<int>(ws.size()) - 1);
         ws.probe_x.push_back(x);
         ws.probe_y.push_back(y);
@@ -186,6 +192,8 @@ void make_walls(const Scene& s, const WallLines& w, int rows, WallSet& ws) {
     ws.x.push_back(p.x);
     ws.y.push_back(p.y);
     ws.kind.push_back(Kind::WallI);
+    ws.u.push_back(0.0);
+    ws.v.push_back(0.0);
     ws.foot.push_back(it->second);
     ws.probe_x.push_back(p.fx + d0 * nx / dist);  // d_F = d0 inside the fluid
     ws.probe_y.push_back(p.fy + d0 * ny / dist);

@@ -46,6 +46,7 @@ ModelParams model_params(const Scene& s, const Layout& L) {
           s.fluid.mu,
           s.fluid.sigma,
           s.fluid.gravity,
+          s.fluid.gravity_x,
           ph.alpha_pi,
           ph.beta_pi,
           ph.xsph_epsilon,

@@ -135,6 +135,7 @@ RunResult Simulation::run(const RunOptions& opt) {
                                                     : scene_.domain.y_min);
   const auto& ig = scene_.integrator;
   const double rho0 = scene_.fluid.rho0, g = scene_.physics.gravity ? scene_.fluid.gravity : 0.0;
+  const double gx = scene_.physics.gravity ? scene_.fluid.gravity_x : 0.0;
   const int mls_every = scene_.physics.mls ? scene_.physics.mls_every : 0;
 
   OdeProblem pb;
@@ -184,7 +185,7 @@ RunResult Simulation::run(const RunOptions& opt) {
 
   auto frame_out = [&](const double* y, double t, long step, double dt) {
     out.write_frame(make_frame(y, t, step, dt));
-    DiagnosticsRow row = diagnose(layout_, y, rho0, g);
+    DiagnosticsRow row = diagnose(layout_, y, rho0, gx, g);
     row.t = t;
     row.step = step;
     row.dt = dt;

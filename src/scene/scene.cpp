@@ -64,7 +64,13 @@ void read_fluid(TableReader& t, Scene& s, const Paper& paper, TableReader& paper
   positive(t, "rho0", f.rho0);
   f.sigma = t.number("sigma", 0.0);
   non_negative(t, "sigma", f.sigma);
-  f.gravity = t.number("gravity", f.gravity);
+  if (t.has("gravity") && !t.number_like("gravity")) {  // [gx, gy]: a body force along x too
+    const auto g = t.pair("gravity", {0.0, f.gravity});
+    f.gravity_x = g[0];
+    f.gravity = g[1];
+  } else {
+    f.gravity = t.number("gravity", f.gravity);
+  }
   if (paper.Oh > 0) {
     if (t.has("mu")) paper_t.fail("Oh", "give either paper.Oh or fluid.mu, not both");
   } else {
@@ -171,6 +177,26 @@ void read_domain(TableReader& t, Scene& s) {
     t.fail("periodic", "a periodic y has no bottom or top wall: remove them from walls");
   if (d.periodic_x && d.symmetry_plane)
     t.fail("periodic", "a periodic x and a symmetry plane exclude each other");
+  struct Side {
+    const char* key;
+    bool wall;
+    std::array<double, 2>* v;
+    int normal;  // the velocity component that must be 0: a wall slides along itself
+  };
+  for (const Side& w : {Side{"bottom_velocity", d.wall_bottom, &d.bottom_velocity, 1},
+                        Side{"top_velocity", d.wall_top, &d.top_velocity, 1},
+                        Side{"left_velocity", d.wall_left, &d.left_velocity, 0},
+                        Side{"right_velocity", d.wall_right, &d.right_velocity, 0}}) {
+    if (!t.has(w.key)) continue;
+    *w.v = t.pair(w.key, {0, 0});
+    if (!w.wall)
+      t.fail(w.key, "there is no " + std::string(w.key).substr(0, std::string(w.key).find('_')) +
+                        " wall to move (domain.walls)");
+    if ((*w.v)[w.normal] != 0.0)
+      t.fail(w.key, "a wall slides along itself: the normal component must be 0");
+    if (!std::isfinite((*w.v)[0]) || !std::isfinite((*w.v)[1]))
+      t.fail(w.key, "must be finite");
+  }
 }
 
 // A periodic length must hold a whole number of lattice columns (rows), so that the lattice

@@ -23,6 +23,12 @@ bool TableReader::has(const std::string& key) const {
   return table_ && table_->is_table() && table_->as_table().count(key) > 0;
 }
 
+bool TableReader::number_like(const std::string& key) const {
+  if (!has(key)) return false;
+  const auto& v = table_->as_table().at(key);
+  return v.is_floating() || v.is_integer();
+}
+
 const toml::value* TableReader::at(const std::string& key) {
   used_.insert(key);
   if (!has(key)) return nullptr;

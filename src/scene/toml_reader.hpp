@@ -16,6 +16,8 @@ class TableReader {
   TableReader(const toml::value& table, std::string prefix, std::string file);
 
   bool has(const std::string& key) const;
+  // Whether `key` holds a number (not an array or string).
+  bool number_like(const std::string& key) const;
   double number(const std::string& key, double fallback);
   double number(const std::string& key);  // required
   int integer(const std::string& key, int fallback);

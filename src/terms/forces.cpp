@@ -34,6 +34,7 @@ ForceInfo force_kernel(const ParticleArrays& P, const PairSource& pairs, const M
   double* dv = ydot + 3 * nf;
   double* drho = ydot + 4 * nf;
   const double h = mp.h, eta2 = 0.01 * h * h, gy = mp.gravity_on ? mp.gravity : 0.0;
+  const double gx = mp.gravity_on ? mp.gravity_x : 0.0;
   const double beta2 = 2.0 * mp.beta_pi, alpha2c = 2.0 * mp.alpha_pi * mp.c;  // Pi_ij (6)
   double max_phi = 0.0, max_acc2 = 0.0;  // |a|^2: a square root per pass, not per particle
   std::size_t n_pairs = 0;
@@ -98,6 +99,7 @@ ForceInfo force_kernel(const ParticleArrays& P, const PairSource& pairs, const M
           xv += k * vij;
         }
       }
+      ax += gx;
       ay += gy;
       du[i] = ax;
       dv[i] = ay;

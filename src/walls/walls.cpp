@@ -44,8 +44,8 @@ void update_walls(ParticleArrays& P, const WallSet& walls, const NeighbourList& 
       for (std::uint32_t q = nl.first[i]; q < nl.last[i]; ++q) f(nl.j[q], nl.w[q]);
     });
     P.p[i] = s.p;
-    P.u[i] = 0.0;  // no slip: the wall's velocity
-    P.v[i] = 0.0;
+    P.u[i] = walls.u[k];  // no slip: the wall's velocity
+    P.v[i] = walls.v[k];
   }
 #pragma omp parallel for schedule(static)
   for (std::size_t k = 0; k < nw; ++k) {
@@ -57,8 +57,8 @@ void update_walls(ParticleArrays& P, const WallSet& walls, const NeighbourList& 
     const double a = 1.0 + walls.ratio[k];  // L_I = L_F + (1 + d_I/d_F)(L_R - L_F)
     const std::size_t r = nf + static_cast<std::size_t>(walls.foot[k]);
     P.p[i] = s.p + a * (P.p[r] - s.p);
-    P.u[i] = s.u + a * (0.0 - s.u);
-    P.v[i] = s.v + a * (0.0 - s.v);
+    P.u[i] = s.u + a * (P.u[r] - s.u);
+    P.v[i] = s.v + a * (P.v[r] - s.v);
   }
   for (std::size_t i = nf; i < nf + nw; ++i) {
     // Without wall tension a wall pushes and never pulls: under tension (p < 0) the fluid
