@@ -2,8 +2,10 @@
 """Runs the validation scenes of docs/validation.md, draws one figure per scene into
 docs/figures/ and prints the measured errors (also written to docs/figures/validation.json).
 
-usage: /usr/bin/python3 compare/validation.py [--quick] [--force]
+usage: /usr/bin/python3 compare/validation.py [--quick] [--force] [--only SCENE ...]
   --quick   coarser resolutions only (a few minutes); default: the resolutions in the docs
+  --only    these scenes only (hydrostatic_tank dam_break elliptical_drop square_drop poiseuille
+            couette); their entries in validation.json are replaced, the others kept
 """
 import argparse
 import json
@@ -190,17 +192,93 @@ def square(quick):
     return out
 
 
+# Exact start-up profiles of the viscous scenes (the references, not the solver): Morris, Fox &
+# Zhu 1997 eq. (21) for Poiseuille flow, and the sine series of Couette flow. The same series
+# are in tests/test_validation.cpp.
+NU, L_CHANNEL = 1e-6, 1e-3
+
+
+def poiseuille_exact(y, t, F=2e-4):
+    L = L_CHANNEL
+    v = F / (2 * NU) * y * (L - y)
+    for n in range(200):
+        k = 2 * n + 1
+        v = v - 4 * F * L * L / (NU * np.pi ** 3 * k ** 3) * np.sin(np.pi * y * k / L) * np.exp(-k * k * np.pi ** 2 * NU * t / L ** 2)
+    return v
+
+
+def couette_exact(y, t, U0=2.5e-5):
+    L = L_CHANNEL
+    v = U0 * y / L
+    for n in range(1, 401):
+        v = v + 2 * U0 / (n * np.pi) * (-1) ** n * np.sin(n * np.pi * y / L) * np.exp(-n * n * np.pi ** 2 * NU * t / L ** 2)
+    return v
+
+
+def channel(scene, exact, scale, scale_name, quick):
+    """A viscous channel flow at L/d0 = 10, 20, 40 (20 in the suite): the error of u against the
+    exact start-up at every output time, largest and RMS over the fluid, in units of `scale`;
+    for Poiseuille also the paper's stress form (9). One figure: profiles and errors."""
+    ns = [20] if quick else [10, 20, 40]
+    variants = [(f"L/{n}", [f"resolution.d0={L_CHANNEL / n}"]) for n in ns]
+    if scene == "poiseuille":
+        variants += [(f"stress form (9), L/{n}", [f"resolution.d0={L_CHANNEL / n}", "physics.viscous_form=stress"])
+                     for n in ([20] if quick else [20, 40])]
+    out = {}
+    fig, axs = plt.subplots(1, 2, figsize=(10, 4))
+    for label, sets in variants:
+        path = os.path.join(RUNS, scene + "_" + re.sub(r"[^A-Za-z0-9]+", "_", label).strip("_"))
+        s = common.run(scene, path, sets)
+        r = Run(os.path.join(path, "particles.h5"))
+        rows = []
+        for i in range(1, len(r.times)):
+            f = r.frame(i)
+            fl = f["kind"] == 0
+            e = (f["u"][fl] - exact(f["y"][fl], r.times[i])) / scale
+            rows.append({"t [s]": float(r.times[i]), "max": float(np.abs(e).max()), "rms": float(np.sqrt(np.mean(e ** 2)))})
+            if label == variants[min(1, len(variants) - 1)][0] or (quick and i == len(r.times) - 1):
+                o = np.argsort(f["y"][fl])
+                axs[0].plot(f["u"][fl][o] / scale, f["y"][fl][o] / L_CHANNEL, ".", ms=2)
+                yy = np.linspace(0, L_CHANNEL, 200)
+                axs[0].plot(exact(yy, r.times[i]) / scale, yy / L_CHANNEL, "k-", lw=0.6)
+        out[label] = {"status": s["status"], "wall_time_s": s["wall_time_s"], "frames": rows,
+                      "max over times": max(x["max"] for x in rows), "rms over times (max)": max(x["rms"] for x in rows)}
+        axs[1].semilogy([x["t [s]"] for x in rows], [x["max"] for x in rows], "o-", label=f"{label}: max")
+    axs[0].set_xlabel(f"u / {scale_name}")
+    axs[0].set_ylabel("y / L")
+    axs[0].set_title(f"{scene}: SPH (dots, L/20) and exact (lines)")
+    axs[1].axhline(0.01, color="k", ls="--", lw=0.6)
+    axs[1].set_xlabel("t [s]")
+    axs[1].set_ylabel(f"largest |u - exact| / {scale_name}")
+    axs[1].legend(fontsize=7)
+    common.save_figure(fig, os.path.join(common.figures_dir(), f"validation_{scene}.png"), dpi=120)
+    return out
+
+
+def poiseuille(quick):
+    return channel("poiseuille", poiseuille_exact, 2e-4 * L_CHANNEL ** 2 / (8 * NU), "v0", quick)
+
+
+def couette(quick):
+    return channel("couette", couette_exact, 2.5e-5, "U0", quick)
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--quick", action="store_true")
     ap.add_argument("--force", action="store_true", help="(ignored: the cache notices scene and binary changes)")
+    scenes = {"hydrostatic_tank": hydrostatic, "dam_break": dam_break, "elliptical_drop": elliptical,
+              "square_drop": square, "poiseuille": poiseuille, "couette": couette}
+    ap.add_argument("--only", nargs="+", choices=sorted(scenes))
     a = ap.parse_args()
     os.makedirs(RUNS, exist_ok=True)
-    res = {"hydrostatic_tank": hydrostatic(a.quick), "dam_break": dam_break(a.quick),
-           "elliptical_drop": elliptical(a.quick), "square_drop": square(a.quick)}
+    path = os.path.join(common.figures_dir(), "validation.json")
+    res = json.load(open(path)) if a.only and os.path.exists(path) else {}
+    for name in a.only or scenes:
+        res[name] = scenes[name](a.quick)
     txt = json.dumps(res, indent=1, default=str)
     print(txt)
-    with open(os.path.join(common.figures_dir(), "validation.json"), "w") as f:
+    with open(path, "w") as f:
         f.write(txt + "\n")
 
 

@@ -256,3 +256,14 @@ TEST(Scene, PlacesAreRealLines) {
     EXPECT_STREQ(e.what(), "t.toml:20: limits.max_memory_gb: the run needs more");
   }
 }
+
+// Moving walls: only a wall that exists, sliding along itself.
+TEST(Scene, WallVelocities) {
+  const std::string base = replace(kBase, "walls = [\"bottom\"]\n", "walls = [\"bottom\"]\n");
+  EXPECT_EQ(error_of(base, {"domain.bottom_velocity=[0.1, 0.0]"}), "(no error)");
+  EXPECT_EQ(error_of(base, {"domain.top_velocity=[0.1, 0.0]"}),
+            "--set[1]:1: domain.top_velocity: there is no top wall to move (domain.walls)");
+  EXPECT_EQ(error_of(base, {"domain.bottom_velocity=[0.1, 0.2]"}),
+            "--set[1]:1: domain.bottom_velocity: a wall slides along itself: the normal component "
+            "must be 0");
+}

@@ -268,3 +268,92 @@ TEST(Validation, DropImpactRunsWithEveryIntegrator) {
     }
   }
 }
+
+namespace {
+
+// Morris, Fox & Zhu 1997, eq. (21): the start-up of Poiseuille flow between walls at y = 0
+// and y = L driven by a body force F from rest, v(y, t) = F y (L - y) / (2 nu) minus a sine
+// series that decays with exp(-(2n+1)^2 pi^2 nu t / L^2). 200 terms: the series' tail is below
+// 1e-9 v0 for t >= 0.05 s.
+double poiseuille(double y, double t, double F, double nu, double L) {
+  double v = F / (2 * nu) * y * (L - y);
+  for (int n = 0; n < 200; ++n) {
+    const double k = 2 * n + 1, pi = std::numbers::pi;
+    v -= 4 * F * L * L / (nu * pi * pi * pi * k * k * k) * std::sin(pi * y * k / L) *
+         std::exp(-k * k * pi * pi * nu * t / (L * L));
+  }
+  return v;
+}
+
+// Couette start-up, top wall at y = L sliding at U0 from t = 0, bottom at rest: U0 y / L plus
+// sum_n 2 U0 (-1)^n / (n pi) sin(n pi y / L) exp(-n^2 pi^2 nu t / L^2) (the Fourier series of
+// -U0 y / L at t = 0); 400 terms.
+double couette(double y, double t, double U0, double nu, double L) {
+  double v = U0 * y / L;
+  for (int n = 1; n <= 400; ++n) {
+    const double pi = std::numbers::pi;
+    v += 2 * U0 / (n * pi) * (n % 2 ? -1 : 1) * std::sin(n * pi * y / L) *
+         std::exp(-n * n * pi * pi * nu * t / (L * L));
+  }
+  return v;
+}
+
+// The largest and the RMS error of u over the fluid against exact(y, t), in units of `scale`,
+// over the frames after t = 0.
+template <class Exact>
+std::pair<double, double> profile_errors(const CaseRun& c, Exact&& exact, double scale) {
+  double worst = 0, rms = 0;
+  for (std::size_t k = 1; k < c.frames.size(); ++k) {
+    const Frame& f = c.frames[k];
+    double sum = 0;
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < f.size(); ++i) {
+      if (f.kind[i] != 0) continue;
+      const double e = (f.u[i] - exact(f.y[i], f.time)) / scale;
+      worst = std::max(worst, std::abs(e));
+      sum += e * e;
+      ++n;
+    }
+    rms = std::max(rms, std::sqrt(sum / static_cast<double>(n)));
+  }
+  return {worst, rms};
+}
+
+std::pair<double, double> poiseuille_errors(const CaseRun& c) {
+  const double F = 2e-4, nu = 1e-6, L = 1e-3;
+  return profile_errors(
+      c, [&](double y, double t) { return poiseuille(y, t, F, nu, L); }, F * L * L / (8 * nu));
+}
+
+}  // namespace
+
+// Issue 16: the viscous term against an exact viscous flow. At L/d0 = 20 (the shipped scene)
+// Morris' form is within 0.43 % of v0 everywhere at every output time (measured; 0.30 % at 40,
+// docs/validation.md): asserted at 1 %, the goal at 40. The paper's stress form (9) leaves an
+// odd-even velocity mode between rows that its two first derivatives do not see (3.3 % RMS,
+// 4.6 % max at 20, no better at 40): the test tells the two apart.
+TEST(Validation, PoiseuilleFlowMatchesTheSeries) {
+  const auto morris = run_case("poiseuille", {});
+  ASSERT_EQ(morris.result.status, "finished") << morris.result.message;
+  ASSERT_EQ(morris.frames.size(), 6u);
+  const auto [worst, rms] = poiseuille_errors(morris);
+  EXPECT_LT(worst, 0.01);
+  EXPECT_LT(rms, 0.005);
+  const auto stress = run_case("poiseuille", {"physics.viscous_form=stress"});
+  ASSERT_EQ(stress.result.status, "finished") << stress.result.message;
+  EXPECT_GT(poiseuille_errors(stress).second, 0.02);
+}
+
+// A wall sliding at a set velocity (R-particles carry it, I-particles extrapolate through it)
+// against the Couette start-up. Measured at L/d0 = 20: 0.42 % of U0 at most (0.25 % at 40 at
+// t = 0.05 s, 0.10 % later); asserted at 1 %.
+TEST(Validation, CouetteStartUpMatchesTheSeries) {
+  const auto c = run_case("couette", {});
+  ASSERT_EQ(c.result.status, "finished") << c.result.message;
+  ASSERT_EQ(c.frames.size(), 6u);
+  const double U0 = 2.5e-5, nu = 1e-6, L = 1e-3;
+  const auto [worst, rms] = profile_errors(
+      c, [&](double y, double t) { return couette(y, t, U0, nu, L); }, U0);
+  EXPECT_LT(worst, 0.01);
+  EXPECT_LT(rms, 0.005);
+}

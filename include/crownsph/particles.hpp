@@ -39,8 +39,9 @@ struct ModelParams {
   double normal_threshold;  // zeta h: a particle has a normal where |n| > zeta [-]
   int curvature_smoothing;  // Shepard passes over the curvature (csf form)
   bool pressure, viscosity, artificial_viscosity, surface_tension, gravity_on, xsph, mls;
-  bool surface_csf;   // curvature form instead of the stress form (7)
-  bool wall_tension;  // wall particles may take negative pressure (MODEL.md: yes)
+  bool surface_csf;        // curvature form instead of the stress form (7)
+  bool viscous_laplacian;  // Morris 1997's Laplacian instead of the stress form (9)
+  bool wall_tension;       // wall particles may take negative pressure (MODEL.md: yes)
   double p_of_rho(double rho) const { return c * c * (rho - rho0); }  // (1)
   double rho_of_p(double p) const { return rho0 + p / (c * c); }      // inverse of (1)
 };

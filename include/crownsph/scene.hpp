@@ -62,6 +62,10 @@ struct PhysicsSpec {
   // Free-surface delta correction of the surface stress (docs/model.md): "none" (the model as
   // written) or "flat" (divide |n| by its band integral on a flat lattice surface).
   std::string surface_delta = "none";
+  // Physical viscosity: "stress", the model as written (tau = 2 mu eps from the SPH velocity
+  // gradient, divided by (8)); or "morris": Morris, Fox & Zhu 1997's Laplacian of u, one pair
+  // sum (docs/validation.md, Poiseuille: the stress form leaves an odd-even mode near walls).
+  std::string viscous_form = "stress";
   // "stress" (7), the model as written; or "csf": Morris 2000's curvature form, sigma kappa n.
   std::string surface_form = "stress";
   // zeta h, the threshold on |n| below which a particle has no normal (MODEL.md: 0.01).

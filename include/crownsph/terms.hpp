@@ -32,6 +32,13 @@ void smooth_curvature(ParticleArrays& P, const NeighbourList& nl);
 // particles. Physical viscosity only.
 void viscous_stress_pass(ParticleArrays& P, const NeighbourList& nl, const ModelParams& mp);
 
+// Morris, Fox & Zhu 1997's viscous term, the alternative to the stress form: adds
+//   du_i/dt += sum_j m_j 2 mu (r_ij . grad_i W_ij) / (rho_i rho_j (r_ij^2 + eta^2)) u_ij
+// (eta^2 = 0.01 h^2) to the fluid's accelerations in ydot. One pair sum of first differences,
+// so it sees the odd-even velocity mode that the stress form's two first derivatives miss.
+void viscous_laplacian_pass(const ParticleArrays& P, const NeighbourList& nl, const ModelParams& mp,
+                            double* ydot);
+
 // Of one evaluation: what the step-size bounds need.
 struct ForceInfo {
   double max_phi = 0.0;    // max over approaching pairs of |phi_ij| (6) [m/s]

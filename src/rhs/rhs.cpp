@@ -64,6 +64,7 @@ ModelParams model_params(const Scene& s, const Layout& L) {
           ph.xsph,
           ph.mls,
           ph.surface_form == "csf",
+          ph.viscous_form == "morris",
           ph.wall_tension};
 }
 
@@ -239,7 +240,7 @@ void RightHandSide::evaluate(double /*t*/, const double* y, double* ydot) {
                       {{&P_.sxx, Parity::Even}, {&P_.sxy, Parity::Odd}, {&P_.syy, Parity::Even}});
     }
   }
-  if (mp_.viscosity) {
+  if (mp_.viscosity && !mp_.viscous_laplacian) {
     PassTimer t(stats_, kPassGradients);
     viscous_stress_pass(P_, nl_, mp_);
     ghosts_.refresh(P_, {{&P_.txx, Parity::Even}, {&P_.txy, Parity::Odd}, {&P_.tyy, Parity::Even}});
@@ -255,6 +256,7 @@ void RightHandSide::evaluate(double /*t*/, const double* y, double* ydot) {
     info_ = force_pass(P_, PairSource(nl_), mp_, ydot);
     pairs_ = nl_.pairs();
   }
+  if (mp_.viscosity && mp_.viscous_laplacian) viscous_laplacian_pass(P_, nl_, mp_, ydot);
   ++evaluations_;
 }
 

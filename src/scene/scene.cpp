@@ -194,8 +194,7 @@ void read_domain(TableReader& t, Scene& s) {
                         " wall to move (domain.walls)");
     if ((*w.v)[w.normal] != 0.0)
       t.fail(w.key, "a wall slides along itself: the normal component must be 0");
-    if (!std::isfinite((*w.v)[0]) || !std::isfinite((*w.v)[1]))
-      t.fail(w.key, "must be finite");
+    if (!std::isfinite((*w.v)[0]) || !std::isfinite((*w.v)[1])) t.fail(w.key, "must be finite");
   }
 }
 
@@ -249,6 +248,8 @@ void read_physics(TableReader& t, Scene& s) {
   p.xsph_epsilon = t.number("xsph_epsilon", p.xsph_epsilon);
   p.surface_delta = t.string("surface_delta", p.surface_delta);
   one_of(t, "surface_delta", p.surface_delta, {"none", "flat"});
+  p.viscous_form = t.string("viscous_form", p.viscous_form);
+  one_of(t, "viscous_form", p.viscous_form, {"stress", "morris"});
   p.surface_form = t.string("surface_form", p.surface_form);
   one_of(t, "surface_form", p.surface_form, {"stress", "csf"});
   if (!(p.xsph_epsilon >= 0 && p.xsph_epsilon <= 1)) t.fail("xsph_epsilon", "must lie in [0, 1]");
@@ -420,8 +421,11 @@ void check_unused_physics_keys(Scene& s, TableReader& t) {
     unused(t, k, tension, t, "surface_tension",
            p.surface_tension ? "surface tension with fluid.sigma = 0"
                              : "physics.surface_tension = false");
-  unused(t, "deviatoric", viscous, t, "viscosity",
-         p.viscosity ? "viscosity with fluid.mu = 0" : "physics.viscosity = false");
+  for (const char* k : {"deviatoric", "viscous_form"})
+    unused(t, k, viscous, t, "viscosity",
+           p.viscosity ? "viscosity with fluid.mu = 0" : "physics.viscosity = false");
+  unused(t, "deviatoric", p.viscous_form == "stress", t, "viscous_form",
+         "physics.viscous_form = \"morris\" (no trace part: a Laplacian of u)");
   const auto& d = s.domain;
   unused(t, "wall_tension", d.wall_bottom || d.wall_left || d.wall_right || d.wall_top, t,
          "wall_tension", "a domain without walls");

@@ -125,7 +125,8 @@ constexpr auto kKernels = make_table(std::make_integer_sequence<unsigned, 32>{})
 
 ForceInfo force_pass(const ParticleArrays& P, const PairSource& pairs, const ModelParams& mp,
                      double* ydot) {
-  const unsigned mask = (mp.pressure ? kPressure : 0) | (mp.viscosity ? kViscous : 0) |
+  const bool stress = mp.viscosity && !mp.viscous_laplacian;
+  const unsigned mask = (mp.pressure ? kPressure : 0) | (stress ? kViscous : 0) |
                         (mp.artificial_viscosity ? kArtVisc : 0) |
                         (mp.surface_tension && !mp.surface_csf ? kSurface : 0) |
                         (mp.xsph ? kXsph : 0);
