@@ -68,6 +68,7 @@ add_library(crownsph_lib
   src/terms/forces.cpp
   src/terms/mls.cpp
   src/rhs/rhs.cpp
+  src/rhs/semidiscretisation.cpp
   src/parallel/thread_governor.cpp
   src/integrators/predictor_corrector.cpp
   src/integrators/sundials.cpp

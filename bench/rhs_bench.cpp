@@ -29,6 +29,7 @@
 #include "crownsph/integrators/cvode_adams.hpp"
 #include "crownsph/integrators/predictor_corrector.hpp"
 #include "crownsph/rhs.hpp"
+#include "crownsph/semidiscretisation.hpp"
 
 using namespace crownsph;
 
@@ -143,21 +144,7 @@ void bench_rhs(benchmark::State& st, const Case& c, int threads, bool rebuild) {
 }
 
 OdeProblem problem(Setup& s) {
-  OdeProblem pb;
-  pb.size = s.y.size();
-  pb.rhs = [&s](double t, const double* y, double* yd) { s.f->evaluate(t, y, yd); };
-  const auto& ig = s.scene.integrator;
-  pb.cfl = ig.cfl;
-  pb.stable_dt = [&s, ig] {
-    return s.f->bounds(ig.cfl, ig.force_coeff, ig.viscous_coeff, ig.capillary_coeff).min();
-  };
-  const std::size_t n = s.layout.fluid.size();
-  pb.scale.resize(pb.size);
-  for (std::size_t k = 0; k < pb.size; ++k)
-    pb.scale[k] = k < 2 * n   ? s.scene.d0
-                  : k < 4 * n ? std::max(s.scene.derived.U, 1e-3)
-                              : s.scene.fluid.rho0;
-  return pb;
+  return semidiscretisation(s.scene, s.layout, *s.f);
 }
 
 void bench_step(benchmark::State& st, const Case& c, int threads, std::string method) {

@@ -8,6 +8,7 @@
 #include "crownsph/integrators/cvode_adams.hpp"
 #include "crownsph/integrators/predictor_corrector.hpp"
 #include "crownsph/rhs.hpp"
+#include "crownsph/semidiscretisation.hpp"
 #include "crownsph/simulation.hpp"
 
 using namespace crownsph;
@@ -30,16 +31,8 @@ struct Drop {
     pack_initial_state(layout.fluid, y0.data());
   }
   OdeProblem problem(std::function<bool(double, double*, long)> hook = {}) {
-    OdeProblem pb;
-    pb.size = y0.size();
-    pb.rhs = [this](double t, const double* y, double* yd) { f->evaluate(t, y, yd); };
-    pb.cfl = 0.3;
-    pb.stable_dt = [this] { return f->bounds(0.3, 0.25, 0.125, 0.25).min(); };
+    OdeProblem pb = semidiscretisation(scene, layout, *f);  // U = 100 m/s, rho0 = 1000
     pb.after_step = std::move(hook);
-    const std::size_t n = layout.fluid.size();
-    pb.scale.resize(pb.size);
-    for (std::size_t k = 0; k < pb.size; ++k)
-      pb.scale[k] = k < 2 * n ? scene.d0 : k < 4 * n ? 100.0 : 1000.0;
     return pb;
   }
 };

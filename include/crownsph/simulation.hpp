@@ -59,6 +59,7 @@ class Simulation {
 
  private:
   Frame make_frame(const double* y, double t, long step, double dt);
+  void open_output(OutputWriter& out) const;  // the run's attributes in particles.h5
   const Scene& scene_;
   Layout layout_;
   std::unique_ptr<RightHandSide> rhs_;

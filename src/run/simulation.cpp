@@ -13,6 +13,7 @@
 #include "crownsph/io/file.hpp"
 #include "crownsph/io/output.hpp"
 #include "crownsph/parallel/thread_governor.hpp"
+#include "crownsph/semidiscretisation.hpp"
 #include "crownsph/version.hpp"
 
 namespace crownsph {
@@ -100,6 +101,156 @@ StartPoint load_resume_point(const std::string& dir, const Layout& layout, std::
 
 }  // namespace
 
+namespace {
+
+// One run in progress: what its step hooks and frames need. Simulation::run wires it to an
+// integrator; each hook below is one concern of what happens after an accepted step.
+class RunInProgress {
+ public:
+  RunInProgress(const Scene& scene, const Layout& layout, RightHandSide& rhs, const RunOptions& opt,
+                RunResult& result, OutputWriter& out, double t_start,
+                const std::function<Frame(const double*, double, long, double)>& make_frame)
+      : scene_(scene),
+        layout_(layout),
+        rhs_(rhs),
+        opt_(opt),
+        result_(result),
+        out_(out),
+        t_start_(t_start),
+        make_frame_(make_frame),
+        mls_every_(scene.physics.mls ? scene.physics.mls_every : 0) {}
+
+  // OdeProblem::after_step: the hooks in order; true if MLS edited the state.
+  bool after_step(double t, double* y, long step) {
+    check_limits(t, step);
+    check_blow_up(t, y, step);
+    const bool edited = reinitialise_density(y, step);
+    report_progress(t, step);
+    check_signal();
+    return edited;
+  }
+
+  // Accepted steps, one row each, into steps.csv; appended at each frame (a checked write).
+  void log_step(double t, double dt, double err, bool limited, long rejected) {
+    std::ostringstream r;
+    r << std::setprecision(12) << t << ',' << dt << ',' << err << ',' << limited << ',' << rejected
+      << '\n';
+    steps_ += r.str();
+  }
+  void open_step_log(bool resume) {
+    step_log_ = AppendFile(opt_.out_dir + "/steps.csv", !resume);
+    if (!resume)
+      step_log_.append(
+          "t [s],dt [s],error_estimate [-],stability_limited [0/1],rejected_before [-]\n");
+  }
+
+  // A frame and its diagnostics row.
+  void frame(const double* y, double t, long step, double dt) {
+    flush_step_log();
+    out_.write_frame(make_frame_(y, t, step, dt));
+    out_.write_diagnostics(diagnostics(y, t, step, dt));
+  }
+  // The state an integrator reached when the run stopped early, if finite enough to write.
+  void last_frame(const Integrator& in) {
+    const double* y = in.state();
+    const std::size_t nf = layout_.fluid.size();
+    bool finite = true;
+    for (std::size_t k = 0; k < 2 * nf && finite; ++k) finite = std::isfinite(y[k]);
+    if (finite) frame(y, in.time(), in.stats().steps, in.stats().last_dt);
+  }
+  void flush_step_log() {
+    if (steps_.empty()) return;
+    step_log_.append(steps_);
+    steps_.clear();
+  }
+
+ private:
+  void check_limits(double t, long step) const {
+    if (step > scene_.limits.max_steps)
+      throw RunError("stopped at t = " + std::to_string(t) + " s: limits.max_steps = " +
+                     std::to_string(scene_.limits.max_steps) + " steps taken");
+  }
+  void check_blow_up(double t, const double* y, long step) const {
+    if (auto bad =
+            find_blow_up(layout_, y, scene_.fluid.rho0, scene_.limits.max_density_deviation)) {
+      std::ostringstream s;
+      s << "unstable at t = " << std::setprecision(6) << t << " s, step " << step << ": " << *bad;
+      throw RunError(s.str());
+    }
+  }
+  // MLS (10) every mls_every accepted steps, counted from the run's start (so a resume keeps
+  // the schedule).
+  bool reinitialise_density(double* y, long step) {
+    if (mls_every_ <= 0 || step % mls_every_ != 0) return false;
+    rhs_.reinitialise_density(y);
+    ++result_.mls_applications;
+    return true;
+  }
+  void report_progress(double t, long step) const {
+    if (opt_.on_progress)
+      opt_.on_progress({t, scene_.output.end_time, step, omp_get_wtime() - t_start_});
+  }
+  void check_signal() const {
+    if (opt_.stop_signal && opt_.stop_signal->load() != 0)
+      throw Interrupted{opt_.stop_signal->load()};
+  }
+  DiagnosticsRow diagnostics(const double* y, double t, long step, double dt) const {
+    const bool g_on = scene_.physics.gravity;
+    DiagnosticsRow row =
+        diagnose(layout_, y, scene_.fluid.rho0, g_on ? scene_.fluid.gravity_x : 0.0,
+                 g_on ? scene_.fluid.gravity : 0.0);
+    row.t = t;
+    row.step = step;
+    row.dt = dt;
+    row.wall_time = omp_get_wtime() - t_start_;
+    if (scene_.film.present) {
+      const std::size_t nf = layout_.fluid.size();
+      CrownInput ci{y,
+                    y + nf,
+                    nf,
+                    layout_.d0,
+                    scene_.domain.y_min + scene_.film.thickness,
+                    layout_.symmetry_plane};
+      ci.bottom = scene_.domain.y_min;
+      row.has_crown = true;
+      row.crown = measure_crown(ci);
+    }
+    return row;
+  }
+
+  const Scene& scene_;
+  const Layout& layout_;
+  RightHandSide& rhs_;
+  const RunOptions& opt_;
+  RunResult& result_;
+  OutputWriter& out_;
+  double t_start_;
+  const std::function<Frame(const double*, double, long, double)>& make_frame_;
+  int mls_every_;
+  AppendFile step_log_;
+  std::string steps_;  // rows not yet appended
+};
+
+// The message and exit status of a run that stopped early.
+void stopped(RunResult& r, const std::string& status, const std::string& message, int code) {
+  r.status = status;
+  r.message = message;
+  r.exit_code = code;
+}
+
+}  // namespace
+
+void Simulation::open_output(OutputWriter& out) const {
+  out.attribute("d0 [m]", layout_.d0);
+  out.attribute("h [m]", layout_.h);
+  out.attribute("symmetry_plane", layout_.symmetry_plane ? 1.0 : 0.0);
+  out.attribute("rho0 [kg/m^3]", scene_.fluid.rho0);
+  out.attribute("c [m/s]", scene_.fluid.c);
+  out.attribute("U [m/s]", scene_.derived.U > 0 ? scene_.derived.U : 1.0);
+  out.attribute("film_top [m]", scene_.film.present ? scene_.domain.y_min + scene_.film.thickness
+                                                    : scene_.domain.y_min);
+}
+
 RunResult Simulation::run(const RunOptions& opt) {
   const double t_start = omp_get_wtime();
   ThreadGovernor threads(omp_get_max_threads(), opt.adaptive_threads);
@@ -108,8 +259,7 @@ RunResult Simulation::run(const RunOptions& opt) {
   result.status = "running";
   result.max_threads = threads.max_threads();
   result.cores = threads.cores();
-  const std::size_t nf = layout_.fluid.size();
-  std::vector<double> y0(5 * nf);
+  std::vector<double> y0(5 * layout_.fluid.size());
   StartPoint start;
   // A resume continues from the last complete frame; one killed before any frame past t = 0
   // simply starts again.
@@ -125,98 +275,33 @@ RunResult Simulation::run(const RunOptions& opt) {
   }
   write_summary(opt.out_dir, scene_, layout_, result);
   OutputWriter out(opt.out_dir, resume);
-  out.attribute("d0 [m]", layout_.d0);
-  out.attribute("h [m]", layout_.h);
-  out.attribute("symmetry_plane", layout_.symmetry_plane ? 1.0 : 0.0);
-  out.attribute("rho0 [kg/m^3]", scene_.fluid.rho0);
-  out.attribute("c [m/s]", scene_.fluid.c);
-  out.attribute("U [m/s]", scene_.derived.U > 0 ? scene_.derived.U : 1.0);
-  out.attribute("film_top [m]", scene_.film.present ? scene_.domain.y_min + scene_.film.thickness
-                                                    : scene_.domain.y_min);
-  const auto& ig = scene_.integrator;
-  const double rho0 = scene_.fluid.rho0, g = scene_.physics.gravity ? scene_.fluid.gravity : 0.0;
-  const double gx = scene_.physics.gravity ? scene_.fluid.gravity_x : 0.0;
-  const int mls_every = scene_.physics.mls ? scene_.physics.mls_every : 0;
+  open_output(out);
+  const std::function<Frame(const double*, double, long, double)> frame_of =
+      [this](const double* y, double t, long step, double dt) {
+        return make_frame(y, t, step, dt);
+      };
+  RunInProgress run(scene_, layout_, *rhs_, opt, result, out, t_start, frame_of);
 
-  OdeProblem pb;
-  pb.size = y0.size();
+  OdeProblem pb = semidiscretisation(scene_, layout_, *rhs_);
   pb.rhs = [this, &threads](double t, const double* y, double* yd) {
-    threads.update();
+    threads.update();  // the cores other processes leave free (thread_governor.hpp)
     rhs_->evaluate(t, y, yd);
   };
-  pb.stable_dt = [this, &ig]() {
-    return rhs_->bounds(ig.cfl, ig.force_coeff, ig.viscous_coeff, ig.capillary_coeff).min();
-  };
-  pb.cfl = ig.cfl;
-  pb.scale.resize(pb.size);
-  const double U = scene_.derived.U > 0 ? scene_.derived.U : 1.0;
-  for (std::size_t k = 0; k < pb.size; ++k)
-    pb.scale[k] = k < 2 * nf ? layout_.d0 : k < 4 * nf ? U : rho0;
-  std::ofstream step_log;
-  if (ig.step_log) {
-    step_log.open(opt.out_dir + "/steps.csv", resume ? std::ios::app : std::ios::trunc);
-    if (!resume)
-      step_log << "t [s],dt [s],error_estimate [-],stability_limited [0/1],rejected_before [-]\n";
-    step_log << std::setprecision(12);
-    pb.step_log = [&](double t, double dt, double err, bool limited, long rejected) {
-      step_log << t << ',' << dt << ',' << err << ',' << limited << ',' << rejected << '\n';
+  if (scene_.integrator.step_log) {
+    run.open_step_log(resume);
+    pb.step_log = [&run](double t, double dt, double err, bool limited, long rejected) {
+      run.log_step(t, dt, err, limited, rejected);
     };
   }
-  pb.after_step = [&](double t, double* y, long step) {
-    if (step > scene_.limits.max_steps)
-      throw RunError("stopped at t = " + std::to_string(t) + " s: limits.max_steps = " +
-                     std::to_string(scene_.limits.max_steps) + " steps taken");
-    if (auto bad = find_blow_up(layout_, y, rho0, scene_.limits.max_density_deviation)) {
-      std::ostringstream s;
-      s << "unstable at t = " << std::setprecision(6) << t << " s, step " << step << ": " << *bad;
-      throw RunError(s.str());
-    }
-    bool edited = false;
-    if (mls_every > 0 && step % mls_every == 0) {
-      rhs_->reinitialise_density(y);
-      ++result.mls_applications;
-      edited = true;
-    }
-    if (opt.on_progress)
-      opt.on_progress({t, scene_.output.end_time, step, omp_get_wtime() - t_start});
-    if (opt.stop_signal && opt.stop_signal->load() != 0) throw Interrupted{opt.stop_signal->load()};
-    return edited;
-  };
-
-  auto frame_out = [&](const double* y, double t, long step, double dt) {
-    out.write_frame(make_frame(y, t, step, dt));
-    DiagnosticsRow row = diagnose(layout_, y, rho0, gx, g);
-    row.t = t;
-    row.step = step;
-    row.dt = dt;
-    row.wall_time = omp_get_wtime() - t_start;
-    if (scene_.film.present) {
-      CrownInput ci{y,
-                    y + nf,
-                    nf,
-                    layout_.d0,
-                    scene_.domain.y_min + scene_.film.thickness,
-                    layout_.symmetry_plane};
-      ci.bottom = scene_.domain.y_min;
-      row.has_crown = true;
-      row.crown = measure_crown(ci);
-    }
-    out.write_diagnostics(row);
-  };
-  auto last_frame = [&](Integrator& in) {  // the state reached, if finite enough to write
-    const double* y = in.state();
-    bool finite = true;
-    for (std::size_t k = 0; k < 2 * nf && finite; ++k) finite = std::isfinite(y[k]);
-    if (finite) frame_out(y, in.time(), in.stats().steps, in.stats().last_dt);
-  };
+  pb.after_step = [&run](double t, double* y, long step) { return run.after_step(t, y, step); };
 
   auto integrator = make_integrator(scene_, pb, y0.data(), start);
-  if (!resume) frame_out(y0.data(), 0.0, 0, 0.0);
   try {
+    if (!resume) run.frame(y0.data(), 0.0, 0, 0.0);
     for (double t_out : scene_.output.times) {
       if (t_out <= start.t * (1 + 1e-12)) continue;  // written before the resume point
       integrator->advance_to(t_out);
-      frame_out(integrator->state(), integrator->time(), integrator->stats().steps,
+      run.frame(integrator->state(), integrator->time(), integrator->stats().steps,
                 integrator->stats().last_dt);
     }
     result.status = "finished";
@@ -225,26 +310,23 @@ RunResult Simulation::run(const RunOptions& opt) {
     s << "interrupted by signal " << i.signal << " at t = " << std::setprecision(6)
       << integrator->time() << " s, step " << integrator->stats().steps
       << "; continue with --resume " << opt.out_dir;
-    result.status = "interrupted";
-    result.message = s.str();
-    result.exit_code = 128 + i.signal;
-    last_frame(*integrator);
+    stopped(result, "interrupted", s.str(), 128 + i.signal);
+    run.last_frame(*integrator);
   } catch (const RunError& e) {
-    result.status = "unstable";
-    result.message = e.what();
-    if (result.message.rfind("unstable at", 0) != 0) {  // an integrator failure: say when
+    std::string m = e.what();
+    if (m.rfind("unstable at", 0) != 0 && m.rfind("stopped at", 0) != 0) {  // say when
       std::ostringstream s;
       s << "integrator " << integrator->name() << " failed at t = " << std::setprecision(6)
-        << integrator->time() << " s, step " << integrator->stats().steps << ": " << e.what();
-      result.message = s.str();
+        << integrator->time() << " s, step " << integrator->stats().steps << ": " << m;
+      m = s.str();
     }
-    result.exit_code = 3;
-    last_frame(*integrator);
+    stopped(result, "unstable", m, 3);
+    run.last_frame(*integrator);
   } catch (const SystemError& e) {  // a write failed: every file keeps its last complete state
-    result.status = "failed";
-    result.message = std::string(e.what()) + "; every frame written before is kept: once the " +
-                     "cause is gone, continue with crownsph run --resume " + opt.out_dir;
-    result.exit_code = 4;
+    stopped(result, "failed",
+            std::string(e.what()) + "; every frame written before is kept: once the cause is " +
+                "gone, continue with crownsph run --resume " + opt.out_dir,
+            4);
   }
   result.stats = integrator->stats();
   result.wall_seconds = omp_get_wtime() - t_start;
@@ -254,6 +336,7 @@ RunResult Simulation::run(const RunOptions& opt) {
   for (int p = 0; p < kPassCount; ++p)
     if (p != kPassMls) result.rhs_seconds += ps.seconds[p];
   try {
+    run.flush_step_log();
     write_summary(opt.out_dir, scene_, layout_, result);
   } catch (const SystemError&) {
     if (result.exit_code != 4) throw;  // the summary keeps its last complete state ("running")
