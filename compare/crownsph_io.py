@@ -1,4 +1,5 @@
 """Reading crownsph output (particles.h5) from Python. Run with Debian's /usr/bin/python3."""
+import csv
 import os
 
 import h5py
@@ -30,6 +31,12 @@ class Run:
     @property
     def symmetric(self):
         return bool(self.attrs.get("symmetry_plane", 0.0))
+
+    def diagnostics(self):
+        """diagnostics.csv as a list of dicts, one per frame, keyed by the column names of
+        docs/running.md (with their units, e.g. "kinetic_energy [J/m]")."""
+        with open(os.path.join(self.dir, "diagnostics.csv")) as f:
+            return list(csv.DictReader(f))
 
     def frame(self, index=None, time=None):
         """A frame as a dict of arrays; by index, or the one nearest to `time` [s]."""

@@ -5,7 +5,7 @@ docs/figures/ and prints the measured errors (also written to docs/figures/valid
 usage: /usr/bin/python3 compare/validation.py [--quick] [--force] [--only SCENE ...]
   --quick   coarser resolutions only (a few minutes); default: the resolutions in the docs
   --only    these scenes only (hydrostatic_tank dam_break elliptical_drop square_drop poiseuille
-            couette); their entries in validation.json are replaced, the others kept
+            couette taylor_green); their entries in validation.json are replaced, the others kept
 """
 import argparse
 import json
@@ -263,12 +263,44 @@ def couette(quick):
     return channel("couette", couette_exact, 2.5e-5, "U0", quick)
 
 
+def taylor_green(quick):
+    """The Taylor-Green vortex at 50 x 50 and 100 x 100 to 1 s: the kinetic energy against
+    exp(-16 pi^2 nu t / L^2) (from diagnostics.csv), and the decay rate fitted over [0, T] for
+    several T."""
+    ns = [50] if quick else [50, 100]
+    nu, out = 0.01, {}
+    rate = 16 * np.pi ** 2 * nu
+    fig, ax = plt.subplots(figsize=(5.5, 4))
+    for n in ns:
+        path = os.path.join(RUNS, f"taylor_green_{n}")
+        s = common.run("taylor_green", path, [f"resolution.d0={1.0 / n}"])
+        rows = Run(path).diagnostics()
+        t = np.array([float(r["t [s]"]) for r in rows])
+        ke = np.array([float(r["kinetic_energy [J/m]"]) for r in rows])
+        fits = {}
+        for T in (0.1, 0.15, 0.2, 0.5, 1.0):
+            m = t <= T + 1e-9
+            fits[f"[0, {T:g}] s"] = float(-np.polyfit(t[m], np.log(ke[m]), 1)[0] / rate - 1)
+        out[f"{n}x{n}"] = {"status": s["status"], "wall_time_s": s["wall_time_s"], "decay rate error": fits}
+        ax.plot(t, ke / ke[0], "o-", ms=3, label=f"SPH {n} x {n}")
+    tt = np.linspace(0, 1, 100)
+    ax.plot(tt, np.exp(-rate * tt), "k-", label="exact")
+    ax.set_yscale("log")
+    ax.set_xlabel("t [s]")
+    ax.set_ylabel("kinetic energy / initial")
+    ax.set_title("Taylor-Green vortex, Re = 100")
+    ax.legend(fontsize=8)
+    common.save_figure(fig, os.path.join(common.figures_dir(), "validation_taylor_green.png"), dpi=120)
+    return out
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--quick", action="store_true")
     ap.add_argument("--force", action="store_true", help="(ignored: the cache notices scene and binary changes)")
     scenes = {"hydrostatic_tank": hydrostatic, "dam_break": dam_break, "elliptical_drop": elliptical,
-              "square_drop": square, "poiseuille": poiseuille, "couette": couette}
+              "square_drop": square, "poiseuille": poiseuille, "couette": couette,
+              "taylor_green": taylor_green}
     ap.add_argument("--only", nargs="+", choices=sorted(scenes))
     a = ap.parse_args()
     os.makedirs(RUNS, exist_ok=True)

@@ -357,3 +357,31 @@ TEST(Validation, CouetteStartUpMatchesTheSeries) {
   EXPECT_LT(worst, 0.01);
   EXPECT_LT(rms, 0.005);
 }
+
+// The Taylor-Green vortex, doubly periodic, Re = 100, at 50 x 50: the kinetic energy decays as
+// exp(-16 pi^2 nu t / L^2). Over the first 0.1 s the fitted rate is within 0.03 % of it
+// (measured; 0.44 % at 100 x 100); asserted at 2 %, the goal. Later the particles
+// cluster along the streamlines (no particle regularisation in the model) and the decay runs
+// away: +49 % by 0.2 s at either resolution (docs/validation.md), so the test stops at 0.1 s.
+TEST(Validation, TaylorGreenVortexDecaysAtTheViscousRate) {
+  const auto c = run_case("taylor_green", {"output.end_time=0.1", "output.interval=0.01"});
+  ASSERT_EQ(c.result.status, "finished") << c.result.message;
+  const double nu = 0.01, rate = 16 * std::numbers::pi * std::numbers::pi * nu;  // of the energy
+  std::vector<double> t, log_ke;
+  for (const Frame& f : c.frames) {
+    double ke = 0;
+    for (std::size_t i = 0; i < f.size(); ++i)
+      if (f.kind[i] == 0) ke += f.u[i] * f.u[i] + f.v[i] * f.v[i];
+    t.push_back(f.time);
+    log_ke.push_back(std::log(ke));
+  }
+  ASSERT_EQ(t.size(), 11u);
+  // Least-squares slope of log KE against t.
+  const double n = static_cast<double>(t.size());
+  const double mt = std::accumulate(t.begin(), t.end(), 0.0) / n;
+  const double ml = std::accumulate(log_ke.begin(), log_ke.end(), 0.0) / n;
+  double sxy = 0, sxx = 0;
+  for (std::size_t k = 0; k < t.size(); ++k)
+    sxy += (t[k] - mt) * (log_ke[k] - ml), sxx += (t[k] - mt) * (t[k] - mt);
+  EXPECT_NEAR(-sxy / sxx / rate, 1.0, 0.02);
+}

@@ -36,6 +36,10 @@ struct BlockSpec {
   std::array<double, 2> size{0, 0};    // width, height [m]
   std::array<double, 2> velocity{0, 0};
   bool hydrostatic = true;
+  // > 0: a Taylor-Green vortex of this speed [m/s] and of the block's (square) size as its period:
+  // u = U sin kx cos ky, v = -U cos kx sin ky, p = rho0 U^2 (cos 2kx + cos 2ky) / 4 (through
+  // the density), k = 2 pi / size, instead of `velocity` and the hydrostatic density.
+  double taylor_green = 0.0;
   int line = 0;  // scene-file line, for error messages
 };
 

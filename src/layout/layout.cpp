@@ -10,6 +10,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <numbers>
 #include <set>
 
 #include "crownsph/error.hpp"
@@ -106,8 +107,16 @@ void make_blocks(const Scene& s, const WallLines& w, FluidSet& f, LatticeFill& f
     for_lattice_rect(s, w, x0, x1, y0, y1, [&](long i, long j, double x, double y) {
       if (!fill.taken.insert({i, j}).second)
         throw InputError(s.file, b.line, "block", "block overlaps the film or another block");
-      add_fluid(f, x, y, b.velocity[0], b.velocity[1],
-                b.hydrostatic ? hydrostatic_rho(s, y1, y) : s.fluid.rho0);
+      if (b.taylor_green > 0) {
+        const double k = 2 * std::numbers::pi / b.size[0], U = b.taylor_green;
+        const double X = k * (x - x0), Y = k * (y - y0);
+        const double p = 0.25 * s.fluid.rho0 * U * U * (std::cos(2 * X) + std::cos(2 * Y));
+        add_fluid(f, x, y, U * std::sin(X) * std::cos(Y), -U * std::cos(X) * std::sin(Y),
+                  s.fluid.rho0 + p / (s.fluid.c * s.fluid.c));
+      } else {
+        add_fluid(f, x, y, b.velocity[0], b.velocity[1],
+                  b.hydrostatic ? hydrostatic_rho(s, y1, y) : s.fluid.rho0);
+      }
       ++added;
     });
     if (added == 0)

@@ -131,6 +131,17 @@ void read_blocks(TableReader& root, Scene& s) {
     if (!(blk.size[0] > 0 && blk.size[1] > 0)) b->fail("size", "width and height must be positive");
     blk.velocity = b->pair("velocity", blk.velocity);
     blk.hydrostatic = b->boolean("hydrostatic", blk.hydrostatic);
+    blk.taylor_green = b->number("taylor_green", 0.0);
+    if (b->has("taylor_green")) {
+      positive(*b, "taylor_green", blk.taylor_green);
+      if (blk.size[0] != blk.size[1])
+        b->fail("taylor_green",
+                "the vortex's period is the block's size: the block must be square");
+      if (b->has("velocity") || b->has("hydrostatic"))
+        b->fail("taylor_green",
+                "sets the velocity and density itself: give neither velocity nor "
+                "hydrostatic");
+    }
     blk.line = b->line_of("size");
     s.blocks.push_back(blk);
   }
@@ -470,7 +481,7 @@ void derive(Scene& s, const Paper& paper, TableReader& fluid_t) {
   double height = s.film.present ? s.film.thickness : 0.0;
   for (const auto& b : s.blocks) {
     height = std::max(height, b.size[1]);
-    U = std::max(U, std::hypot(b.velocity[0], b.velocity[1]));
+    U = std::max({U, std::hypot(b.velocity[0], b.velocity[1]), b.taylor_green});
   }
   if (s.physics.gravity) U = std::max(U, std::sqrt(2.0 * std::abs(f.gravity) * height));
   s.derived.U = U;
