@@ -58,6 +58,15 @@ def run(scene, out, sets=(), threads=None, force=False, quiet=True):
     return json.load(open(summary))
 
 
+def info(scene, sets=()):
+    """`crownsph info --json` of a scene of cases/ with overrides: particle counts, derived
+    values, the step bounds [s], the cost estimate (keys carry their units)."""
+    cmd = [BINARY, "info", os.path.join(ROOT, "cases", scene + ".toml"), "--json"]
+    for s in sets:
+        cmd += ["--set", s]
+    return json.loads(subprocess.run(cmd, stdout=subprocess.PIPE, text=True, check=True).stdout)
+
+
 def fit_sqrt(t, x):
     """Least squares of x = c (t - t0)^(1/2) over c and t0 (t0 on a grid of 1500 below min t,
     down to 3 ms before it): c [m/s^0.5], t0 [s] and the RMS residual [m]."""

@@ -17,7 +17,6 @@ import json
 import math
 import os
 import re
-import subprocess
 
 import matplotlib
 
@@ -43,11 +42,9 @@ class Scene:
     def __init__(self, key, scene, end, sets):
         self.key, self.scene, self.end = key, scene, end
         self.sets = sets + [f"output.end_time={end}", f"output.interval={end}"]
-        out = subprocess.run([common.BINARY, "info", os.path.join(common.ROOT, "cases", scene + ".toml")]
-                             + sum((["--set", s] for s in self.sets), []),
-                             stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, check=True).stdout
-        self.h = float(re.search(r"h = ([0-9.e+-]+) m", out).group(1))
-        self.dt_bound = float(re.search(r"dt = ([0-9.e+-]+) s", out).group(1))  # pc's bound at C = 0.3
+        info = common.info(scene, self.sets)
+        self.h = info["h [m]"]
+        self.dt_bound = info["dt [s]"]  # pc's bound at C = 0.3
 
     def dir(self, label):
         return os.path.join(RUNS, self.key, re.sub(r"[^A-Za-z0-9_.=-]+", "_", label))

@@ -134,3 +134,15 @@ TEST(Cli, ImpossibleRunsAreRefusedBeforeTheyStart) {
   EXPECT_NE(r.output.find("--set[1]:1: limits.max_memory_gb: the run needs"), std::string::npos)
       << r.output;
 }
+
+// `crownsph info --json`: the numbers scripts read, one JSON object (compare/common.py info()).
+TEST(Cli, InfoAsJson) {
+  const Result r = run("info " + src("cases/poiseuille.toml") + " --json");
+  EXPECT_EQ(r.status, 0) << r.output;
+  EXPECT_EQ(r.output.front(), '{');
+  EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
+  for (const char* key :
+       {"\"particles\": {\"fluid\": 380, \"wall_R\": 40, \"wall_I\": 120}",
+        "\"d0 [m]\": 5.0000000000000002e-05", "\"dt [s]\": ", "\"capillary\": null"})
+    EXPECT_NE(r.output.find(key), std::string::npos) << key << " in " << r.output;
+}

@@ -32,13 +32,14 @@ const char* kUsage = R"(crownsph - SPH drop impact on a liquid film
 usage:
   crownsph run SCENE.toml [--out DIR] [--set KEY=VALUE ...] [--overwrite] [--fixed-threads]
   crownsph run --resume DIR [SCENE.toml] [--set KEY=VALUE ...] [--force] [--fixed-threads]
-  crownsph info SCENE.toml [--set KEY=VALUE ...]
+  crownsph info SCENE.toml [--set KEY=VALUE ...] [--json]
   crownsph diff RUN_A RUN_B [--time T]
   crownsph --help | --version
 
 run    advances the scene and writes DIR/particles.h5, particles.xdmf, diagnostics.csv,
        summary.json (DIR defaults to runs/<scene name>)
 info   prints particle counts, derived parameters, the step size and a cost estimate
+       (--json: the same as one JSON object, SI units, for scripts)
 diff   RMS and maximum differences of the fluid state between two runs of the same particles
        at time T [s] (default: the last frames), positions / d0, velocities / U, densities / rho0
 --resume  continues DIR's run from its last complete frame (bit-identical for pc); a scene
@@ -56,7 +57,7 @@ Exit status: 0 finished, 1 usage,
 struct Args {
   std::string command, scene, out, resume;
   std::vector<std::string> sets;
-  bool overwrite = false, force = false, fixed_threads = false;
+  bool overwrite = false, force = false, fixed_threads = false, json = false;
 };
 
 Args parse_args(int argc, char** argv) {
@@ -83,6 +84,8 @@ Args parse_args(int argc, char** argv) {
       a.force = true;
     else if (s == "--fixed-threads")
       a.fixed_threads = true;
+    else if (s == "--json")
+      a.json = true;
     else if (!s.empty() && s[0] == '-')
       throw std::invalid_argument("unknown option " + s);
     else if (a.scene.empty())
@@ -180,10 +183,54 @@ int cmd_diff(int argc, char** argv) {
   return 0;
 }
 
+// `crownsph info --json`: what info prints, as one object; the keys carry their units. A bound
+// that does not apply (no viscosity: no viscous bound) is null.
+void print_info_json(const Scene& s, const Layout& L, const RightHandSide::Bounds& b, double dt,
+                     double steps, double eval_s, double mem, double disk, double pairs) {
+  auto num = [](double v) {
+    if (!std::isfinite(v)) return std::string("null");
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.17g", v);
+    return std::string(buf);
+  };
+  std::size_t nr = 0;
+  for (auto k : L.walls.kind) nr += (k == Kind::WallR);
+  std::string file;
+  for (char c : s.file) file += (c == '"' || c == '\\') ? std::string("\\") + c : std::string(1, c);
+  std::string j = "{\"scene\": \"" + file +
+                  "\", \"particles\": {\"fluid\": " + std::to_string(L.fluid.size()) +
+                  ", \"wall_R\": " + std::to_string(nr) +
+                  ", \"wall_I\": " + std::to_string(L.walls.size() - nr) + "}";
+  const std::pair<const char*, double> fields[] = {
+      {"d0 [m]", L.d0},
+      {"h [m]", L.h},
+      {"U [m/s]", s.derived.U},
+      {"c [m/s]", s.fluid.c},
+      {"rho0 [kg/m^3]", s.fluid.rho0},
+      {"mu [Pa s]", s.fluid.mu},
+      {"sigma [N/m]", s.fluid.sigma},
+      {"We", s.derived.We},
+      {"Oh", s.derived.Oh},
+      {"H_star", s.derived.H_star},
+      {"dt [s]", dt},
+      {"steps", steps},
+      {"seconds_per_evaluation [s]", eval_s},
+      {"threads", omp_get_max_threads()},
+      {"memory [B]", mem},
+      {"disk [B]", disk},
+      {"frames", static_cast<double>(s.output.times.size() + 1)},
+      {"pairs_per_particle", pairs}};
+  for (const auto& [k, v] : fields) j += ", \"" + std::string(k) + "\": " + num(v);
+  j += ", \"symmetry_plane\": " + std::string(L.symmetry_plane ? "true" : "false");
+  j += ", \"bounds [s]\": {\"acoustic\": " + num(b.acoustic) + ", \"force\": " + num(b.force) +
+       ", \"viscous\": " + num(b.viscous) + ", \"capillary\": " + num(b.capillary) + "}}";
+  std::puts(j.c_str());
+}
+
 int cmd_info(const Args& a) {
   const Scene s = load_scene(a.scene, a.sets);
   Simulation sim(s);
-  print_scene(s, sim.layout());
+  if (!a.json) print_scene(s, sim.layout());
   const std::size_t nf = sim.layout().fluid.size();
   std::vector<double> y(5 * nf), yd(5 * nf);
   pack_initial_state(sim.layout().fluid, y.data());
@@ -199,11 +246,18 @@ int cmd_info(const Args& a) {
   const auto& ig = s.integrator;
   const auto b = sim.rhs().bounds(ig.cfl, ig.force_coeff, ig.viscous_coeff, ig.capillary_coeff);
   const double dt = ig.dt > 0 ? ig.dt : b.min();
+  const double steps = std::ceil(s.output.end_time / dt);
+  if (a.json) {
+    print_info_json(s, sim.layout(), b, dt, steps, eval, estimate_memory_bytes(s, sim.layout()),
+                    estimate_disk_bytes(s, sim.layout()),
+                    static_cast<double>(sim.rhs().pairs()) /
+                        static_cast<double>(nf + sim.layout().walls.size()));
+    return 0;
+  }
   std::printf(
       "step       dt = %.4g s  (bounds: acoustic %.3g, force %.3g, viscous %.3g, capillary %.3g "
       "s)\n",
       dt, b.acoustic, b.force, b.viscous, b.capillary);
-  const double steps = std::ceil(s.output.end_time / dt);
   std::printf(
       "estimate   %.0f steps to t = %.4g s, %.0f evaluations (pc), ~%.0f s at %.3g ms per "
       "evaluation"
