@@ -59,8 +59,10 @@ class Ghosts {
     bool mirror;  // x -> -x, then the shift
   };
   std::vector<Transform> transforms_;
+  // Per ghost, contiguous (the refreshes run once per pass): its source, the sign a mirror gives
+  // x and odd fields (+1 or -1), and its shift.
   std::vector<std::uint32_t> source_;
-  std::vector<std::uint8_t> transform_;
+  std::vector<double> sign_, shift_x_, shift_y_;
   GhostSpec spec_;
 };
 

@@ -22,7 +22,9 @@ Ghosts::Ghosts(const GhostSpec& spec) : spec_(spec) {
 void Ghosts::select(ParticleArrays& P, double reach) {
   const std::size_t base = P.nf + P.nw;
   source_.clear();
-  transform_.clear();
+  sign_.clear();
+  shift_x_.clear();
+  shift_y_.clear();
   // A ghost is needed where its position lies within `reach` of the box the particles fill: x > 0
   // with a symmetry plane, the periodic interval on a periodic axis.
   auto near = [&](double x, double y) {
@@ -37,7 +39,9 @@ void Ghosts::select(ParticleArrays& P, double reach) {
       const double x = (T.mirror ? -P.x[s] : P.x[s]) + T.shift_x, y = P.y[s] + T.shift_y;
       if (near(x, y)) {
         source_.push_back(static_cast<std::uint32_t>(s));
-        transform_.push_back(static_cast<std::uint8_t>(t));
+        sign_.push_back(T.mirror ? -1.0 : 1.0);
+        shift_x_.push_back(T.shift_x);
+        shift_y_.push_back(T.shift_y);
       }
     }
   }
@@ -53,22 +57,21 @@ void Ghosts::select(ParticleArrays& P, double reach) {
 void Ghosts::place(ParticleArrays& P) const {
   const std::size_t base = P.nf + P.nw;
   for (std::size_t g = 0; g < source_.size(); ++g) {
-    const Transform& T = transforms_[transform_[g]];
     const std::size_t s = source_[g];
-    P.x[base + g] = (T.mirror ? -P.x[s] : P.x[s]) + T.shift_x;
-    P.y[base + g] = P.y[s] + T.shift_y;
+    P.x[base + g] = sign_[g] * P.x[s] + shift_x_[g];
+    P.y[base + g] = P.y[s] + shift_y_[g];
   }
 }
 
 void Ghosts::refresh(ParticleArrays& P, std::initializer_list<Field> fields) const {
   const std::size_t base = P.nf + P.nw;
   for (const auto& [field, parity] : fields) {
-    std::vector<double>& f = *field;
-    const bool odd = parity == Parity::Odd;
-    for (std::size_t g = 0; g < source_.size(); ++g) {
-      const double v = f[source_[g]];
-      f[base + g] = odd && transforms_[transform_[g]].mirror ? -v : v;
-    }
+    double* f = field->data();
+    const std::size_t n = source_.size();
+    if (parity == Parity::Odd)
+      for (std::size_t g = 0; g < n; ++g) f[base + g] = sign_[g] * f[source_[g]];
+    else
+      for (std::size_t g = 0; g < n; ++g) f[base + g] = f[source_[g]];
   }
 }
 

@@ -118,7 +118,7 @@ void ArkodeErk::record_step(double t_new) {
   const double h = t_new - t_last_step_;
   t_last_step_ = t_new;
   long exp_steps = 0;
-  ERKStepGetNumExpSteps(mem_, &exp_steps);
+  check(ERKStepGetNumExpSteps(mem_, &exp_steps), "ERKStepGetNumExpSteps");
   const bool limited = exp_steps > stats_.stability_limited_steps;
   stats_.record_step(h, limited);
   stats_.stability_limited_steps = exp_steps;
@@ -126,12 +126,12 @@ void ArkodeErk::record_step(double t_new) {
     double err = -1;
     if (opt_.dt_fixed <= 0) {
       sun::Vector e(pb_.size, ctx_), w(pb_.size, ctx_);
-      ERKStepGetEstLocalErrors(mem_, e.get());
-      ERKStepGetErrWeights(mem_, w.get());
+      check(ERKStepGetEstLocalErrors(mem_, e.get()), "ERKStepGetEstLocalErrors");
+      check(ERKStepGetErrWeights(mem_, w.get()), "ERKStepGetErrWeights");
       err = N_VWrmsNorm(e.get(), w.get());
     }
     long nef = 0;
-    ERKStepGetNumErrTestFails(mem_, &nef);
+    check(ERKStepGetNumErrTestFails(mem_, &nef), "ERKStepGetNumErrTestFails");
     pb_.step_log(t_new, h, err, limited, nef - logged_failures_);
     logged_failures_ = nef;
   }
@@ -175,7 +175,7 @@ void ArkodeErk::advance_to(double t_stop) {
     }
   }
   long nef = 0;
-  ERKStepGetNumErrTestFails(mem_, &nef);
+  check(ERKStepGetNumErrTestFails(mem_, &nef), "ERKStepGetNumErrTestFails");
   stats_.error_test_failures = nef;
 }
 

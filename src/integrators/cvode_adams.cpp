@@ -56,26 +56,26 @@ void CvodeAdams::advance_to(double t_stop) {
     parked_.rethrow();
     check(flag, "CVode");
     double h = 0;
-    CVodeGetLastStep(mem_, &h);
+    check(CVodeGetLastStep(mem_, &h), "CVodeGetLastStep");
     t_ = t_reached;
     stats_.record_step(h, false);
     if (pb_.step_log) {
       long nef = 0;
-      CVodeGetNumErrTestFails(mem_, &nef);
+      check(CVodeGetNumErrTestFails(mem_, &nef), "CVodeGetNumErrTestFails");
       pb_.step_log(t_, h, -1.0, false, nef_offset_ + nef - logged_failures_);
       logged_failures_ = nef_offset_ + nef;
     }
     if (pb_.after_step && pb_.after_step(t_, y_.data(), stats_.steps)) {
       // Keep the error-test failures counted so far: CVodeReInit zeroes CVODE's counters.
       long nef = 0;
-      CVodeGetNumErrTestFails(mem_, &nef);
+      check(CVodeGetNumErrTestFails(mem_, &nef), "CVodeGetNumErrTestFails");
       nef_offset_ += nef;
       check(CVodeReInit(mem_, t_, y_.get()), "CVodeReInit");
       check(CVodeSetStopTime(mem_, t_stop), "CVodeSetStopTime");
       ++restarts_;
     }
     long nef = 0;
-    CVodeGetNumErrTestFails(mem_, &nef);
+    check(CVodeGetNumErrTestFails(mem_, &nef), "CVodeGetNumErrTestFails");
     stats_.error_test_failures = nef_offset_ + nef;
   }
 }
