@@ -68,7 +68,52 @@ double observed_order(const std::function<std::unique_ptr<Integrator>(double dt)
   return std::log2(e[0] / e[1]);
 }
 
+// Advances to `t_end` through the MLS times k dmls as a run does (Simulation::run): stop there,
+// re-initialise the density (10), restart.
+void advance_with_mls(Integrator& in, RightHandSide& f, double t_end, double dmls) {
+  std::vector<double> y;
+  for (const Stop& s : stop_schedule({t_end}, dmls, in.time())) {
+    in.advance_to(s.t);
+    if (!s.mls) continue;
+    y.assign(in.state(), in.state() + f.state_size());
+    f.reinitialise_density(y.data());
+    in.restart(y.data());
+  }
+}
+
+// The same orders with the full model's MLS at fixed times (issue 17): with MLS every K
+// steps the model changed with the step and no method converged (docs/integrators.md). The
+// MLS interval is a multiple of every step, as the issue asks.
+double observed_order_with_mls(
+    const std::function<std::unique_ptr<Integrator>(Drop&, double dt)>& make, int n_coarse) {
+  Drop d({"physics.mls=true"});
+  const double dmls = kT / std::min(4, n_coarse);
+  ErkOptions o;
+  o.table = "VERNER_8_5_6";
+  o.dt_fixed = kT / 2000;  // 500 steps per MLS interval
+  ArkodeErk ref(d.problem(), d.y0.data(), 0.0, o);
+  advance_with_mls(ref, *d.f, kT, dmls);
+  const std::vector<double> r(ref.state(), ref.state() + d.y0.size());
+  double e[2];
+  for (int k = 0; k < 2; ++k) {
+    auto in = make(d, kT / (n_coarse << k));
+    advance_with_mls(*in, *d.f, kT, dmls);
+    e[k] = position_error(in->state(), r, d.layout.fluid.size(), d.scene.d0);
+  }
+  std::printf("  errors with MLS at fixed times %.3e %.3e\n", e[0], e[1]);
+  return std::log2(e[0] / e[1]);
+}
+
 }  // namespace
+
+TEST(Integrators, PredictorCorrectorIsSecondOrderWithMlsAtFixedTimes) {
+  const double p = observed_order_with_mls(
+      [](Drop& d, double dt) {
+        return std::make_unique<PredictorCorrector>(d.problem(), d.y0.data(), 0.0, dt);
+      },
+      8);
+  EXPECT_NEAR(p, 2.0, 0.2);
+}
 
 TEST(Integrators, PredictorCorrectorIsSecondOrder) {
   Drop d;
@@ -84,8 +129,9 @@ TEST(Integrators, PredictorCorrectorIsSecondOrder) {
 struct TableCase {
   const char* name;
   int order;
-  int n = 8;  // coarse step count: the pair (n, 2n) must sit between the asymptotic regime and
-              // the reference's error floor (~1e-13 d0)
+  int n = 8;      // coarse step count: the pair (n, 2n) must sit between the asymptotic regime and
+                  // the reference's error floor (~1e-13 d0)
+  int n_mls = 0;  // the same with MLS at fixed times, where it differs (0: n)
 };
 
 class ErkOrder : public ::testing::TestWithParam<TableCase> {};
@@ -108,10 +154,27 @@ TEST_P(ErkOrder, FixedStepConvergesAtDesignOrder) {
   EXPECT_GT(p, tc.order == 8 ? 7.0 : tc.order - 0.3);
 }
 
+TEST_P(ErkOrder, FixedStepConvergesAtDesignOrderWithMlsAtFixedTimes) {
+  const auto tc = GetParam();
+  ErkOptions o;
+  o.table = tc.name;
+  const double p = observed_order_with_mls(
+      [&](Drop& d, double dt) {
+        o.dt_fixed = dt;
+        return std::make_unique<ArkodeErk>(d.problem(), d.y0.data(), 0.0, o);
+      },
+      tc.n_mls > 0 ? tc.n_mls : tc.n);
+  std::printf("%s with MLS at fixed times: observed order %.2f (design %d)\n", tc.name, p,
+              tc.order);
+  // As without MLS (above). Zonneveld 5(3)4 reads 3.66 at (8, 16) steps, still short of its
+  // asymptote (3.79 there without MLS): measured at (16, 32).
+  EXPECT_GT(p, tc.order == 8 ? 7.0 : tc.order - 0.3);
+}
+
 INSTANTIATE_TEST_SUITE_P(
     Tables, ErkOrder,
     ::testing::Values(TableCase{"HEUN_EULER_2_1_2", 2}, TableCase{"BOGACKI_SHAMPINE_4_2_3", 3},
-                      TableCase{"ARK324L2SA_ERK_4_2_3", 3}, TableCase{"ZONNEVELD_5_3_4", 4},
+                      TableCase{"ARK324L2SA_ERK_4_2_3", 3}, TableCase{"ZONNEVELD_5_3_4", 4, 8, 16},
                       TableCase{"ARK436L2SA_ERK_6_3_4", 4}, TableCase{"SAYFY_ABURUB_6_3_4", 4, 16},
                       TableCase{"ARK437L2SA_ERK_7_3_4", 4}, TableCase{"CASH_KARP_6_4_5", 5},
                       TableCase{"FEHLBERG_6_4_5", 5}, TableCase{"DORMAND_PRINCE_7_4_5", 5},
@@ -243,4 +306,27 @@ TEST(Integrators, StepHookFiresOnEveryAcceptedStep) {
     EXPECT_EQ(edits, in->stats().steps / 3) << method;
     EXPECT_DOUBLE_EQ(in->time(), kT) << method;
   }
+}
+
+// The stops of a run with MLS at fixed times: merged with the output times where they meet,
+// even an ulp apart (3 x 0.1 is 0.30000000000000004), never a stop at the end for MLS alone,
+// and a resume from a frame at an MLS time applies that MLS first.
+TEST(Integrators, StopScheduleMergesOutputAndMlsTimes) {
+  const auto stops = stop_schedule({0.3, 0.6}, 0.1, 0.0);
+  ASSERT_EQ(stops.size(), 6u);
+  const double t[] = {0.1, 0.2, 0.3, 0.4, 0.5, 0.6};
+  const bool out[] = {false, false, true, false, false, true};
+  const bool mls[] = {true, true, true, true, true, false};
+  for (std::size_t k = 0; k < stops.size(); ++k) {
+    EXPECT_NEAR(stops[k].t, t[k], 1e-15) << k;
+    EXPECT_EQ(stops[k].output, out[k]) << k;
+    EXPECT_EQ(stops[k].mls, mls[k]) << k;
+  }
+  EXPECT_EQ(stops[2].t, 0.3);  // the user's output time, not 3 x 0.1
+  const auto resumed = stop_schedule({0.3, 0.6}, 0.1, 0.3);
+  ASSERT_EQ(resumed.size(), 4u);
+  EXPECT_EQ(resumed[0].t, 0.3);
+  EXPECT_TRUE(resumed[0].mls);
+  EXPECT_FALSE(resumed[0].output);
+  EXPECT_TRUE(stop_schedule({0.3}, 0.0, 0.0)[0].output);  // no MLS: the outputs alone
 }

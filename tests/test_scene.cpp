@@ -267,3 +267,23 @@ TEST(Scene, WallVelocities) {
             "--set[1]:1: domain.bottom_velocity: a wall slides along itself: the normal component "
             "must be 0");
 }
+
+// MLS at fixed times (issue 17): its key's checks.
+TEST(Scene, MlsIntervalInput) {
+  const std::string phys = kBase + "[physics]\n";  // line 19
+  EXPECT_EQ(error_of(phys + "mls_every = 10\nmls_interval = 1e-4\n"),
+            "t.toml:21: physics.mls_interval: give either physics.mls_every (line 20, steps) or "
+            "physics.mls_interval (line 21, seconds), not both");
+  EXPECT_EQ(error_of(phys + "mls_interval = 0.0\n"),
+            "t.toml:20: physics.mls_interval: must be a positive number, got 0");
+  EXPECT_EQ(error_of(phys + "mls_interval = nan\n"),
+            "t.toml:20: physics.mls_interval: must be a positive number, got nan");
+  EXPECT_EQ(error_of(phys + "mls = false\nmls_interval = 1e-4\n"),
+            "t.toml:21: physics.mls_interval: not used by physics.mls = false");
+  EXPECT_EQ(error_of(phys + "mls_interval = 1e-4\n",
+                     {"integrator.method=arkode-erk", "integrator.mls_mode=reset"}),
+            "--set[2]:1: integrator.mls_mode: not used by physics.mls_interval (MLS at fixed "
+            "times restarts every method)");
+  EXPECT_DOUBLE_EQ(load_scene_text(phys + "mls_interval = 1e-4\n", "t.toml").physics.mls_interval,
+                   1e-4);
+}

@@ -385,3 +385,18 @@ TEST(Validation, TaylorGreenVortexDecaysAtTheViscousRate) {
     sxy += (t[k] - mt) * (log_ke[k] - ml), sxx += (t[k] - mt) * (t[k] - mt);
   EXPECT_NEAR(-sxy / sxx / rate, 1.0, 0.02);
 }
+
+// MLS at fixed times runs with every method: applied at t = 50, 100 and 150 us (not at the
+// end), whatever the method's steps.
+TEST(Validation, DropImpactWithMlsAtFixedTimes) {
+  for (const std::string method : {"pc", "arkode-erk", "cvode-adams"}) {
+    const auto c =
+        run_case("paper_case2_coarse", {"integrator.method=" + method, "physics.mls_interval=5e-5",
+                                        "output.end_time=2e-4", "output.interval=1e-4"});
+    EXPECT_EQ(c.result.status, "finished") << method << ": " << c.result.message;
+    EXPECT_EQ(c.result.mls_applications, 3) << method;
+    ASSERT_EQ(c.frames.size(), 3u) << method;
+    EXPECT_EQ(c.frames[1].time, 1e-4) << method;
+    expect_no_wall_crossing(c);
+  }
+}

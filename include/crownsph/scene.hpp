@@ -56,7 +56,10 @@ struct DomainSpec {
 struct PhysicsSpec {
   bool pressure = true, viscosity = true, artificial_viscosity = true, surface_tension = true,
        gravity = true, xsph = true, mls = true;
-  int mls_every = 20;  // steps between MLS re-initialisations (10)
+  int mls_every = 20;  // steps between MLS re-initialisations (10): the paper's recipe
+  // > 0: MLS at the fixed times t_k = k mls_interval [s] instead, where every integrator stops
+  // and restarts: the solution then depends on time and state only (docs/model.md).
+  double mls_interval = 0.0;
   // Wall particles take the (possibly negative) pressure of section 3 (MODEL.md: yes). False
   // clamps it at zero, so that a wall never pulls fluid under tension into itself.
   bool wall_tension = true;

@@ -65,6 +65,18 @@ class Simulation {
   std::unique_ptr<RightHandSide> rhs_;
 };
 
+// Where a run stops its integrator: output times (a frame) and MLS times t_k = k interval (the
+// MLS re-initialisation, then a restart), merged where they lie within 1e-9 interval of each
+// other so that no zero-length or denormal step is taken. Only stops after `after` (the start
+// or resume time), except an MLS time at `after` itself: a frame written there holds the state
+// before its MLS, so a resume from it applies that MLS first. MLS times stop short of the end.
+struct Stop {
+  double t;
+  bool output, mls;
+};
+std::vector<Stop> stop_schedule(const std::vector<double>& outputs, double mls_interval,
+                                double after);
+
 // Throws InputError when the scene names an integrator setting that does not exist (an
 // unknown ARKODE table).
 void check_integrator_choice(const Scene& scene);

@@ -156,6 +156,11 @@ int ArkodeErk::post_step(double t, N_Vector y) {
   });
 }
 
+void ArkodeErk::restart(const double* y) {
+  std::copy(y, y + pb_.size, y_.data());
+  check(ERKStepReset(mem_, t_, y_.get()), "ERKStepReset");
+}
+
 void ArkodeErk::advance_to(double t_stop) {
   if (t_stop <= t_) return;
   check(ERKStepSetStopTime(mem_, t_stop), "ERKStepSetStopTime");

@@ -47,6 +47,15 @@ int CvodeAdams::rhs(double t, N_Vector y, N_Vector ydot) {
   });
 }
 
+void CvodeAdams::restart(const double* y) {
+  std::copy(y, y + pb_.size, y_.data());
+  long nef = 0;  // CVodeReInit zeroes CVODE's counters: keep the failures counted so far
+  check(CVodeGetNumErrTestFails(mem_, &nef), "CVodeGetNumErrTestFails");
+  nef_offset_ += nef;
+  check(CVodeReInit(mem_, t_, y_.get()), "CVodeReInit");
+  ++restarts_;
+}
+
 void CvodeAdams::advance_to(double t_stop) {
   if (t_stop <= t_) return;
   check(CVodeSetStopTime(mem_, t_stop), "CVodeSetStopTime");

@@ -2,6 +2,7 @@
 
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -118,7 +119,8 @@ class RunInProgress {
         out_(out),
         t_start_(t_start),
         make_frame_(make_frame),
-        mls_every_(scene.physics.mls ? scene.physics.mls_every : 0) {}
+        mls_every_(scene.physics.mls && !(scene.physics.mls_interval > 0) ? scene.physics.mls_every
+                                                                          : 0) {}
 
   // OdeProblem::after_step: the hooks in order; true if MLS edited the state.
   bool after_step(double t, double* y, long step) {
@@ -240,6 +242,29 @@ void stopped(RunResult& r, const std::string& status, const std::string& message
 
 }  // namespace
 
+std::vector<Stop> stop_schedule(const std::vector<double>& outputs, double dmls, double after) {
+  std::vector<Stop> stops;
+  const double end = outputs.empty() ? after : outputs.back();
+  for (double t : outputs)
+    if (t > after * (1 + 1e-12)) stops.push_back({t, true, false});
+  if (dmls > 0) {
+    const double tol = 1e-9 * dmls;
+    const long k0 = std::max(1L, static_cast<long>(std::ceil((after - tol) / dmls)));
+    for (long k = k0;; ++k) {
+      const double t = static_cast<double>(k) * dmls;
+      if (t >= end - tol) break;
+      auto same = std::find_if(stops.begin(), stops.end(),
+                               [&](const Stop& s) { return std::abs(s.t - t) <= tol; });
+      if (same != stops.end())
+        same->mls = true;  // an output time: the user's time, both actions
+      else
+        stops.push_back({std::abs(t - after) <= tol ? after : t, false, true});  // no sliver
+    }
+    std::sort(stops.begin(), stops.end(), [](const Stop& a, const Stop& b) { return a.t < b.t; });
+  }
+  return stops;
+}
+
 void Simulation::open_output(OutputWriter& out) const {
   out.attribute("d0 [m]", layout_.d0);
   out.attribute("h [m]", layout_.h);
@@ -296,13 +321,21 @@ RunResult Simulation::run(const RunOptions& opt) {
   pb.after_step = [&run](double t, double* y, long step) { return run.after_step(t, y, step); };
 
   auto integrator = make_integrator(scene_, pb, y0.data(), start);
+  const double mls_interval = scene_.physics.mls ? scene_.physics.mls_interval : 0.0;
   try {
     if (!resume) run.frame(y0.data(), 0.0, 0, 0.0);
-    for (double t_out : scene_.output.times) {
-      if (t_out <= start.t * (1 + 1e-12)) continue;  // written before the resume point
-      integrator->advance_to(t_out);
-      run.frame(integrator->state(), integrator->time(), integrator->stats().steps,
-                integrator->stats().last_dt);
+    std::vector<double> y;
+    for (const Stop& stop : stop_schedule(scene_.output.times, mls_interval, start.t)) {
+      integrator->advance_to(stop.t);
+      if (stop.output)  // before the MLS of the same time (docs/model.md)
+        run.frame(integrator->state(), integrator->time(), integrator->stats().steps,
+                  integrator->stats().last_dt);
+      if (stop.mls) {  // MLS (10) at a fixed time, and every method starts afresh
+        y.assign(integrator->state(), integrator->state() + pb.size);
+        rhs_->reinitialise_density(y.data());
+        integrator->restart(y.data());
+        ++result.mls_applications;
+      }
     }
     result.status = "finished";
   } catch (const Interrupted& i) {

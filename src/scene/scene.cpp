@@ -248,6 +248,15 @@ void read_physics(TableReader& t, Scene& s) {
   p.mls = t.boolean("mls", p.mls);
   p.mls_every = t.integer("mls_every", p.mls_every);
   if (p.mls_every < 1) t.fail("mls_every", "must be >= 1");
+  if (t.has("mls_interval")) {
+    if (t.has("mls_every"))
+      t.fail("mls_interval",
+             "give either physics.mls_every (line " + std::to_string(t.line_of("mls_every")) +
+                 ", steps) or physics.mls_interval (line " +
+                 std::to_string(t.line_of("mls_interval")) + ", seconds), not both");
+    p.mls_interval = t.number("mls_interval");
+    positive(t, "mls_interval", p.mls_interval);
+  }
   p.wall_tension = t.boolean("wall_tension", p.wall_tension);
   const std::string dev = t.string("deviatoric", "paper");
   one_of(t, "deviatoric", dev, {"paper", "2d"});
@@ -416,6 +425,9 @@ void check_unused_integrator_keys(Scene& s, TableReader& t) {
       unused(t, u.key, false, t, "stability_limit", "integrator.stability_limit = false");
     }
   }
+  if (erk && s.physics.mls_interval > 0)  // no hook edits the state: no mode to choose
+    unused(t, "mls_mode", false, t, "method",
+           "physics.mls_interval (MLS at fixed times restarts every method)");
 }
 
 void check_unused_physics_keys(Scene& s, TableReader& t) {
@@ -428,6 +440,7 @@ void check_unused_physics_keys(Scene& s, TableReader& t) {
            "physics.artificial_viscosity = false");
   unused(t, "xsph_epsilon", p.xsph, t, "xsph", "physics.xsph = false");
   unused(t, "mls_every", p.mls, t, "mls", "physics.mls = false");
+  unused(t, "mls_interval", p.mls, t, "mls", "physics.mls = false");
   for (const char* k : {"surface_form", "surface_delta", "normal_threshold", "curvature_smoothing"})
     unused(t, k, tension, t, "surface_tension",
            p.surface_tension ? "surface tension with fluid.sigma = 0"

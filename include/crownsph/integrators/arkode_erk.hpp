@@ -37,6 +37,7 @@ class ArkodeErk final : public Integrator {
   void advance_to(double t_stop) override;
   double time() const override { return t_; }
   const double* state() const override { return y_.data(); }
+  void restart(const double* y) override;
 
   // Callbacks (public for the C trampolines).
   int rhs(double t, N_Vector y, N_Vector ydot);
@@ -51,7 +52,7 @@ class ArkodeErk final : public Integrator {
   sun::Vector y_, atol_;
   void* mem_ = nullptr;
   double t_, t_last_step_;
-  long logged_failures_ = 0;  // error-test failures already reported to the step log
+  long logged_failures_ = 0;       // error-test failures already reported to the step log
   bool fresh_evaluation_ = false;  // the post-processing function is set in reset mode too
   sun::ParkedError parked_;
 };

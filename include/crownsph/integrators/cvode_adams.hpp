@@ -23,6 +23,7 @@ class CvodeAdams final : public Integrator {
   void advance_to(double t_stop) override;
   double time() const override { return t_; }
   const double* state() const override { return y_.data(); }
+  void restart(const double* y) override;
   long restarts() const { return restarts_; }
 
   int rhs(double t, N_Vector y, N_Vector ydot);
@@ -36,7 +37,7 @@ class CvodeAdams final : public Integrator {
   _generic_SUNNonlinearSolver* nls_ = nullptr;
   double t_;
   long restarts_ = 0;
-  long nef_offset_ = 0;  // error-test failures before the last CVodeReInit
+  long nef_offset_ = 0;       // error-test failures before the last CVodeReInit
   long logged_failures_ = 0;  // error-test failures already reported to the step log
   sun::ParkedError parked_;
 };

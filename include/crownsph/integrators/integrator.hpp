@@ -60,6 +60,9 @@ class Integrator {
   virtual void advance_to(double t_stop) = 0;
   virtual double time() const = 0;
   virtual const double* state() const = 0;
+  // Replaces the state at the current time by `y` (the MLS re-initialisation at a fixed time)
+  // and starts afresh from it: no history of the old state is used (ERKStepReset, CVodeReInit).
+  virtual void restart(const double* y) = 0;
   const IntegratorStats& stats() const { return stats_; }
   // Continue the step count of a resumed run (the integrator's own start is set at construction).
   void continue_count(long steps) { stats_.steps = steps; }

@@ -17,6 +17,7 @@ class PredictorCorrector final : public Integrator {
   void advance_to(double t_stop) override;
   double time() const override { return t_; }
   const double* state() const override { return y_.data(); }
+  void restart(const double* y) override { std::copy(y, y + pb_.size, y_.begin()); }
 
  private:
   OdeProblem pb_;
