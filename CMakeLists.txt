@@ -67,6 +67,7 @@ add_library(crownsph_lib
   src/terms/velocity_gradient.cpp
   src/terms/forces.cpp
   src/terms/mls.cpp
+  src/terms/density_diffusion.cpp
   src/rhs/rhs.cpp
   src/rhs/semidiscretisation.cpp
   src/parallel/thread_governor.cpp

@@ -115,6 +115,22 @@ TEST(Integrators, PredictorCorrectorIsSecondOrderWithMlsAtFixedTimes) {
   EXPECT_NEAR(p, 2.0, 0.2);
 }
 
+// delta-SPH is continuous in the state: the model stays an ODE and pc keeps its order. Antuono's
+// form: molteni's sum plus the renormalised gradients, and molteni's alone at the free surface,
+// where the renormalisation fails (measured 1.85: errors 7.75e-5, 2.15e-5).
+TEST(Integrators, PredictorCorrectorIsSecondOrderWithDensityDiffusion) {
+  for (const char* form : {"antuono"}) {
+    Drop d({std::string("physics.density_diffusion=") + form});
+    const auto ref = reference(d);
+    const double p = observed_order(
+        [&](double dt) {
+          return std::make_unique<PredictorCorrector>(d.problem(), d.y0.data(), 0.0, dt);
+        },
+        d, ref, 8);
+    EXPECT_NEAR(p, 2.0, 0.2) << form;
+  }
+}
+
 TEST(Integrators, PredictorCorrectorIsSecondOrder) {
   Drop d;
   const auto ref = reference(d);

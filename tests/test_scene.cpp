@@ -287,3 +287,23 @@ TEST(Scene, MlsIntervalInput) {
   EXPECT_DOUBLE_EQ(load_scene_text(phys + "mls_interval = 1e-4\n", "t.toml").physics.mls_interval,
                    1e-4);
 }
+
+// delta-SPH's keys (issue 17).
+TEST(Scene, DensityDiffusionInput) {
+  const std::string phys = kBase + "[physics]\n";  // line 19
+  EXPECT_EQ(error_of(phys + "density_diffusion = \"fast\"\n"),
+            "t.toml:20: physics.density_diffusion: 'fast' is not one of: none, molteni, antuono, "
+            "fourtakas");
+  EXPECT_EQ(error_of(phys + "density_diffusion = \"molteni\"\ndelta = 1.5\n"),
+            "t.toml:21: physics.delta: must lie in [0, 1], got 1.5");
+  EXPECT_EQ(error_of(phys + "density_diffusion = \"molteni\"\ndelta = nan\n"),
+            "t.toml:21: physics.delta: must lie in [0, 1], got nan");
+  EXPECT_EQ(error_of(phys + "density_diffusion = \"molteni\"\nmls = true\n"),
+            "t.toml:21: physics.mls: density_diffusion replaces the MLS re-initialisation: not "
+            "both");
+  EXPECT_EQ(error_of(phys + "delta = 0.2\n"),
+            "t.toml:20: physics.delta: not used by physics.density_diffusion = \"none\"");
+  const Scene s = load_scene_text(phys + "density_diffusion = \"fourtakas\"\n", "t.toml");
+  EXPECT_FALSE(s.physics.mls);  // delta-SPH turns MLS off
+  EXPECT_DOUBLE_EQ(s.physics.delta, 0.1);
+}

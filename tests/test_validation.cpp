@@ -8,6 +8,8 @@
 #include <numeric>
 #include <vector>
 
+#include "crownsph/layout.hpp"
+#include "crownsph/rhs.hpp"
 #include "run_case.hpp"
 
 using namespace crownsph;
@@ -399,4 +401,46 @@ TEST(Validation, DropImpactWithMlsAtFixedTimes) {
     EXPECT_EQ(c.frames[1].time, 1e-4) << method;
     expect_no_wall_crossing(c);
   }
+}
+
+// delta-SPH at the hydrostatic tank's initial state (issue 17), where the density is exactly
+// hydrostatic: fourtakas' form, which subtracts the hydrostatic difference of (1), adds nothing
+// to drho/dt (to rounding), molteni's adds a spurious rate where the support is cut by a wall
+// or the surface, the drift known under gravity. Over 1 s at d0 = H/40 the pressure stays
+// within 0.36 % RMS with fourtakas, 1.43 % with molteni, 0.72 % antuono, 0.63 % with MLS
+// (docs/validation.md; `compare/validation.py`).
+TEST(Validation, DensityDiffusionAtHydrostaticRest) {
+  auto drho = [](const std::string& form) {
+    const Scene s = load_scene(case_path("hydrostatic_tank"),
+                               {"resolution.d0=0.01", "physics.density_diffusion=" + form});
+    const Layout L = make_layout(s);
+    RightHandSide f(model_params(s, L), L);
+    std::vector<double> y(f.state_size()), yd(y.size());
+    pack_initial_state(L.fluid, y.data());
+    f.evaluate(0, y.data(), yd.data());
+    const std::size_t n = L.fluid.size();
+    return std::vector<double>(yd.begin() + 4 * static_cast<long>(n), yd.end());
+  };
+  const auto none = drho("none"), fourtakas = drho("fourtakas"), molteni = drho("molteni");
+  double df = 0, dm = 0, scale = 0;
+  for (std::size_t i = 0; i < none.size(); ++i) {
+    df = std::max(df, std::abs(fourtakas[i] - none[i]));
+    dm = std::max(dm, std::abs(molteni[i] - none[i]));
+    scale = std::max(scale, std::abs(molteni[i] - none[i]));
+  }
+  std::printf("largest added drho/dt: fourtakas %.3e, molteni %.3e kg/m^3/s\n", df, dm);
+  ASSERT_GT(scale, 0.0);
+  EXPECT_LT(df, 1e-9 * dm);  // rounding of the hydrostatic difference only
+  EXPECT_GT(dm, 1e-3);       // molteni's drift source at the walls [kg/m^3/s]
+}
+
+// Every delta-SPH form runs the coarse impact with every method (issue 17's done-when).
+TEST(Validation, DropImpactWithDensityDiffusion) {
+  for (const std::string form : {"molteni", "antuono", "fourtakas"})
+    for (const std::string method : {"pc", "arkode-erk", "cvode-adams"}) {
+      const auto c = run_case("paper_case2_coarse",
+                              {"integrator.method=" + method, "physics.density_diffusion=" + form,
+                               "output.end_time=5e-5", "output.interval=5e-5"});
+      EXPECT_EQ(c.result.status, "finished") << form << ", " << method << ": " << c.result.message;
+    }
 }

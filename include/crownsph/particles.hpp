@@ -12,23 +12,27 @@ struct ParticleArrays {
   std::size_t nf = 0, nw = 0, ng = 0;
   std::vector<double> x, y, u, v, rho, p, m, vol;  // vol = m / rho
   std::vector<Kind> kind;
-  std::vector<double> colour;               // smoothed colour a^ (surface tension)
-  std::vector<double> sxx, sxy, syy;        // surface stress phi (7)
-  std::vector<double> nx, ny, nmag, kappa;  // unit normal, scaled |n|, curvature (csf form)
-  std::vector<double> kappa_prev;           // curvature before a smoothing pass (csf form)
-  std::vector<double> txx, txy, tyy;        // viscous stress tau = 2 mu eps
-  std::vector<double> inv_rho2, p_rho2;     // 1 / rho^2 and p / rho^2, per particle for (8)
+  std::vector<double> colour;                   // smoothed colour a^ (surface tension)
+  std::vector<double> sxx, sxy, syy;            // surface stress phi (7)
+  std::vector<double> nx, ny, nmag, kappa;      // unit normal, scaled |n|, curvature (csf form)
+  std::vector<double> kappa_prev;               // curvature before a smoothing pass (csf form)
+  std::vector<double> txx, txy, tyy;            // viscous stress tau = 2 mu eps
+  std::vector<double> inv_rho2, p_rho2;         // 1 / rho^2 and p / rho^2, per particle for (8)
+  std::vector<double> drho_x, drho_y, drho_ok;  // renormalised grad rho, and 1 where it exists
   std::size_t size() const { return nf + nw + ng; }
   std::size_t targets() const { return nf + nw; }  // particles that own a neighbour list
   // Room for n particles in every array (new entries zero, Kind::Fluid).
   void resize(std::size_t n) {
     for (auto* a :
-         {&x,   &y,   &u,   &v,   &rho, &p,  &m,    &vol,   &colour,   &sxx,    &sxy,
-          &syy, &txx, &txy, &tyy, &nx,  &ny, &nmag, &kappa, &inv_rho2, &p_rho2, &kappa_prev})
+         {&x,     &y,        &u,      &v,          &rho,    &p,      &m,      &vol, &colour,
+          &sxx,   &sxy,      &syy,    &txx,        &txy,    &tyy,    &nx,     &ny,  &nmag,
+          &kappa, &inv_rho2, &p_rho2, &kappa_prev, &drho_x, &drho_y, &drho_ok})
       a->resize(n, 0.0);
     kind.resize(n, Kind::Fluid);
   }
 };
+
+enum class DensityDiffusion { None, Molteni, Antuono, Fourtakas };
 
 // The physical constants and switches the terms need (from the Scene).
 struct ModelParams {
@@ -42,6 +46,8 @@ struct ModelParams {
   bool surface_csf;        // curvature form instead of the stress form (7)
   bool viscous_laplacian;  // Morris 1997's Laplacian instead of the stress form (9)
   bool wall_tension;       // wall particles may take negative pressure (MODEL.md: yes)
+  DensityDiffusion density_diffusion = DensityDiffusion::None;  // delta-SPH, issue 17
+  double delta = 0.1;
   double p_of_rho(double rho) const { return c * c * (rho - rho0); }  // (1)
   double rho_of_p(double p) const { return rho0 + p / (c * c); }      // inverse of (1)
 };

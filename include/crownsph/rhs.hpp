@@ -70,6 +70,9 @@ class RightHandSide {
   const ForceInfo& last_info() const { return info_; }
   const ModelParams& params() const { return mp_; }
   long evaluations() const { return evaluations_; }
+  // antuono's delta-SPH: fluid particles that had no renormalised density gradient (molteni's
+  // form instead), summed over the evaluations.
+  long diffusion_fallbacks() const { return diffusion_fallbacks_; }
   // How often the candidate lists were rebuilt (at most once per evaluation or MLS pass).
   long rebuilds() const { return rebuilds_; }
   // The next evaluation rebuilds the candidate lists, as if particles had moved (benchmarks).
@@ -85,7 +88,11 @@ class RightHandSide {
   // the only pass that uses them, filters its candidates on the fly).
   void prepare(const double* y, bool fluid_lists);
   void fit_scratch();
-  bool can_fuse() const { return !mp_.surface_tension && !mp_.viscosity; }
+  // Only the force pass reads the fluid's lists (the other passes that do are off).
+  bool can_fuse() const {
+    return !mp_.surface_tension && !mp_.viscosity &&
+           mp_.density_diffusion == DensityDiffusion::None;
+  }
   void load(const double* y);
   void wrap_periodic(const double* y);
   bool lists_valid() const;
@@ -116,6 +123,7 @@ class RightHandSide {
   ForceInfo info_;
   PassStats stats_;
   long evaluations_ = 0;
+  long diffusion_fallbacks_ = 0;
 };
 
 // Packs the initial fluid state into y (size 5 nf).

@@ -60,6 +60,10 @@ struct PhysicsSpec {
   // > 0: MLS at the fixed times t_k = k mls_interval [s] instead, where every integrator stops
   // and restarts: the solution then depends on time and state only (docs/model.md).
   double mls_interval = 0.0;
+  // delta-SPH density diffusion in (4): "none" | "molteni" | "antuono" | "fourtakas", with its
+  // coefficient delta. It replaces MLS: with it, physics.mls defaults to false.
+  std::string density_diffusion = "none";
+  double delta = 0.1;
   // Wall particles take the (possibly negative) pressure of section 3 (MODEL.md: yes). False
   // clamps it at zero, so that a wall never pulls fluid under tension into itself.
   bool wall_tension = true;

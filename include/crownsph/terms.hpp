@@ -39,6 +39,14 @@ void viscous_stress_pass(ParticleArrays& P, const NeighbourList& nl, const Model
 void viscous_laplacian_pass(const ParticleArrays& P, const NeighbourList& nl, const ModelParams& mp,
                             double* ydot);
 
+// delta-SPH (density_diffusion.cpp): the renormalised density gradient of every fluid particle
+// (antuono's form needs it), and how many fell back to no gradient (an ill-conditioned
+// renormalisation matrix: free surface, filament).
+std::size_t density_gradient_pass(ParticleArrays& P, const NeighbourList& nl);
+// Adds the density diffusion term of mp.density_diffusion to drho/dt in ydot.
+void density_diffusion_pass(const ParticleArrays& P, const NeighbourList& nl, const ModelParams& mp,
+                            double* ydot);
+
 // Of one evaluation: what the step-size bounds need.
 struct ForceInfo {
   double max_phi = 0.0;    // max over approaching pairs of |phi_ij| (6) [m/s]

@@ -65,7 +65,12 @@ ModelParams model_params(const Scene& s, const Layout& L) {
           ph.mls,
           ph.surface_form == "csf",
           ph.viscous_form == "morris",
-          ph.wall_tension};
+          ph.wall_tension,
+          ph.density_diffusion == "molteni"     ? DensityDiffusion::Molteni
+          : ph.density_diffusion == "antuono"   ? DensityDiffusion::Antuono
+          : ph.density_diffusion == "fourtakas" ? DensityDiffusion::Fourtakas
+                                                : DensityDiffusion::None,
+          ph.delta};
 }
 
 void pack_initial_state(const FluidSet& f, double* y) {
@@ -257,6 +262,14 @@ void RightHandSide::evaluate(double /*t*/, const double* y, double* ydot) {
     pairs_ = nl_.pairs();
   }
   if (mp_.viscosity && mp_.viscous_laplacian) viscous_laplacian_pass(P_, nl_, mp_, ydot);
+  if (mp_.density_diffusion != DensityDiffusion::None) {
+    if (mp_.density_diffusion == DensityDiffusion::Antuono) {
+      diffusion_fallbacks_ += static_cast<long>(density_gradient_pass(P_, nl_));
+      ghosts_.refresh(
+          P_, {{&P_.drho_x, Parity::Odd}, {&P_.drho_y, Parity::Even}, {&P_.drho_ok, Parity::Even}});
+    }
+    density_diffusion_pass(P_, nl_, mp_, ydot);
+  }
   ++evaluations_;
 }
 

@@ -245,7 +245,16 @@ void read_physics(TableReader& t, Scene& s) {
   p.surface_tension = t.boolean("surface_tension", p.surface_tension);
   p.gravity = t.boolean("gravity", p.gravity);
   p.xsph = t.boolean("xsph", p.xsph);
-  p.mls = t.boolean("mls", p.mls);
+  p.density_diffusion = t.string("density_diffusion", p.density_diffusion);
+  one_of(t, "density_diffusion", p.density_diffusion, {"none", "molteni", "antuono", "fourtakas"});
+  const bool diffusion = p.density_diffusion != "none";
+  // delta-SPH and MLS both correct the density; together they would model it twice, and MLS
+  // every K steps would break the ODE that delta-SPH keeps. So delta-SPH turns MLS off.
+  p.mls = t.boolean("mls", !diffusion);
+  if (diffusion && p.mls)
+    t.fail("mls", "density_diffusion replaces the MLS re-initialisation: not both");
+  p.delta = t.number("delta", p.delta);
+  if (!(p.delta >= 0 && p.delta <= 1)) t.fail("delta", "must lie in [0, 1], got " + fmt(p.delta));
   p.mls_every = t.integer("mls_every", p.mls_every);
   if (p.mls_every < 1) t.fail("mls_every", "must be >= 1");
   if (t.has("mls_interval")) {
@@ -441,6 +450,8 @@ void check_unused_physics_keys(Scene& s, TableReader& t) {
   unused(t, "xsph_epsilon", p.xsph, t, "xsph", "physics.xsph = false");
   unused(t, "mls_every", p.mls, t, "mls", "physics.mls = false");
   unused(t, "mls_interval", p.mls, t, "mls", "physics.mls = false");
+  unused(t, "delta", p.density_diffusion != "none", t, "density_diffusion",
+         "physics.density_diffusion = \"none\"");
   for (const char* k : {"surface_form", "surface_delta", "normal_threshold", "curvature_smoothing"})
     unused(t, k, tension, t, "surface_tension",
            p.surface_tension ? "surface tension with fluid.sigma = 0"
