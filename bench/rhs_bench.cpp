@@ -227,6 +227,13 @@ void register_all() {
   cases[2].run_from = 2.5e-4;  // 0.25 ms into the impact: the splash sheet forming
   cases[1].sets.push_back("resolution.d0=0.005");
   cases.push_back({"dam_break_d0.01_shuffled", "dam_break", kDamBreakLikeForLike, true});
+  // delta-SPH's cost on top of every term (issue 17): the same run with each form.
+  for (const char* form : {"molteni", "antuono", "fourtakas"})
+    cases.push_back({std::string("paper_case2_all_terms_") + form,
+                     "paper_case2",
+                     {std::string("physics.density_diffusion=") + form},
+                     false,
+                     2.5e-4});
   for (const auto& c : cases) {
     for (int threads : {1, 2}) {
       const std::string suffix = "/threads:" + std::to_string(threads);
