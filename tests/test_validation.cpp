@@ -444,3 +444,22 @@ TEST(Validation, DropImpactWithDensityDiffusion) {
       EXPECT_EQ(c.result.status, "finished") << form << ", " << method << ": " << c.result.message;
     }
 }
+
+// Issue 17: a hook that only reads the state costs no evaluation. With MLS off (or at fixed
+// times) ERK takes as many evaluations per step as its table has new stages, the FSAL stage
+// reused: Bogacki-Shampine 3, Dormand-Prince 6. With the post-processing function set, as for
+// MLS every K steps, ARKODE 6.4.1 evaluated f afresh after every step: 4 and 7 (measured: 401
+// and 702 evaluations for 100 steps, now 301 and 602).
+TEST(Validation, ReadOnlyHooksCostNoEvaluation) {
+  for (const auto& [table, stages] :
+       {std::pair<std::string, long>{"BOGACKI_SHAMPINE_4_2_3", 3}, {"DORMAND_PRINCE_7_4_5", 6}}) {
+    const auto c =
+        run_case("paper_case2_coarse",
+                 {"integrator.method=arkode-erk", "integrator.table=" + table, "integrator.dt=5e-7",
+                  "physics.mls=false", "output.end_time=5e-5", "output.interval=5e-5"});
+    ASSERT_EQ(c.result.status, "finished") << c.result.message;
+    const auto& st = c.result.stats;
+    EXPECT_EQ(st.steps, 100) << table;
+    EXPECT_LE(st.rhs_evals, stages * st.steps + 2) << table;  // + the first FSAL stage
+  }
+}

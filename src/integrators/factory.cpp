@@ -33,7 +33,13 @@ std::unique_ptr<Integrator> make_integrator(const Scene& s, OdeProblem problem, 
     o.dt_fixed = in.dt;
     o.controller = in.controller;
     o.stability_limit = in.stability_limit;
-    o.reset_mode = in.mls_mode == "reset";
+    // The post-processing function costs an evaluation per step (ARKODE 6.4.1 then evaluates f
+    // afresh instead of reusing the FSAL stage): it is set only where a hook edits the state
+    // (MLS every K steps in hook mode) or where the table's defect needs it. Otherwise the
+    // hooks, which only read the state, run between single steps (ARK_ONE_STEP), as in reset
+    // mode, whose restart then never happens.
+    const bool hook_edits = s.physics.mls && !(s.physics.mls_interval > 0);
+    o.reset_mode = in.mls_mode == "reset" || !hook_edits;
     o.initial_dt = start.dt;
     out = std::make_unique<ArkodeErk>(std::move(problem), y0, start.t, o);
   } else {
