@@ -28,6 +28,11 @@ struct GhostSpec {
   double x_min = 0, x_max = 0, y_min = 0, y_max = 0;  // the periodic box [m]
   double length_x() const { return x_max - x_min; }
   double length_y() const { return y_max - y_min; }
+  bool periodic(int axis) const { return axis == 0 ? periodic_x : periodic_y; }
+  double length(int axis) const { return axis == 0 ? length_x() : length_y(); }
+  // The image inside the periodic box of a coordinate on axis 0 (x) or 1 (y): in [min, max) on
+  // a periodic axis, unchanged on the others.
+  double wrap(int axis, double v) const;
 };
 
 class Ghosts {
@@ -47,11 +52,6 @@ class Ghosts {
   void refresh(ParticleArrays& P, std::initializer_list<Field> fields) const;
   // The state every pass reads: positions, velocity, density, pressure, volume.
   void refresh_state(ParticleArrays& P) const;
-
-  // The periodic image of a position inside the periodic box: x in [x_min, x_max) on a periodic
-  // axis; unchanged on the others.
-  double wrap_x(double x) const;
-  double wrap_y(double y) const;
 
  private:
   struct Transform {

@@ -85,18 +85,11 @@ void Ghosts::refresh_state(ParticleArrays& P) const {
               {&P.vol, Parity::Even}});
 }
 
-double Ghosts::wrap_x(double x) const {
-  if (!spec_.periodic_x) return x;
-  const double l = spec_.length_x();
-  const double w = x - l * std::floor((x - spec_.x_min) / l);
-  return w >= spec_.x_max ? w - l : w;  // rounding can land exactly on x_max
-}
-
-double Ghosts::wrap_y(double y) const {
-  if (!spec_.periodic_y) return y;
-  const double l = spec_.length_y();
-  const double w = y - l * std::floor((y - spec_.y_min) / l);
-  return w >= spec_.y_max ? w - l : w;
+double GhostSpec::wrap(int axis, double v) const {
+  if (!periodic(axis)) return v;
+  const double lo = axis == 0 ? x_min : y_min, hi = axis == 0 ? x_max : y_max, l = hi - lo;
+  const double w = v - l * std::floor((v - lo) / l);
+  return w >= hi ? w - l : w;  // rounding can land exactly on the upper side
 }
 
 }  // namespace crownsph

@@ -137,17 +137,15 @@ void RightHandSide::load(const double* y) {
 // the integrators see, never jumps.
 void RightHandSide::wrap_periodic(const double* y) {
   const GhostSpec& g = ghosts_.spec();
-  if (!g.periodic_x && !g.periodic_y) return;
-  for (std::size_t i = 0; i < nf_; ++i) {
-    if (g.periodic_x) {
-      shift_x_[i] += ghosts_.wrap_x(P_.x[i]) - P_.x[i];
-      shift_x_[i] = g.length_x() * std::round(shift_x_[i] / g.length_x());  // whole periods
-      P_.x[i] = y[i] + shift_x_[i];
-    }
-    if (g.periodic_y) {
-      shift_y_[i] += ghosts_.wrap_y(P_.y[i]) - P_.y[i];
-      shift_y_[i] = g.length_y() * std::round(shift_y_[i] / g.length_y());
-      P_.y[i] = y[nf_ + i] + shift_y_[i];
+  for (int axis = 0; axis < 2; ++axis) {
+    if (!g.periodic(axis)) continue;
+    std::vector<double>& pos = axis == 0 ? P_.x : P_.y;
+    std::vector<double>& shift = axis == 0 ? shift_x_ : shift_y_;
+    const double l = g.length(axis);
+    const double* ya = y + static_cast<std::size_t>(axis) * nf_;
+    for (std::size_t i = 0; i < nf_; ++i) {
+      shift[i] = l * std::round((shift[i] + g.wrap(axis, pos[i]) - pos[i]) / l);  // whole periods
+      pos[i] = ya[i] + shift[i];
     }
   }
 }

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
+#include <limits>
 #include <sstream>
 
 #include "crownsph/diagnostics.hpp"
@@ -62,9 +63,8 @@ Frame Simulation::make_frame(const double* y, double t, long step, double dt) {
   }
   f.x.assign(P.x.begin(), P.x.begin() + n);
   f.y.assign(P.y.begin(), P.y.begin() + n);
-  const Ghosts ghosts(layout_.ghosts);  // frames hold positions inside the periodic box
-  for (std::size_t i = 0; i < P.nf; ++i)
-    f.x[i] = ghosts.wrap_x(f.x[i]), f.y[i] = ghosts.wrap_y(f.y[i]);
+  const GhostSpec& g = layout_.ghosts;  // frames hold positions inside the periodic box
+  for (std::size_t i = 0; i < P.nf; ++i) f.x[i] = g.wrap(0, f.x[i]), f.y[i] = g.wrap(1, f.y[i]);
   f.u.assign(P.u.begin(), P.u.begin() + n);
   f.v.assign(P.v.begin(), P.v.begin() + n);
   f.rho.assign(P.rho.begin(), P.rho.begin() + n);
@@ -242,25 +242,24 @@ void stopped(RunResult& r, const std::string& status, const std::string& message
 
 }  // namespace
 
+// One pass over the sorted output times, the MLS times k dmls taken in order beside them.
 std::vector<Stop> stop_schedule(const std::vector<double>& outputs, double dmls, double after) {
   std::vector<Stop> stops;
   const double end = outputs.empty() ? after : outputs.back();
-  for (double t : outputs)
-    if (t > after * (1 + 1e-12)) stops.push_back({t, true, false});
-  if (dmls > 0) {
-    const double tol = 1e-9 * dmls;
-    const long k0 = std::max(1L, static_cast<long>(std::ceil((after - tol) / dmls)));
-    for (long k = k0;; ++k) {
-      const double t = static_cast<double>(k) * dmls;
-      if (t >= end - tol) break;
-      auto same = std::find_if(stops.begin(), stops.end(),
-                               [&](const Stop& s) { return std::abs(s.t - t) <= tol; });
-      if (same != stops.end())
-        same->mls = true;  // an output time: the user's time, both actions
-      else
-        stops.push_back({std::abs(t - after) <= tol ? after : t, false, true});  // no sliver
-    }
-    std::sort(stops.begin(), stops.end(), [](const Stop& a, const Stop& b) { return a.t < b.t; });
+  const double tol = 1e-9 * dmls;
+  long k = dmls > 0 ? std::max(1L, static_cast<long>(std::ceil((after - tol) / dmls))) : 0;
+  // The next MLS time before the end (infinity when none is left).
+  auto next_mls = [&] {
+    const double t = static_cast<double>(k) * dmls;
+    return dmls > 0 && t < end - tol ? t : std::numeric_limits<double>::infinity();
+  };
+  for (double t : outputs) {
+    if (!(t > after * (1 + 1e-12))) continue;  // written before the resume point
+    for (double m = next_mls(); m < t - tol; ++k, m = next_mls())
+      stops.push_back({std::abs(m - after) <= tol ? after : m, false, true});  // no sliver
+    const bool mls = std::abs(next_mls() - t) <= tol;  // an output time: the user's time
+    if (mls) ++k;
+    stops.push_back({t, true, mls});
   }
   return stops;
 }
