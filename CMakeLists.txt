@@ -63,10 +63,13 @@ add_library(crownsph_lib
   src/neighbours/cell_list.cpp
   src/walls/walls.cpp
   src/ghosts/ghosts.cpp
-  src/terms/colour.cpp
-  src/terms/velocity_gradient.cpp
+  src/terms/registry.cpp
   src/terms/forces.cpp
   src/terms/mls.cpp
+  src/terms/surface_tension.cpp
+  src/terms/viscosity.cpp
+  src/terms/artificial_viscosity.cpp
+  src/terms/xsph.cpp
   src/terms/density_diffusion.cpp
   src/rhs/rhs.cpp
   src/rhs/semidiscretisation.cpp

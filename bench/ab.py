@@ -54,7 +54,10 @@ def main():
                       flush=True)
     print("\nmedian over rounds [ns per fluid particle], and its ratio to #0's")
     for name in runs[tags[0]][0]:
-        for field in runs[tags[0]][0][name]:
+        # Passes that every binary reports (pass names may differ between versions).
+        fields = [f for f in runs[tags[0]][0][name]
+                  if all(f in x.get(name, {}) for t in tags for x in runs[t])]
+        for field in fields:
             med = [statistics.median(x[name][field] for x in runs[t]) for t in tags]
             cols = "  ".join(f"{t} {m:7.1f} ({m / med[0]:.3f})" for t, m in zip(tags, med))
             print(f"{name:40s} {field:11s} {cols}")

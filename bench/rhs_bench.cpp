@@ -75,7 +75,7 @@ std::shared_ptr<Setup> make(const std::string& name, std::vector<std::string> se
   s->scene = load_scene(std::string(CROWNSPH_SOURCE_DIR) + "/cases/" + name + ".toml", sets);
   s->layout = make_layout(s->scene);
   if (shuffled) shuffle_fluid(s->layout.fluid);
-  s->f = std::make_unique<RightHandSide>(model_params(s->scene, s->layout), s->layout);
+  s->f = std::make_unique<RightHandSide>(s->scene, s->layout);
   s->y.resize(s->f->state_size());
   s->yd.resize(s->f->state_size());
   pack_initial_state(s->layout.fluid, s->y.data());
@@ -115,9 +115,9 @@ void report(benchmark::State& st, const Setup& s, double seconds_per_iter) {
 void pass_counters(benchmark::State& st, const Setup& s, const PassStats& before, double evals) {
   const PassStats& after = s.f->stats();
   const double nf = static_cast<double>(s.layout.fluid.size());
-  for (int p = 0; p < kPassCount; ++p)
+  for (std::size_t p = 0; p < after.runs.size(); ++p)
     if (after.runs[p] > before.runs[p])
-      st.counters[std::string("ns/particle:") + kPassNames[p]] =
+      st.counters["ns/particle:" + after.names[p]] =
           1e9 * (after.seconds[p] - before.seconds[p]) / evals / nf;
 }
 
@@ -152,7 +152,7 @@ void bench_step(benchmark::State& st, const Case& c, int threads, std::string me
   omp_set_num_threads(threads);
   const double rss0 = resident_bytes();
   std::unique_ptr<Integrator> in;
-  const double dt = s->f->bounds(0.3, 0.25, 0.125, 0.25).min();
+  const double dt = s->f->bounds(IntegratorSpec{}).min();
   if (method == "pc") {
     in = std::make_unique<PredictorCorrector>(problem(*s), s->y.data(), 0.0, dt);
   } else if (method == "erk") {

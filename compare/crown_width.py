@@ -6,7 +6,6 @@ the geometric law sqrt(D U t) and Yarin & Weiss' R = D (2/(3H*))^(1/4) (tU/D - T
 usage: /usr/bin/python3 compare/crown_width.py RUN_DIR [--out FILE.png] [--tmin 0.5e-3]
 """
 import argparse
-import csv
 import json
 import os
 
@@ -17,6 +16,8 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from common import fit_sqrt
+from crownsph_io import diagnostics
+from paper import D, half_width_law
 
 
 def main():
@@ -26,14 +27,11 @@ def main():
     ap.add_argument("--tmin", type=float, default=0.5e-3, help="fit from this time on [s]")
     a = ap.parse_args()
     summary = json.load(open(os.path.join(a.run, "summary.json")))
-    D = 4.2e-3
     U = summary["derived"]["U [m/s]"]
     Hs = summary["derived"]["H_star"]
-    rows = [r for r in csv.DictReader(open(os.path.join(a.run, "diagnostics.csv"))) if r["crown_outer [m]"]]
-    t = np.array([float(r["t [s]"]) for r in rows])
-    half = np.array([float(r["crown_half_width [m]"]) for r in rows])
-    full = np.array([float(r["crown_full_width [m]"]) for r in rows])
-    m = t >= a.tmin
+    d = diagnostics(a.run)
+    t, half, full = d["t [s]"], d["crown_half_width [m]"], d["crown_full_width [m]"]
+    m = (t >= a.tmin) & np.isfinite(half)
     fig, ax = plt.subplots(figsize=(6, 4.2))
     for name, x, style in (("half-width", half, "o"), ("full width", full, "s")):
         c, t0, r = fit_sqrt(t[m], x[m])
@@ -44,7 +42,7 @@ def main():
         ax.plot(tt * 1e3, c * np.sqrt(tt - t0) * 1e3, "-", lw=1,
                 label=f"fit {c * np.sqrt(1e-3):.4f}(t - {t0 * 1e3:.2f})$^{{1/2}}$")
     tt = np.linspace(0.3e-3, t.max(), 200)
-    ax.plot(tt * 1e3, 0.0075 * np.sqrt(tt * 1e3 - 0.3) * 1e3, "k--", label="paper 0.0075(t - 0.3)$^{1/2}$")
+    ax.plot(tt * 1e3, half_width_law(tt) * 1e3, "k--", label="paper 0.0075(t - 0.3)$^{1/2}$")
     ax.plot(tt * 1e3, np.sqrt(D * U * tt) * 1e3, "k:", label=r"$\sqrt{DUt}$")
     T0 = 0.0
     yw = D * (2 / (3 * Hs)) ** 0.25 * np.sqrt(np.maximum(tt * U / D - T0, 0))

@@ -33,10 +33,8 @@ class Run:
         return bool(self.attrs.get("symmetry_plane", 0.0))
 
     def diagnostics(self):
-        """diagnostics.csv as a list of dicts, one per frame, keyed by the column names of
-        docs/running.md (with their units, e.g. "kinetic_energy [J/m]")."""
-        with open(os.path.join(self.dir, "diagnostics.csv")) as f:
-            return list(csv.DictReader(f))
+        """diagnostics.csv as columns (see `diagnostics`)."""
+        return diagnostics(self.dir)
 
     def frame(self, index=None, time=None):
         """A frame as a dict of arrays; by index, or the one nearest to `time` [s]."""
@@ -50,13 +48,41 @@ class Run:
         return out
 
 
+class Columns(dict):
+    """diagnostics.csv by column: name (as docs/running.md lists them, with units, e.g.
+    "kinetic_energy [J/m]") -> numpy array over the frames, NaN where a field is blank (crown
+    metrics before the crown rises); "droplet_sizes [particles]" -> a list of int arrays."""
+
+    def __missing__(self, key):
+        raise KeyError(f"diagnostics.csv has no column {key!r} (docs/running.md lists them; "
+                       f"this run has: {', '.join(self)})")
+
+
+def diagnostics(run_dir):
+    """The diagnostics.csv of a run folder, read by column name (the C++ writes it; the names
+    and units are the contract of docs/running.md)."""
+    with open(os.path.join(run_dir, "diagnostics.csv")) as f:
+        rows = list(csv.DictReader(f))
+    out = Columns()
+    for k in (rows[0] if rows else []):
+        if k == "droplet_sizes [particles]":
+            out[k] = [np.array(r[k].split(), dtype=int) for r in rows]
+        else:
+            out[k] = np.array([float(r[k]) if r[k] != "" else np.nan for r in rows])
+    return out
+
+
 def mirrored(frame, symmetric):
-    """The frame with its mirror image across x = 0 appended when the run used a symmetry plane."""
+    """The frame with its mirror image across x = 0 appended when the run used a symmetry plane.
+    Which fields change sign comes from the frame itself (its "mirror_odd" attribute)."""
     if not symmetric:
         return frame
+    if "mirror_odd" not in frame:
+        raise ValueError("this frame predates the mirror_odd attribute: rerun it with this crownsph")
+    odd = frame["mirror_odd"]
+    odd = (odd.decode() if isinstance(odd, bytes) else str(odd)).split()
     out = dict(frame)
-    for k in ("x", "u"):
-        out[k] = np.concatenate([frame[k], -frame[k]])
-    for k in ("y", "v", "rho", "p", "kind", "id"):
-        out[k] = np.concatenate([frame[k], frame[k]])
+    for k, v in frame.items():
+        if isinstance(v, np.ndarray) and v.ndim == 1 and len(v) == len(frame["x"]):
+            out[k] = np.concatenate([v, -v if k in odd else v])
     return out

@@ -83,7 +83,7 @@ class Study:
 
 
 def erk(table, rtol, extra=()):
-    return [f'integrator.method="arkode-erk"', f'integrator.table="{table}"', f"integrator.rtol={rtol}"] + list(extra)
+    return ['integrator.method="arkode-erk"', f'integrator.table="{table}"', f"integrator.rtol={rtol}"] + list(extra)
 
 
 def erk_alone(table, rtol):

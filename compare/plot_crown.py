@@ -4,7 +4,6 @@
 usage: /usr/bin/python3 compare/plot_crown.py RUN_DIR --time T [--out FILE.png]
 """
 import argparse
-import csv
 import os
 
 import matplotlib
@@ -24,24 +23,25 @@ def main():
     a = ap.parse_args()
     run = Run(a.run)
     fr = mirrored(run.frame(time=a.time), run.symmetric)
-    rows = list(csv.DictReader(open(os.path.join(a.run, "diagnostics.csv"))))
-    row = min(rows, key=lambda r: abs(float(r["t [s]"]) - fr["time"]))
+    d = run.diagnostics()
+    k = int(np.argmin(np.abs(d["t [s]"] - fr["time"])))
+    row = {name: col[k] for name, col in d.items()}
     film = float(run.attrs["film_top [m]"])
     mm = 1e3
     fluid = fr["kind"] == 0
     fig, ax = plt.subplots(figsize=(9, 4))
     ax.plot(fr["x"][fluid] * mm, fr["y"][fluid] * mm, ".", ms=1.5, color="tab:blue")
     ax.axhline(film * mm, color="0.5", ls=":", label="film level H")
-    if row["crown_outer [m]"]:
-        o, i = float(row["crown_outer [m]"]), float(row["crown_inner [m]"])
-        ht, cav = float(row["crown_height [m]"]), float(row["cavity_depth [m]"])
+    if np.isfinite(row["crown_outer [m]"]):
+        o, i = row["crown_outer [m]"], row["crown_inner [m]"]
+        ht, cav = row["crown_height [m]"], row["cavity_depth [m]"]
         for s in (1, -1):
             ax.axvline(s * o * mm, color="tab:red", label="outer" if s == 1 else None)
             ax.axvline(s * i * mm, color="tab:orange", ls="--", label="inner" if s == 1 else None)
         ax.axhline((film + ht) * mm, color="tab:green", label="height")
         ax.axhline((film - cav) * mm, color="tab:purple", ls="--", label="cavity bottom")
         title = (f"t = {fr['time'] * 1e3:.2f} ms: half-width {o * mm:.2f} mm, height {ht * mm:.2f} mm, "
-                 f"cavity {cav * mm:.2f} mm, {row['droplets']} droplets")
+                 f"cavity {cav * mm:.2f} mm, {int(row['droplets'])} droplets")
     else:
         title = f"t = {fr['time'] * 1e3:.2f} ms: no raised sheet yet"
     ax.set_title(title, fontsize=9)

@@ -10,7 +10,6 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
-import numpy as np
 
 from crownsph_io import Run, mirrored
 from drawing import MM, UNITS, draw

@@ -12,7 +12,6 @@ Runs go to runs/paper/ (runs/paper_quick/ with --quick), figures to docs/figures
 (repro_quick_* with --quick), numbers to docs/figures/reproduction[_quick].json.
 """
 import argparse
-import csv
 import json
 import math
 import os
@@ -24,21 +23,11 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 import common  # noqa: E402
-from crownsph_io import Run, mirrored  # noqa: E402
+from crownsph_io import Run, diagnostics, mirrored  # noqa: E402
+from paper import D, FIG1A, FIG1B, FIG2, half_width_law  # noqa: E402
 from drawing import MM, draw  # noqa: E402
 
-D = 4.2e-3  # [m]
-FIG1A = [0, 0.2e-3, 1e-3, 3e-3, 6e-3, 7.5e-3]
-FIG1B = [0, 0.3e-3, 0.5e-3, 1e-3, 3e-3, 5e-3, 7e-3]
-FIG2 = [0.08e-3, 0.13e-3, 0.17e-3, 0.30e-3, 0.80e-3]
 CASE2_TIMES = sorted(set(FIG2 + [0.3e-3] + [k * 0.25e-3 for k in range(1, 29)]))
-PAPER_C, PAPER_T0 = 0.0075, 0.3e-3  # x_c = 0.0075 (t - 0.3)^(1/2), x_c in m, t in ms
-
-
-def diagnostics(run_dir):
-    rows = list(csv.DictReader(open(os.path.join(run_dir, "diagnostics.csv"))))
-    col = lambda k: np.array([float(r[k]) if r[k] != "" else np.nan for r in rows])  # noqa: E731
-    return {k: col(k) for k in rows[0]}
 
 
 def fit_with_uncertainty(t, x, resamples=200, seed=1):
@@ -84,41 +73,6 @@ def crown_angle(fr, d0, film):
     yy, xx = np.array(pts).T
     slope = np.polyfit(yy, xx, 1)[0]
     return float(np.degrees(np.arctan(slope)))
-
-
-def droplet_sizes(fr, d0, film):
-    """Sizes (particles) of the clusters that do not reach down to the film level: the same
-    definition as the droplets column (docs/crown-metrics.md: link 1.5 d0), counted on the
-    mirrored frame, so that a cluster away from the plane counts twice."""
-    f = fr["kind"] == 0
-    x, y = fr["x"][f], fr["y"][f]
-    link = 1.5 * d0
-    parent = np.arange(len(x))
-
-    def find(i):
-        while parent[i] != i:
-            parent[i] = parent[parent[i]]
-            i = parent[i]
-        return i
-
-    cells = {}
-    for i, key in enumerate(zip(np.floor(x / link).astype(int), np.floor(y / link).astype(int))):
-        cells.setdefault(key, []).append(i)
-    for (cx, cy), members in cells.items():
-        for dx in (-1, 0, 1):
-            for dy in (-1, 0, 1):
-                for j in cells.get((cx + dx, cy + dy), ()):
-                    for i in members:
-                        if i < j and (x[i] - x[j]) ** 2 + (y[i] - y[j]) ** 2 < link * link:
-                            a, b = find(i), find(j)
-                            if a != b:
-                                parent[a] = b
-    roots = np.array([find(i) for i in range(len(x))])
-    lowest = {}
-    for r, yy in zip(roots, y):
-        lowest[r] = min(lowest.get(r, np.inf), yy)
-    sizes = np.bincount(roots, minlength=len(x))
-    return sorted(int(sizes[r]) for r in lowest if lowest[r] > film)
 
 
 def strip(run, times, path, title, field="speed"):
@@ -186,7 +140,7 @@ def width_figure(fits, diags, summaries, path):
             ax.plot(tt, f["c"] * np.sqrt(tt - f["t0_ms"]) * MM, "-", lw=1,
                     label=f"fit {f['c']:.4f}±{f['c_std']:.4f} (t − {f['t0_ms']:.2f})$^{{1/2}}$")
         tt = np.linspace(0.3, t.max() * 1e3, 200)
-        ax.plot(tt, PAPER_C * np.sqrt(tt - 0.3) * MM, "k--", label="paper (case 2) 0.0075 (t − 0.3)$^{1/2}$")
+        ax.plot(tt, half_width_law(tt * 1e-3) * MM, "k--", label="paper (case 2) 0.0075 (t − 0.3)$^{1/2}$")
         ax.plot(tt, np.sqrt(D * U * tt * 1e-3) * MM, "k:", label=r"geometric $\sqrt{DUt}$")
         ax.plot(tt, D * (2 / (3 * Hs)) ** 0.25 * np.sqrt(tt * 1e-3 * U / D) * MM, "k-.", label="Yarin & Weiss, T0 = 0")
         ax.set_xlabel("t [ms]")
@@ -341,7 +295,7 @@ def main():
                         "wall_time_s": s["wall_time_s"], "steps": s["steps"], "threads": s["threads"],
                         "crown_angle_from_vertical_deg": angles,
                         "droplets_max": float(np.nanmax(d["droplets"][d["t [s]"] > 0.05e-3])),
-                        "droplet_sizes_end": droplet_sizes(mirrored(runs[case].frame(), runs[case].symmetric), d0, film[case]),
+                        "droplet_sizes_end": [int(k) for k in d["droplet_sizes [particles]"][-1]],
                         "droplets_end": float(d["droplets"][-1]),
                         "crown_height_end_mm": float(d["crown_height [m]"][-1] * MM),
                         "fluid_past_walls_max": float(np.nanmax(d["fluid_past_walls"])),

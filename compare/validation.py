@@ -84,7 +84,7 @@ def dam_break(quick):
 
 def ellipse_ode(times):
     """A, a on `times` by RK4 at 1e-7 s."""
-    A, a, t, k, dt = 100.0, 1.0, 0.0, 0, 1e-7
+    A, a, t, dt = 100.0, 1.0, 0.0, 1e-7
     res = []
     f = lambda A, a: (A * A * (a**4 - 1) / (a**4 + 1), -a * A)
     for T in times:
@@ -274,9 +274,8 @@ def taylor_green(quick):
     for n in ns:
         path = os.path.join(RUNS, f"taylor_green_{n}")
         s = common.run("taylor_green", path, [f"resolution.d0={1.0 / n}"])
-        rows = Run(path).diagnostics()
-        t = np.array([float(r["t [s]"]) for r in rows])
-        ke = np.array([float(r["kinetic_energy [J/m]"]) for r in rows])
+        d = Run(path).diagnostics()
+        t, ke = d["t [s]"], d["kinetic_energy [J/m]"]
         fits = {}
         for T in (0.1, 0.15, 0.2, 0.5, 1.0):
             m = t <= T + 1e-9

@@ -72,6 +72,8 @@ TEST(Crown, DetachedDropletsAreCounted) {
   const auto m = measure_crown(s.input(d0, 10 * d0));
   EXPECT_EQ(m.droplets, 3u);
   EXPECT_NEAR(m.height, 15 * d0, 1e-12);  // droplets are not the crown
+  // Their sizes, ascending: the single particle, the 2 x 2 and the 3 x 3 block.
+  EXPECT_EQ(m.droplet_sizes, (std::vector<std::size_t>{1, 4, 9}));
 }
 
 TEST(Crown, SymmetryPlaneMirrorsTheHalfDomain) {
@@ -89,6 +91,8 @@ TEST(Crown, SymmetryPlaneMirrorsTheHalfDomain) {
   EXPECT_NEAR(m.outer_left, -m.outer_right, 1e-15);
   EXPECT_NEAR(m.full_width, 2 * 22.5 * d0, 1e-12);
   EXPECT_EQ(m.droplets, 3u);
+  // The twins listed twice; the one on the plane once, joined with its image.
+  EXPECT_EQ(m.droplet_sizes, (std::vector<std::size_t>{1, 1, 2}));
 }
 
 TEST(Crown, DryCavityReachesTheWall) {

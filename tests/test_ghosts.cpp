@@ -61,7 +61,7 @@ TEST(Ghosts, PeriodicBoxSeesTheInfiniteLattice) {
   const Layout lp = make_layout(sp), lt = make_layout(st);
   ASSERT_EQ(lp.fluid.size(), 256u);
   ASSERT_EQ(lt.fluid.size(), 9 * 256u);
-  RightHandSide fp(model_params(sp, lp), lp), ft(model_params(st, lt), lt);
+  RightHandSide fp(sp, lp), ft(st, lt);
   std::vector<double> yp(fp.state_size()), dp(yp.size()), yt(ft.state_size()), dt(yt.size());
   fill_state(lp.fluid, yp);
   fill_state(lt.fluid, yt);
@@ -86,7 +86,7 @@ TEST(Ghosts, PeriodicBoxSeesTheInfiniteLattice) {
   // The control: the same box without periodic sides is far off at its edges.
   const Scene so = load_scene_text(scene(0, kL, 0, kL, ""), "o.toml");
   const Layout lo = make_layout(so);
-  RightHandSide fo(model_params(so, lo), lo);
+  RightHandSide fo(so, lo);
   std::vector<double> dopen(dp.size());
   fo.evaluate(0, yp.data(), dopen.data());
   double off = 0;
@@ -101,14 +101,14 @@ TEST(Ghosts, WrappedParticlesChangeNothing) {
   const Scene s = load_scene_text(scene(0, kL, 0, kL, "periodic = [\"x\", \"y\"]\n"), "p.toml");
   const Layout L = make_layout(s);
   const std::size_t n = L.fluid.size();
-  RightHandSide a(model_params(s, L), L);
+  RightHandSide a(s, L);
   std::vector<double> y(a.state_size()), d0(y.size()), d1(y.size());
   fill_state(L.fluid, y);
   a.evaluate(0, y.data(), d0.data());
   std::vector<double> unwrapped = y;
   for (std::size_t i = 0; i < n; i += 3) unwrapped[i] += (i % 2 ? kL : -2 * kL);
   for (std::size_t i = 1; i < n; i += 5) unwrapped[n + i] += kL;
-  RightHandSide b(model_params(s, L), L);
+  RightHandSide b(s, L);
   b.evaluate(0, unwrapped.data(), d1.data());
   double worst = 0;
   for (std::size_t k = 0; k < d0.size(); ++k) worst = std::max(worst, std::abs(d0[k] - d1[k]));
@@ -120,7 +120,7 @@ TEST(Ghosts, WrappedParticlesChangeNothing) {
   const long before = a.rebuilds();
   a.evaluate(0, moved.data(), d1.data());
   EXPECT_EQ(a.rebuilds(), before) << "a crossing within the skin is no huge move";
-  RightHandSide fresh(model_params(s, L), L);
+  RightHandSide fresh(s, L);
   std::vector<double> d2(y.size());
   fresh.evaluate(0, moved.data(), d2.data());
   worst = 0;

@@ -26,7 +26,7 @@ struct Drop {
     sets.insert(sets.begin(), {"resolution.d0=0.2", "physics.mls=false"});
     scene = load_scene(std::string(CROWNSPH_SOURCE_DIR) + "/cases/elliptical_drop.toml", sets);
     layout = make_layout(scene);
-    f = std::make_unique<RightHandSide>(model_params(scene, layout), layout);
+    f = std::make_unique<RightHandSide>(scene, layout);
     y0.resize(f->state_size());
     pack_initial_state(layout.fluid, y0.data());
   }

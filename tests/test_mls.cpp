@@ -40,7 +40,7 @@ TEST_P(MlsLinearField, ReproducesALinearDensityExactly) {
   const double jitter = GetParam();  // fraction of d0 by which positions are disordered
   const Scene s = load_scene_text(kBlock, "block.toml");
   const Layout L = make_layout(s);
-  RightHandSide f(model_params(s, L), L);
+  RightHandSide f(s, L);
   const std::size_t n = L.fluid.size();
   std::vector<double> y(5 * n);
   pack_initial_state(L.fluid, y.data());
@@ -94,7 +94,7 @@ end_time = 1e-3
   const Scene s = load_scene_text(text, "pair.toml");
   const Layout L = make_layout(s);
   ASSERT_EQ(L.fluid.size(), 2u);
-  RightHandSide f(model_params(s, L), L);
+  RightHandSide f(s, L);
   std::vector<double> y(10);
   pack_initial_state(L.fluid, y.data());
   const auto st = f.reinitialise_density(y.data());

@@ -80,9 +80,9 @@ TEST(Rhs, ConservesMomentumWithEveryTermOn) {
   // so sum_i m_i du_i/dt vanishes to rounding: |sum m a| / sum m |a| ~ 1e-16 * sqrt(N).
   const Scene s = load_scene_text(kFreeDrop, "drop.toml");
   const Layout L = make_layout(s);
-  RightHandSide f(model_params(s, L), L);
-  ASSERT_TRUE(f.params().viscosity && f.params().surface_tension &&
-              f.params().artificial_viscosity);
+  RightHandSide f(s, L);
+  ASSERT_TRUE(s.term_on("viscosity") && s.term_on("surface_tension") &&
+              s.term_on("artificial_viscosity"));
   const std::size_t n = L.fluid.size();
   const auto y = disordered_state(L, 1);
   std::vector<double> yd(5 * n);
@@ -103,17 +103,72 @@ TEST(Rhs, SwitchedOffTermsDoNotRun) {
   for (bool on : {true, false}) {
     const Scene s = load_scene_text(kFreeDrop, "drop.toml", on ? std::vector<std::string>{} : off);
     const Layout L = make_layout(s);
-    RightHandSide f(model_params(s, L), L);
+    RightHandSide f(s, L);
     std::vector<double> y(f.state_size()), yd(f.state_size());
     pack_initial_state(L.fluid, y.data());
     f.evaluate(0, y.data(), yd.data());
     f.evaluate(0, y.data(), yd.data());
-    const auto& r = f.stats().runs;
-    EXPECT_EQ(r[kPassForces], 2);
-    EXPECT_EQ(r[kPassColour], on ? 2 : 0);
-    EXPECT_EQ(r[kPassNormals], on ? 2 : 0);
-    EXPECT_EQ(r[kPassGradients], on ? 2 : 0);
-    EXPECT_EQ(r[kPassWalls], 0);  // no walls in this scene
+    const PassStats& st = f.stats();
+    EXPECT_EQ(st.runs_of("forces"), 2);
+    EXPECT_EQ(st.runs_of("surface_tension"), on ? 2 : 0);
+    EXPECT_EQ(st.runs_of("viscosity"), on ? 2 : 0);
+    EXPECT_EQ(st.runs_of("walls"), 0);  // no walls in this scene
+    // A term that is off is not made: no pass of it, and none of its arrays.
+    EXPECT_EQ(f.particles().field_names().empty(), !on);
+  }
+}
+
+// Terms as units (term.hpp): the stress terms add their tensors into the one stress S of (8),
+// so the accelerations with both on are the sum of each one's: (8) is linear in S, and the only
+// difference is the rounding of tau + phi (relative 1e-12 of the largest acceleration is 10^4
+// ulps, far below any physical change and far above the rounding of ~50 pair sums).
+const std::string kImpact =
+    kImpactBase + "x_min = -0.006\nwalls = [\"bottom\", \"left\", \"right\"]\n";
+
+TEST(Rhs, StressTermsAddUp) {
+  const std::vector<std::string> base{"physics.artificial_viscosity=false", "physics.xsph=false",
+                                      "physics.pressure=false"};
+  auto accel = [&](bool viscous, bool surface) {
+    auto sets = base;
+    sets.push_back(std::string("physics.viscosity=") + (viscous ? "true" : "false"));
+    sets.push_back(std::string("physics.surface_tension=") + (surface ? "true" : "false"));
+    const Scene s = load_scene_text(kImpact, "impact.toml", sets);
+    const Layout L = make_layout(s);
+    RightHandSide f(s, L);
+    const auto y = disordered_state(L, 3);
+    std::vector<double> yd(y.size());
+    f.evaluate(0, y.data(), yd.data());
+    const std::size_t n = L.fluid.size();
+    return std::vector<double>(yd.begin() + 2 * static_cast<std::ptrdiff_t>(n),
+                               yd.begin() + 4 * static_cast<std::ptrdiff_t>(n));
+  };
+  const auto none = accel(false, false), v = accel(true, false), sf = accel(false, true),
+             both = accel(true, true);
+  double worst = 0, scale = 0;
+  for (std::size_t k = 0; k < both.size(); ++k) {
+    worst = std::max(worst, std::abs(both[k] - (v[k] + sf[k] - none[k])));
+    scale = std::max({scale, std::abs(v[k] - none[k]), std::abs(sf[k] - none[k])});
+  }
+  ASSERT_GT(scale, 0);  // both terms act
+  EXPECT_LT(worst / scale, 1e-12);
+}
+
+// Whether the pair loop may filter its candidates on the fly follows from what the enabled terms
+// declare: any term that reads the fluid's lists makes the right-hand side store them.
+TEST(Rhs, FusionFollowsTheTermsNeeds) {
+  const std::vector<std::string> bare{"physics.viscosity=false", "physics.surface_tension=false"};
+  const std::vector<std::pair<std::string, bool>> cases{
+      {"physics.xsph=true", true},  // Pi and XSPH act inside the pair loop: fused
+      {"physics.viscosity=true", false},
+      {"physics.surface_tension=true", false},
+      {"physics.density_diffusion=molteni", false}};
+  for (const auto& [set, fused] : cases) {
+    auto sets = bare;
+    sets.push_back(set);
+    const Scene s = load_scene_text(kImpact, "impact.toml", sets);
+    const Layout L = make_layout(s);
+    const RightHandSide f(s, L);
+    EXPECT_EQ(f.pairs_on_the_fly(), fused) << set;
   }
 }
 
@@ -125,7 +180,7 @@ TEST(Rhs, ResultDoesNotDependOnThreadCount) {
   const int saved = omp_get_max_threads();
   for (int threads : {1, 2, 3}) {
     omp_set_num_threads(threads);
-    RightHandSide f(model_params(s, L), L);
+    RightHandSide f(s, L);
     out.emplace_back(f.state_size());
     f.evaluate(0, y.data(), out.back().data());
   }
@@ -142,7 +197,7 @@ TEST(Rhs, SymmetryPlaneMatchesTheFullDomain) {
       load_scene_text(kImpactBase + "x_min = -0.006\nwalls = [\"tank\"]\n", "full.toml");
   const Layout Lh = make_layout(half), Lf = make_layout(full);
   ASSERT_EQ(2 * Lh.fluid.size(), Lf.fluid.size());
-  RightHandSide fh(model_params(half, Lh), Lh), ff(model_params(full, Lf), Lf);
+  RightHandSide fh(half, Lh), ff(full, Lf);
   std::vector<double> yh(fh.state_size()), yf(ff.state_size()), dh(fh.state_size()),
       df(ff.state_size());
   pack_initial_state(Lh.fluid, yh.data());
@@ -204,7 +259,7 @@ end_time = 1e-3
         load_scene_text(scene, "tension.toml",
                         {std::string("physics.wall_tension=") + (tension ? "true" : "false")});
     const Layout L = make_layout(s);
-    RightHandSide f(model_params(s, L), L);
+    RightHandSide f(s, L);
     const std::size_t n = L.fluid.size();
     std::vector<double> y(f.state_size()), yd(f.state_size());
     pack_initial_state(L.fluid, y.data());
@@ -252,7 +307,7 @@ TEST(Rhs, ReusedListsGiveTheFreshAnswerBitForBit) {
       "half.toml");
   const Layout L = make_layout(s);
   const std::size_t n = L.fluid.size();
-  RightHandSide reused(model_params(s, L), L);
+  RightHandSide reused(s, L);
   std::vector<double> y0(reused.state_size()), yd(reused.state_size()), ref(yd.size());
   pack_initial_state(L.fluid, y0.data());
   reused.evaluate(0, y0.data(), yd.data());
@@ -270,7 +325,7 @@ TEST(Rhs, ReusedListsGiveTheFreshAnswerBitForBit) {
     const long before = reused.rebuilds();
     reused.evaluate(0, y.data(), yd.data());
     EXPECT_EQ(reused.rebuilds(), before + (move < 0.15 ? 0 : 1)) << "move " << move;
-    RightHandSide fresh(model_params(s, L), L);
+    RightHandSide fresh(s, L);
     fresh.evaluate(0, y.data(), ref.data());
     EXPECT_EQ(yd, ref) << "move " << move;
   }
@@ -288,7 +343,7 @@ TEST(Rhs, PairsFilteredOnTheFlyGiveTheStoredListsAnswerBitForBit) {
   const auto y = disordered_state(L, 7);
   std::vector<double> stored(5 * L.fluid.size());
   {
-    RightHandSide f(model_params(s, L), L);
+    RightHandSide f(s, L);
     f.set_pairs_on_the_fly(false);
     ASSERT_FALSE(f.pairs_on_the_fly());
     f.evaluate(0, y.data(), stored.data());
@@ -296,7 +351,7 @@ TEST(Rhs, PairsFilteredOnTheFlyGiveTheStoredListsAnswerBitForBit) {
   const int saved = omp_get_max_threads();
   for (int threads : {1, 2, 3}) {
     omp_set_num_threads(threads);
-    RightHandSide f(model_params(s, L), L);
+    RightHandSide f(s, L);
     ASSERT_TRUE(f.pairs_on_the_fly());
     std::vector<double> yd(stored.size());
     f.evaluate(0, y.data(), yd.data());

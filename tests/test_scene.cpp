@@ -305,5 +305,6 @@ TEST(Scene, DensityDiffusionInput) {
             "t.toml:20: physics.delta: not used by physics.density_diffusion = \"none\"");
   const Scene s = load_scene_text(phys + "density_diffusion = \"fourtakas\"\n", "t.toml");
   EXPECT_FALSE(s.physics.mls);  // delta-SPH turns MLS off
-  EXPECT_DOUBLE_EQ(s.physics.delta, 0.1);
+  EXPECT_TRUE(s.term_on("density_diffusion"));
+  EXPECT_FALSE(load_scene_text(phys, "t.toml").term_on("density_diffusion"));  // "none"
 }

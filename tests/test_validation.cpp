@@ -414,7 +414,7 @@ TEST(Validation, DensityDiffusionAtHydrostaticRest) {
     const Scene s = load_scene(case_path("hydrostatic_tank"),
                                {"resolution.d0=0.01", "physics.density_diffusion=" + form});
     const Layout L = make_layout(s);
-    RightHandSide f(model_params(s, L), L);
+    RightHandSide f(s, L);
     std::vector<double> y(f.state_size()), yd(y.size());
     pack_initial_state(L.fluid, y.data());
     f.evaluate(0, y.data(), yd.data());

@@ -2,6 +2,7 @@
 // Everything one evaluation of f(t, y) sees, structure of arrays: fluid particles [0, nf),
 // wall particles [nf, nf + nw), ghosts (mirror and periodic images, ghosts.hpp) [nf + nw, n).
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "crownsph/layout.hpp"
@@ -12,42 +13,46 @@ struct ParticleArrays {
   std::size_t nf = 0, nw = 0, ng = 0;
   std::vector<double> x, y, u, v, rho, p, m, vol;  // vol = m / rho
   std::vector<Kind> kind;
-  std::vector<double> colour;                   // smoothed colour a^ (surface tension)
-  std::vector<double> sxx, sxy, syy;            // surface stress phi (7)
-  std::vector<double> nx, ny, nmag, kappa;      // unit normal, scaled |n|, curvature (csf form)
-  std::vector<double> kappa_prev;               // curvature before a smoothing pass (csf form)
-  std::vector<double> txx, txy, tyy;            // viscous stress tau = 2 mu eps
-  std::vector<double> inv_rho2, p_rho2;         // 1 / rho^2 and p / rho^2, per particle for (8)
-  std::vector<double> drho_x, drho_y, drho_ok;  // renormalised grad rho, and 1 where it exists
+  std::vector<double> inv_rho2, p_rho2;  // 1 / rho^2 and p / rho^2, per particle for (8)
+  // The stress S in the momentum equation (8) besides the pressure: the sum of the stress terms'
+  // tensors (viscous tau, surface phi (7)); read by the pair loop only when a term adds to it.
+  std::vector<double> sxx, sxy, syy;
   std::size_t size() const { return nf + nw + ng; }
   std::size_t targets() const { return nf + nw; }  // particles that own a neighbour list
+
+  // Per-particle arrays a term owns (term.hpp), sized with the others.
+  using FieldId = std::size_t;
+  FieldId add_field(const std::string& name) {
+    fields_.emplace_back(x.size(), 0.0);  // as long as the others
+    field_names_.push_back(name);
+    return fields_.size() - 1;
+  }
+  std::vector<double>& field(FieldId id) { return fields_[id]; }
+  const std::vector<double>& field(FieldId id) const { return fields_[id]; }
+  const std::vector<std::string>& field_names() const { return field_names_; }
+  // Arrays of doubles per particle, the terms' included (for memory estimates).
+  std::size_t arrays() const { return 13 + fields_.size(); }
+
   // Room for n particles in every array (new entries zero, Kind::Fluid).
   void resize(std::size_t n) {
-    for (auto* a :
-         {&x,     &y,        &u,      &v,          &rho,    &p,      &m,      &vol, &colour,
-          &sxx,   &sxy,      &syy,    &txx,        &txy,    &tyy,    &nx,     &ny,  &nmag,
-          &kappa, &inv_rho2, &p_rho2, &kappa_prev, &drho_x, &drho_y, &drho_ok})
+    for (auto* a : {&x, &y, &u, &v, &rho, &p, &m, &vol, &inv_rho2, &p_rho2, &sxx, &sxy, &syy})
       a->resize(n, 0.0);
+    for (auto& f : fields_) f.resize(n, 0.0);
     kind.resize(n, Kind::Fluid);
   }
+
+ private:
+  std::vector<std::vector<double>> fields_;
+  std::vector<std::string> field_names_;
 };
 
-enum class DensityDiffusion { None, Molteni, Antuono, Fourtakas };
-
-// The physical constants and switches the terms need (from the Scene).
+// The physical constants of the model itself (MODEL.md section 2), from the Scene; each term's
+// own parameters are its settings (term.hpp).
 struct ModelParams {
   double rho0, c, mu, sigma, gravity, gravity_x;  // body force (gravity_x, gravity) [m/s^2]
-  double alpha_pi, beta_pi, xsph_epsilon, deviatoric;
   double h, d0;
-  double surface_scale;     // multiplies |n| in the surface stress: 1, or 1/(band integral)
-  double normal_threshold;  // zeta h: a particle has a normal where |n| > zeta [-]
-  int curvature_smoothing;  // Shepard passes over the curvature (csf form)
-  bool pressure, viscosity, artificial_viscosity, surface_tension, gravity_on, xsph, mls;
-  bool surface_csf;        // curvature form instead of the stress form (7)
-  bool viscous_laplacian;  // Morris 1997's Laplacian instead of the stress form (9)
-  bool wall_tension;       // wall particles may take negative pressure (MODEL.md: yes)
-  DensityDiffusion density_diffusion = DensityDiffusion::None;  // delta-SPH, issue 17
-  double delta = 0.1;
+  bool pressure, gravity_on;
+  bool wall_tension;  // wall particles may take negative pressure (MODEL.md: yes)
   double p_of_rho(double rho) const { return c * c * (rho - rho0); }  // (1)
   double rho_of_p(double p) const { return rho0 + p / (c * c); }      // inverse of (1)
 };

@@ -3,8 +3,10 @@
 // neighbour lists for the positions in y, wall values, then only the enabled terms.
 //
 // State layout (also the N_Vector's): five blocks of nf doubles, y = [x | y | u | v | rho].
-#include <array>
 #include <cstddef>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "crownsph/ghosts.hpp"
 #include "crownsph/kernel.hpp"
@@ -12,35 +14,29 @@
 #include "crownsph/neighbours.hpp"
 #include "crownsph/particles.hpp"
 #include "crownsph/scene.hpp"
+#include "crownsph/term.hpp"
 #include "crownsph/terms.hpp"
 
 namespace crownsph {
 
-enum Pass : int {
-  kPassSetup,
-  kPassLists,
-  kPassNeighbours,
-  kPassWalls,
-  kPassColour,
-  kPassNormals,
-  kPassGradients,
-  kPassForces,
-  kPassMls,
-  kPassCount
-};
-inline constexpr std::array<const char*, kPassCount> kPassNames{
-    "setup", "lists", "neighbours", "walls", "colour", "normals", "gradients", "forces", "mls"};
+// The fixed passes of every evaluation; each enabled term's time follows them, by its name.
+enum Pass : int { kPassSetup, kPassLists, kPassNeighbours, kPassWalls, kPassForces, kPassMls };
+inline constexpr int kFixedPasses = 6;
 
 struct PassStats {
-  std::array<long, kPassCount> runs{};       // how often each pass ran
-  std::array<double, kPassCount> seconds{};  // wall time inside each
+  std::vector<std::string> names{"setup", "lists", "neighbours", "walls", "forces", "mls"};
+  std::vector<long> runs = std::vector<long>(kFixedPasses, 0);         // how often each ran
+  std::vector<double> seconds = std::vector<double>(kFixedPasses, 0);  // wall time inside each
+  // Runs of the pass named `name` (0 if there is none).
+  long runs_of(const std::string& name) const;
 };
 
 ModelParams model_params(const Scene& scene, const Layout& layout);
 
 class RightHandSide {
  public:
-  RightHandSide(const ModelParams& params, const Layout& layout);
+  // Composes the terms that `scene` turns on (term.hpp).
+  RightHandSide(const Scene& scene, const Layout& layout);
 
   std::size_t n_fluid() const { return nf_; }
   std::size_t state_size() const { return 5 * nf_; }
@@ -55,12 +51,15 @@ class RightHandSide {
   // sums; used by output to write wall values of a frame.
   void prepare(const double* y);
 
-  // The explicit step bound at the state of the last evaluation (MODEL.md section 4).
+  // The explicit step bound at the state of the last evaluation (MODEL.md section 4): the
+  // acoustic and force bounds, and each enabled term's, by its bound name.
   struct Bounds {
-    double acoustic, force, viscous, capillary;
+    double acoustic, force;
+    std::vector<std::pair<std::string, double>> terms;
     double min() const;
+    double of(const std::string& name) const;  // infinity if no enabled term sets it
   };
-  Bounds bounds(double cfl, double force_coeff, double viscous_coeff, double capillary_coeff) const;
+  Bounds bounds(const IntegratorSpec& ig) const;
 
   const ParticleArrays& particles() const { return P_; }
   // Neighbour pairs (self included) that the last evaluation summed over, of the fluid and
@@ -70,9 +69,8 @@ class RightHandSide {
   const ForceInfo& last_info() const { return info_; }
   const ModelParams& params() const { return mp_; }
   long evaluations() const { return evaluations_; }
-  // antuono's delta-SPH: fluid particles that had no renormalised density gradient (molteni's
-  // form instead), summed over the evaluations.
-  long diffusion_fallbacks() const { return diffusion_fallbacks_; }
+  // The enabled terms' counters, as "term.counter" (e.g. antuono's gradient fallbacks).
+  std::vector<std::pair<std::string, long>> term_counters() const;
   // How often the candidate lists were rebuilt (at most once per evaluation or MLS pass).
   long rebuilds() const { return rebuilds_; }
   // The next evaluation rebuilds the candidate lists, as if particles had moved (benchmarks).
@@ -88,11 +86,10 @@ class RightHandSide {
   // the only pass that uses them, filters its candidates on the fly).
   void prepare(const double* y, bool fluid_lists);
   void fit_scratch();
-  // Only the force pass reads the fluid's lists (the other passes that do are off).
-  bool can_fuse() const {
-    return !mp_.surface_tension && !mp_.viscosity &&
-           mp_.density_diffusion == DensityDiffusion::None;
-  }
+  // Only the force pass reads the fluid's lists: no enabled term declares it needs them.
+  bool can_fuse() const { return !needs_.fluid_lists; }
+  void run_term_fields();
+  void run_term_rates(double* ydot);
   void load(const double* y);
   void wrap_periodic(const double* y);
   bool lists_valid() const;
@@ -100,6 +97,10 @@ class RightHandSide {
 
   ModelParams mp_;
   const Layout& layout_;
+  std::vector<MadeTerm> terms_;  // the enabled terms, in registry order
+  TermNeeds needs_;              // what any of them needs
+  unsigned pair_bits_ = 0;       // the pair terms they turn on
+  PairCoefficients pair_coefficients_;
   CubicSpline kernel_;
   std::size_t nf_;
   ParticleArrays P_;
@@ -123,7 +124,6 @@ class RightHandSide {
   ForceInfo info_;
   PassStats stats_;
   long evaluations_ = 0;
-  long diffusion_fallbacks_ = 0;
 };
 
 // Packs the initial fluid state into y (size 5 nf).

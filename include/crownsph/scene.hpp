@@ -2,6 +2,7 @@
 // A validated description of one run, in SI units (docs/scene-format.md lists every key).
 #include <array>
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -53,37 +54,26 @@ struct DomainSpec {
       right_velocity{0, 0};
 };
 
+// The model's own switches and the MLS re-initialisation. Each physical term (viscosity, Pi,
+// XSPH, surface tension, delta-SPH) reads its keys of [physics] itself (term.hpp, src/terms/).
 struct PhysicsSpec {
-  bool pressure = true, viscosity = true, artificial_viscosity = true, surface_tension = true,
-       gravity = true, xsph = true, mls = true;
+  bool pressure = true, gravity = true, mls = true;
   int mls_every = 20;  // steps between MLS re-initialisations (10): the paper's recipe
   // > 0: MLS at the fixed times t_k = k mls_interval [s] instead, where every integrator stops
   // and restarts: the solution then depends on time and state only (docs/model.md).
   double mls_interval = 0.0;
-  // delta-SPH density diffusion in (4): "none" | "molteni" | "antuono" | "fourtakas", with its
-  // coefficient delta. It replaces MLS: with it, physics.mls defaults to false.
-  std::string density_diffusion = "none";
-  double delta = 0.1;
   // Wall particles take the (possibly negative) pressure of section 3 (MODEL.md: yes). False
   // clamps it at zero, so that a wall never pulls fluid under tension into itself.
   bool wall_tension = true;
-  double deviatoric = 1.0 / 3.0;         // trace factor of the strain rate: 1/3 (paper) or 1/2
-  double alpha_pi = 1.0, beta_pi = 1.0;  // artificial viscosity (6)
-  double xsph_epsilon = 0.5;             // XSPH (9)
-  // Free-surface delta correction of the surface stress (docs/model.md): "none" (the model as
-  // written) or "flat" (divide |n| by its band integral on a flat lattice surface).
-  std::string surface_delta = "none";
-  // Physical viscosity: "stress", the model as written (tau = 2 mu eps from the SPH velocity
-  // gradient, divided by (8)); or "morris": Morris, Fox & Zhu 1997's Laplacian of u, one pair
-  // sum (docs/validation.md, Poiseuille: the stress form leaves an odd-even mode near walls).
-  std::string viscous_form = "stress";
-  // "stress" (7), the model as written; or "csf": Morris 2000's curvature form, sigma kappa n.
-  std::string surface_form = "stress";
-  // zeta h, the threshold on |n| below which a particle has no normal (MODEL.md: 0.01).
-  double normal_threshold = 0.01;
-  // csf form: passes of a Shepard average of the curvature over the neighbours that have a
-  // normal (docs/validation.md, square drop). 0: none, the curvature as computed.
-  int curvature_smoothing = 0;
+};
+
+struct TermType;
+struct TermSettings;
+// A scene's choice for one registered term (term.hpp): its settings, and whether it is on.
+struct TermChoice {
+  const TermType* type = nullptr;
+  std::shared_ptr<const TermSettings> settings;
+  bool on = false;
 };
 
 struct IntegratorSpec {
@@ -136,6 +126,7 @@ struct Scene {
   DomainSpec domain;
   double d0 = 0.0, h_over_d0 = 1.5;  // lattice spacing [m], h/d0
   PhysicsSpec physics;
+  std::vector<TermChoice> terms;  // one per registered term, in registry order
   IntegratorSpec integrator;
   OutputSpec output;
   LimitsSpec limits;
@@ -144,6 +135,8 @@ struct Scene {
   std::vector<std::string> notes;       // derived values worth printing
   std::map<std::string, Place> places;  // every dotted key and table given -> where
 
+  // Whether the registered term `name` is on.
+  bool term_on(const std::string& name) const;
   // The place of a dotted key: its own line, else its table's, else the file's first line.
   Place place_of(const std::string& key) const;
   // Throws InputError naming `key` at place_of(key).

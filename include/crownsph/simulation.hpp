@@ -41,6 +41,7 @@ struct RunResult {
   double wall_seconds = 0, rhs_seconds = 0;
   long mls_applications = 0;
   long list_rebuilds = 0;  // Verlet candidate lists rebuilt (docs/performance.md)
+  std::vector<std::pair<std::string, long>> term_counters;  // the terms' own counts, by name
   int max_threads = 1, cores = 1;
   std::vector<double> seconds_at_threads;  // [n]: wall seconds spent on n threads
 };

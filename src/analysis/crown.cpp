@@ -74,10 +74,15 @@ CrownMetrics measure_crown(const CrownInput& in) {
             })->first] = true;
   for (const auto& [root, count] : size) {
     if (is_main[root]) continue;
-    // With a symmetry plane a droplet away from the plane has a mirror twin; one touching it is
-    // one.
-    m.droplets += in.symmetry_plane && min_x[root] > 0.75 * in.d0 ? 2 : 1;
+    // With a symmetry plane a droplet away from the plane has a mirror twin;
+    // one touching it is one droplet, joined with its image: twice the particles.
+    const bool away = min_x[root] > 0.75 * in.d0;
+    const std::size_t copies = in.symmetry_plane && away ? 2 : 1;
+    m.droplets += copies;
+    m.droplet_sizes.insert(m.droplet_sizes.end(), copies,
+                           in.symmetry_plane && !away ? 2 * count : count);
   }
+  std::sort(m.droplet_sizes.begin(), m.droplet_sizes.end());
   // The raised sheet: main-body particles more than `raise` d0 above the film.
   const double level = in.film_level + in.raise * in.d0;
   double orr = -INFINITY, irr = INFINITY, orl = INFINITY, irl = -INFINITY, top = -INFINITY;

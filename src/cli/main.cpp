@@ -124,6 +124,10 @@ void print_scene(const Scene& s, const Layout& L) {
                 s.derived.H_star);
   std::printf("reference  U = %.4g m/s, c/U = %.3g\n", s.derived.U,
               s.derived.U > 0 ? s.fluid.c / s.derived.U : 0.0);
+  std::string on, off;
+  for (const TermChoice& c : s.terms) (c.on ? on : off) += std::string(", ") + c.type->name;
+  std::printf("terms      %s%s%s\n", on.empty() ? "none" : on.c_str() + 2,
+              off.empty() ? "" : "  (off: ", off.empty() ? "" : (off.substr(2) + ")").c_str());
   for (const auto& w : s.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
 }
 
@@ -222,8 +226,17 @@ void print_info_json(const Scene& s, const Layout& L, const RightHandSide::Bound
       {"pairs_per_particle", pairs}};
   for (const auto& [k, v] : fields) j += ", \"" + std::string(k) + "\": " + num(v);
   j += ", \"symmetry_plane\": " + std::string(L.symmetry_plane ? "true" : "false");
-  j += ", \"bounds [s]\": {\"acoustic\": " + num(b.acoustic) + ", \"force\": " + num(b.force) +
-       ", \"viscous\": " + num(b.viscous) + ", \"capillary\": " + num(b.capillary) + "}}";
+  j += ", \"terms\": [";  // the registered terms the scene turns on, in the order f applies them
+  std::string sep;
+  for (const TermChoice& c : s.terms)
+    if (c.on) j += sep + "\"" + c.type->name + "\"", sep = ", ";
+  j += "]";
+  // Every registered term's bound name appears (null where the term is off or sets none).
+  j += ", \"bounds [s]\": {\"acoustic\": " + num(b.acoustic) + ", \"force\": " + num(b.force);
+  for (const TermType* t : term_types())
+    if (*t->bound_name != '\0')
+      j += ", \"" + std::string(t->bound_name) + "\": " + num(b.of(t->bound_name));
+  j += "}}";
   std::puts(j.c_str());
 }
 
@@ -244,7 +257,7 @@ int cmd_info(const Args& a) {
   std::sort(times.begin(), times.end());
   const double eval = times[2];  // median of 5
   const auto& ig = s.integrator;
-  const auto b = sim.rhs().bounds(ig.cfl, ig.force_coeff, ig.viscous_coeff, ig.capillary_coeff);
+  const auto b = sim.rhs().bounds(ig);
   const double dt = ig.dt > 0 ? ig.dt : b.min();
   const double steps = std::ceil(s.output.end_time / dt);
   if (a.json) {
@@ -254,10 +267,14 @@ int cmd_info(const Args& a) {
                         static_cast<double>(nf + sim.layout().walls.size()));
     return 0;
   }
-  std::printf(
-      "step       dt = %.4g s  (bounds: acoustic %.3g, force %.3g, viscous %.3g, capillary %.3g "
-      "s)\n",
-      dt, b.acoustic, b.force, b.viscous, b.capillary);
+  std::string terms;
+  for (const auto& [name, bound] : b.terms) {
+    char buf[48];
+    std::snprintf(buf, sizeof buf, ", %s %.3g", name.c_str(), bound);
+    terms += buf;
+  }
+  std::printf("step       dt = %.4g s  (bounds: acoustic %.3g, force %.3g%s s)\n", dt, b.acoustic,
+              b.force, terms.c_str());
   std::printf(
       "estimate   %.0f steps to t = %.4g s, %.0f evaluations (pc), ~%.0f s at %.3g ms per "
       "evaluation"

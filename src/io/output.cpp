@@ -55,6 +55,9 @@ void write_frame_file(const std::string& path, const Frame& f) {
     h5::write(g, "v", f.v, "m/s");
     h5::write(g, "rho", f.rho, "kg/m^3");
     h5::write(g, "p", f.p, "Pa");
+    // The datasets whose sign flips in the mirror image x -> -x (a symmetry plane's other half),
+    // for readers that draw the whole domain (compare/crownsph_io.py).
+    h5::attr(g, "mirror_odd", std::string("x u"));
     h5::attr(g, "complete", std::int64_t{1});
   }
   write_file_atomically(path, h5::image(file.get()));
@@ -91,7 +94,8 @@ OutputWriter::OutputWriter(const std::string& dir, bool append) : dir_(dir) {
         "t [s],step,dt [s],n_fluid,mass [kg/m],kinetic_energy [J/m],potential_energy [J/m],"
         "max_density_deviation [-],fluid_past_walls,wall_time [s],crown_outer [m],crown_inner "
         "[m],"
-        "crown_full_width [m],crown_half_width [m],crown_height [m],cavity_depth [m],droplets\n");
+        "crown_full_width [m],crown_half_width [m],crown_height [m],cavity_depth [m],droplets,"
+        "droplet_sizes [particles]\n");
   }
 }
 
@@ -136,9 +140,11 @@ void OutputWriter::write_diagnostics(const DiagnosticsRow& r) {
       row << ',';
       if (c.crown) row << v;
     }
-    row << ',' << c.droplets;
+    row << ',' << c.droplets << ',';
+    for (std::size_t k = 0; k < c.droplet_sizes.size(); ++k)
+      row << (k > 0 ? " " : "") << c.droplet_sizes[k];
   } else {
-    row << ",,,,,,,";
+    row << ",,,,,,,,";
   }
   row << '\n';
   csv_.append(row.str());

@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <numbers>
 
 #include "crownsph/walls.hpp"
 
@@ -22,7 +21,7 @@ constexpr double kSkinOverH = 0.3;
 
 class PassTimer {  // adds the wall time of one pass to the statistics
  public:
-  PassTimer(PassStats& s, Pass p) : s_(s), p_(p), t0_(omp_get_wtime()) {}
+  PassTimer(PassStats& s, int p) : s_(s), p_(static_cast<std::size_t>(p)), t0_(omp_get_wtime()) {}
   ~PassTimer() {
     s_.seconds[p_] += omp_get_wtime() - t0_;
     ++s_.runs[p_];
@@ -30,47 +29,31 @@ class PassTimer {  // adds the wall time of one pass to the statistics
 
  private:
   PassStats& s_;
-  Pass p_;
+  std::size_t p_;
   double t0_;
 };
 
 }  // namespace
 
 ModelParams model_params(const Scene& s, const Layout& L) {
-  const auto& ph = s.physics;
-  const double scale = ph.surface_delta == "flat"
-                           ? 1.0 / flat_surface_band_integral(s.h_over_d0, ph.normal_threshold)
-                           : 1.0;
-  return {s.fluid.rho0,
-          s.fluid.c,
-          s.fluid.mu,
-          s.fluid.sigma,
-          s.fluid.gravity,
-          s.fluid.gravity_x,
-          ph.alpha_pi,
-          ph.beta_pi,
-          ph.xsph_epsilon,
-          ph.deviatoric,
+  const auto& f = s.fluid;
+  return {f.rho0,
+          f.c,
+          f.mu,
+          f.sigma,
+          f.gravity,
+          f.gravity_x,
           L.h,
           L.d0,
-          scale,
-          ph.normal_threshold,
-          ph.curvature_smoothing,
-          ph.pressure,
-          ph.viscosity && s.fluid.mu > 0,
-          ph.artificial_viscosity,
-          ph.surface_tension && s.fluid.sigma > 0,
-          ph.gravity,
-          ph.xsph,
-          ph.mls,
-          ph.surface_form == "csf",
-          ph.viscous_form == "morris",
-          ph.wall_tension,
-          ph.density_diffusion == "molteni"     ? DensityDiffusion::Molteni
-          : ph.density_diffusion == "antuono"   ? DensityDiffusion::Antuono
-          : ph.density_diffusion == "fourtakas" ? DensityDiffusion::Fourtakas
-                                                : DensityDiffusion::None,
-          ph.delta};
+          s.physics.pressure,
+          s.physics.gravity,
+          s.physics.wall_tension};
+}
+
+long PassStats::runs_of(const std::string& name) const {
+  for (std::size_t k = 0; k < names.size(); ++k)
+    if (names[k] == name) return runs[k];
+  return 0;
 }
 
 void pack_initial_state(const FluidSet& f, double* y) {
@@ -82,17 +65,30 @@ void pack_initial_state(const FluidSet& f, double* y) {
   std::copy(f.rho.begin(), f.rho.end(), y + 4 * n);
 }
 
-RightHandSide::RightHandSide(const ModelParams& params, const Layout& layout)
-    : mp_(params),
+RightHandSide::RightHandSide(const Scene& scene, const Layout& layout)
+    : mp_(model_params(scene, layout)),
       layout_(layout),
       kernel_(layout.h),
       nf_(layout.fluid.size()),
       ghosts_(layout.ghosts),
-      skin_(kSkinOverH * layout.h),
-      fused_(can_fuse()) {
+      skin_(kSkinOverH * layout.h) {
   const auto& W = layout.walls;
   P_.nf = nf_;
   P_.nw = W.size();
+  terms_ = make_terms(scene, P_);  // their arrays join P's
+  for (const MadeTerm& t : terms_) {
+    const TermNeeds n = t.term->needs();
+    needs_.fluid_lists = needs_.fluid_lists || n.fluid_lists;
+    needs_.wall_lists = needs_.wall_lists || n.wall_lists;
+    needs_.stress = needs_.stress || n.stress;
+    pair_bits_ |= t.term->pair_bits();
+    t.term->coefficients(pair_coefficients_);
+    stats_.names.emplace_back(t.type->name);
+    stats_.runs.push_back(0);
+    stats_.seconds.push_back(0.0);
+  }
+  if (needs_.stress) pair_bits_ |= kPairStress;
+  fused_ = can_fuse();
   // Ghosts get room when they are first chosen (Ghosts::select), and more only when more are
   // needed than ever before.
   P_.resize(nf_ + P_.nw);
@@ -170,10 +166,10 @@ void RightHandSide::rebuild_lists(const double* y) {
   wrap_periodic(y);
   ghosts_.select(P_, kernel_.support() + 0.5 * skin_);
   cells_.build(P_.x.data(), P_.y.data(), P_.size(), layout_.search_box, reach, kCellSplit);
-  // The walls' lists serve the Shepard interpolation of the fluid (11), and with physical
-  // viscosity also the walls' velocity gradients, which need every neighbour.
+  // The walls' lists serve the Shepard interpolation of the fluid (11), and for a term that
+  // needs them (the viscous stress: the walls' velocity gradients) every neighbour.
   candidates_.build(cells_, P_.x.data(), P_.y.data(), P_.targets(), reach, P_.kind.data(),
-                    mp_.viscosity ? P_.targets() : nf_);
+                    needs_.wall_lists ? P_.targets() : nf_);
   if (P_.nw > 0)  // the probes are fixed: the fluid may come skin / 2 nearer
     probe_candidates_.build(cells_, probe_x_.data(), probe_y_.data(), P_.nw,
                             kernel_.support() + 0.5 * skin_, P_.kind.data(), 0);
@@ -220,55 +216,59 @@ void RightHandSide::fit_scratch() {
   for (auto& s : scratch_) s.fit(n);
 }
 
+// Before the pair loop: the terms' fields, and the stress S of (8) that the stress terms add up.
+void RightHandSide::run_term_fields() {
+  if (needs_.stress) {
+    const std::size_t n = P_.targets();
+    std::fill_n(P_.sxx.begin(), n, 0.0);
+    std::fill_n(P_.sxy.begin(), n, 0.0);
+    std::fill_n(P_.syy.begin(), n, 0.0);
+  }
+  TermContext c{P_, nl_, ghosts_, mp_};
+  for (std::size_t k = 0; k < terms_.size(); ++k) {
+    PassTimer t(stats_, kFixedPasses + static_cast<int>(k));
+    terms_[k].term->fields(c);
+  }
+  if (needs_.stress)
+    ghosts_.refresh(P_, {{&P_.sxx, Parity::Even}, {&P_.sxy, Parity::Odd}, {&P_.syy, Parity::Even}});
+}
+
+// After the pair loop: the terms' own rates. Runs are counted once per evaluation, in fields.
+void RightHandSide::run_term_rates(double* ydot) {
+  TermContext c{P_, nl_, ghosts_, mp_};
+  for (std::size_t k = 0; k < terms_.size(); ++k) {
+    const double t0 = omp_get_wtime();
+    terms_[k].term->rates(c, ydot);
+    stats_.seconds[kFixedPasses + k] += omp_get_wtime() - t0;
+  }
+}
+
 void RightHandSide::evaluate(double /*t*/, const double* y, double* ydot) {
   prepare(y, !fused_);
-  if (mp_.surface_tension) {
-    {
-      PassTimer t(stats_, kPassColour);
-      colour_pass(P_, nl_);
-      ghosts_.refresh(P_, {{&P_.colour, Parity::Even}});
-    }
-    PassTimer t(stats_, kPassNormals);
-    surface_stress_pass(P_, nl_, mp_);
-    if (mp_.surface_csf) {
-      ghosts_.refresh(P_,
-                      {{&P_.nx, Parity::Odd}, {&P_.ny, Parity::Even}, {&P_.nmag, Parity::Even}});
-      curvature_pass(P_, nl_);
-      for (int k = 0; k < mp_.curvature_smoothing; ++k) {
-        ghosts_.refresh(P_, {{&P_.kappa, Parity::Even}});
-        smooth_curvature(P_, nl_);
-      }
+  run_term_fields();
+  {
+    PassTimer t(stats_, kPassForces);
+    pressure_factors(P_);
+    if (fused_) {
+      fit_scratch();
+      const PairSource pairs(candidates_, kernel_, P_.x.data(), P_.y.data(), scratch_);
+      info_ = force_pass(P_, pairs, mp_, pair_bits_, pair_coefficients_, ydot);
+      pairs_ = nl_.pairs() + info_.pairs;  // the walls' pairs and the fluid's
     } else {
-      ghosts_.refresh(P_,
-                      {{&P_.sxx, Parity::Even}, {&P_.sxy, Parity::Odd}, {&P_.syy, Parity::Even}});
+      info_ = force_pass(P_, PairSource(nl_), mp_, pair_bits_, pair_coefficients_, ydot);
+      pairs_ = nl_.pairs();
     }
   }
-  if (mp_.viscosity && !mp_.viscous_laplacian) {
-    PassTimer t(stats_, kPassGradients);
-    viscous_stress_pass(P_, nl_, mp_);
-    ghosts_.refresh(P_, {{&P_.txx, Parity::Even}, {&P_.txy, Parity::Odd}, {&P_.tyy, Parity::Even}});
-  }
-  PassTimer t(stats_, kPassForces);
-  pressure_factors(P_);
-  if (fused_) {
-    fit_scratch();
-    info_ = force_pass(P_, PairSource(candidates_, kernel_, P_.x.data(), P_.y.data(), scratch_),
-                       mp_, ydot);
-    pairs_ = nl_.pairs() + info_.pairs;  // the walls' pairs and the fluid's
-  } else {
-    info_ = force_pass(P_, PairSource(nl_), mp_, ydot);
-    pairs_ = nl_.pairs();
-  }
-  if (mp_.viscosity && mp_.viscous_laplacian) viscous_laplacian_pass(P_, nl_, mp_, ydot);
-  if (mp_.density_diffusion != DensityDiffusion::None) {
-    if (mp_.density_diffusion == DensityDiffusion::Antuono) {
-      diffusion_fallbacks_ += static_cast<long>(density_gradient_pass(P_, nl_));
-      ghosts_.refresh(
-          P_, {{&P_.drho_x, Parity::Odd}, {&P_.drho_y, Parity::Even}, {&P_.drho_ok, Parity::Even}});
-    }
-    density_diffusion_pass(P_, nl_, mp_, ydot);
-  }
+  run_term_rates(ydot);
   ++evaluations_;
+}
+
+std::vector<std::pair<std::string, long>> RightHandSide::term_counters() const {
+  std::vector<std::pair<std::string, long>> out;
+  for (const MadeTerm& t : terms_)
+    for (const auto& [name, n] : t.term->counters())
+      out.emplace_back(std::string(t.type->name) + "." + name, n);
+  return out;
 }
 
 MlsStats RightHandSide::reinitialise_density(double* y) {
@@ -278,20 +278,25 @@ MlsStats RightHandSide::reinitialise_density(double* y) {
 }
 
 double RightHandSide::Bounds::min() const {
-  return std::min({acoustic, force, viscous, capillary});
+  double m = std::min(acoustic, force);
+  for (const auto& [name, dt] : terms) m = std::min(m, dt);
+  return m;
 }
 
-RightHandSide::Bounds RightHandSide::bounds(double cfl, double force_coeff, double viscous_coeff,
-                                            double capillary_coeff) const {
+double RightHandSide::Bounds::of(const std::string& name) const {
+  for (const auto& [n, dt] : terms)
+    if (n == name) return dt;
+  return std::numeric_limits<double>::infinity();
+}
+
+RightHandSide::Bounds RightHandSide::bounds(const IntegratorSpec& ig) const {
   constexpr double inf = std::numeric_limits<double>::infinity();
   const double h = mp_.h;
-  Bounds b{inf, inf, inf, inf};
-  b.acoustic = cfl * h / (mp_.c + info_.max_phi);
-  if (info_.max_accel > 0) b.force = force_coeff * std::sqrt(h / info_.max_accel);
-  if (mp_.viscosity) b.viscous = viscous_coeff * mp_.rho0 * h * h / mp_.mu;
-  if (mp_.surface_tension)
-    b.capillary =
-        capillary_coeff * std::sqrt(mp_.rho0 * h * h * h / (2.0 * std::numbers::pi * mp_.sigma));
+  Bounds b{ig.cfl * h / (mp_.c + info_.max_phi), inf, {}};
+  if (info_.max_accel > 0) b.force = ig.force_coeff * std::sqrt(h / info_.max_accel);
+  for (const MadeTerm& t : terms_)
+    if (*t.type->bound_name != '\0')
+      b.terms.emplace_back(t.type->bound_name, t.term->step_bound(mp_, ig));
   return b;
 }
 

@@ -8,9 +8,7 @@ OdeProblem semidiscretisation(const Scene& s, const Layout& L, RightHandSide& f)
   pb.rhs = [&f](double t, const double* y, double* yd) { f.evaluate(t, y, yd); };
   const IntegratorSpec ig = s.integrator;
   pb.cfl = ig.cfl;
-  pb.stable_dt = [&f, ig] {
-    return f.bounds(ig.cfl, ig.force_coeff, ig.viscous_coeff, ig.capillary_coeff).min();
-  };
+  pb.stable_dt = [&f, ig] { return f.bounds(ig).min(); };
   const std::size_t n = L.fluid.size();
   const double U = s.derived.U > 0 ? s.derived.U : 1.0;
   pb.scale.resize(pb.size);

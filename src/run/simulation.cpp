@@ -23,7 +23,7 @@ namespace crownsph {
 namespace fs = std::filesystem;
 
 Simulation::Simulation(const Scene& scene) : scene_(scene), layout_(make_layout(scene)) {
-  rhs_ = std::make_unique<RightHandSide>(model_params(scene, layout_), layout_);
+  rhs_ = std::make_unique<RightHandSide>(scene, layout_);
 }
 
 double Simulation::initial_step_bound() {
@@ -32,7 +32,7 @@ double Simulation::initial_step_bound() {
   pack_initial_state(layout_.fluid, y.data());
   rhs_->evaluate(0.0, y.data(), yd.data());
   const auto& ig = scene_.integrator;
-  return rhs_->bounds(ig.cfl, ig.force_coeff, ig.viscous_coeff, ig.capillary_coeff).min();
+  return rhs_->bounds(ig).min();
 }
 
 void Simulation::check_step_count() {
@@ -365,8 +365,9 @@ RunResult Simulation::run(const RunOptions& opt) {
   result.list_rebuilds = rhs_->rebuilds();
   result.seconds_at_threads = threads.seconds_at();
   const auto& ps = rhs_->stats();
-  for (int p = 0; p < kPassCount; ++p)
+  for (std::size_t p = 0; p < ps.seconds.size(); ++p)
     if (p != kPassMls) result.rhs_seconds += ps.seconds[p];
+  result.term_counters = rhs_->term_counters();
   try {
     run.flush_step_log();
     write_summary(opt.out_dir, scene_, layout_, result);
@@ -379,7 +380,10 @@ RunResult Simulation::run(const RunOptions& opt) {
 double estimate_memory_bytes(const Scene& s, const Layout& L) {
   const double nf = static_cast<double>(L.fluid.size()), nw = static_cast<double>(L.walls.size());
   const double all = (nf + nw) * (L.symmetry_plane ? 2.0 : 1.0);
-  const double arrays = all * (21 * 8 + 1) + (nf + nw) * 12;  // ParticleArrays, cell list
+  ParticleArrays probe;  // the arrays of the model and of the terms the scene turns on
+  make_terms(s, probe);
+  const double per_particle = static_cast<double>(probe.arrays() * 8 + 1);
+  const double arrays = all * per_particle + (nf + nw) * 12;  // ParticleArrays, cell list
   // NeighbourList: room for every candidate of the 5 x 5 cells of size h, 25 (h/d0)^2 per
   // particle (about twice the pairs), 20 bytes each (j, W, F).
   const double hd = L.h / L.d0;
@@ -444,7 +448,11 @@ void write_summary(const std::string& dir, const Scene& s, const Layout& L, cons
     << ",\n  \"stability_limited_steps\": " << st.stability_limited_steps
     << ",\n  \"dt_min\": " << num(st.dt_min) << ",\n  \"dt_mean\": " << num(st.dt_mean())
     << ",\n  \"dt_max\": " << num(st.dt_max) << ",\n  \"mls_applications\": " << r.mls_applications
-    << ",\n  \"list_rebuilds\": " << r.list_rebuilds
+    << ",\n  \"list_rebuilds\": " << r.list_rebuilds << ",\n  \"term_counters\": {";
+  for (std::size_t k = 0; k < r.term_counters.size(); ++k)
+    j << (k > 0 ? ", " : "") << json_str(r.term_counters[k].first) << ": "
+      << r.term_counters[k].second;
+  j << "}"
     << ",\n  \"wall_time_s\": " << num(r.wall_seconds)
     << ",\n  \"rhs_time_s\": " << num(r.rhs_seconds) << ",\n  \"scene\": " << json_str(s.source)
     << "\n}\n";

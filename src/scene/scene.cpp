@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "crownsph/error.hpp"
+#include "crownsph/term.hpp"
 #include "toml_reader.hpp"
 
 namespace crownsph {
@@ -237,24 +238,22 @@ void read_resolution(TableReader& t, Scene& s) {
   if (!(s.h_over_d0 >= 1.0)) t.fail("h_over_d0", "must be >= 1, got " + fmt(s.h_over_d0));
 }
 
+// The terms read their own keys (term.hpp); then the model's own switches and MLS.
 void read_physics(TableReader& t, Scene& s) {
+  KeyReader keys(t, s);
+  std::string replaces_mls;  // the term that corrects the density instead of MLS
+  for (const TermType* type : term_types()) {
+    s.terms.push_back({type, type->read(keys), false});
+    if (s.terms.back().settings->replaces_mls) replaces_mls = type->name;
+  }
   auto& p = s.physics;
   p.pressure = t.boolean("pressure", p.pressure);
-  p.viscosity = t.boolean("viscosity", p.viscosity);
-  p.artificial_viscosity = t.boolean("artificial_viscosity", p.artificial_viscosity);
-  p.surface_tension = t.boolean("surface_tension", p.surface_tension);
   p.gravity = t.boolean("gravity", p.gravity);
-  p.xsph = t.boolean("xsph", p.xsph);
-  p.density_diffusion = t.string("density_diffusion", p.density_diffusion);
-  one_of(t, "density_diffusion", p.density_diffusion, {"none", "molteni", "antuono", "fourtakas"});
-  const bool diffusion = p.density_diffusion != "none";
   // delta-SPH and MLS both correct the density; together they would model it twice, and MLS
   // every K steps would break the ODE that delta-SPH keeps. So delta-SPH turns MLS off.
-  p.mls = t.boolean("mls", !diffusion);
-  if (diffusion && p.mls)
-    t.fail("mls", "density_diffusion replaces the MLS re-initialisation: not both");
-  p.delta = t.number("delta", p.delta);
-  if (!(p.delta >= 0 && p.delta <= 1)) t.fail("delta", "must lie in [0, 1], got " + fmt(p.delta));
+  p.mls = t.boolean("mls", replaces_mls.empty());
+  if (!replaces_mls.empty() && p.mls)
+    t.fail("mls", replaces_mls + " replaces the MLS re-initialisation: not both");
   p.mls_every = t.integer("mls_every", p.mls_every);
   if (p.mls_every < 1) t.fail("mls_every", "must be >= 1");
   if (t.has("mls_interval")) {
@@ -267,27 +266,6 @@ void read_physics(TableReader& t, Scene& s) {
     positive(t, "mls_interval", p.mls_interval);
   }
   p.wall_tension = t.boolean("wall_tension", p.wall_tension);
-  const std::string dev = t.string("deviatoric", "paper");
-  one_of(t, "deviatoric", dev, {"paper", "2d"});
-  p.deviatoric = dev == "paper" ? 1.0 / 3.0 : 0.5;
-  p.alpha_pi = t.number("alpha_pi", p.alpha_pi);
-  p.beta_pi = t.number("beta_pi", p.beta_pi);
-  non_negative(t, "alpha_pi", p.alpha_pi);
-  non_negative(t, "beta_pi", p.beta_pi);
-  p.xsph_epsilon = t.number("xsph_epsilon", p.xsph_epsilon);
-  p.surface_delta = t.string("surface_delta", p.surface_delta);
-  one_of(t, "surface_delta", p.surface_delta, {"none", "flat"});
-  p.viscous_form = t.string("viscous_form", p.viscous_form);
-  one_of(t, "viscous_form", p.viscous_form, {"stress", "morris"});
-  p.surface_form = t.string("surface_form", p.surface_form);
-  one_of(t, "surface_form", p.surface_form, {"stress", "csf"});
-  if (!(p.xsph_epsilon >= 0 && p.xsph_epsilon <= 1)) t.fail("xsph_epsilon", "must lie in [0, 1]");
-  p.normal_threshold = t.number("normal_threshold", p.normal_threshold);
-  positive(t, "normal_threshold", p.normal_threshold);
-  p.curvature_smoothing = t.integer("curvature_smoothing", p.curvature_smoothing);
-  if (p.curvature_smoothing < 0) t.fail("curvature_smoothing", "must be >= 0");
-  if (t.has("curvature_smoothing") && p.surface_form != "csf")
-    t.fail("curvature_smoothing", "not used by physics.surface_form = \"" + p.surface_form + "\"");
 }
 
 void read_integrator(TableReader& t, Scene& s) {
@@ -439,28 +417,17 @@ void check_unused_integrator_keys(Scene& s, TableReader& t) {
            "physics.mls_interval (MLS at fixed times restarts every method)");
 }
 
+// After the whole scene is read: which terms are on, and the keys of those that are off.
 void check_unused_physics_keys(Scene& s, TableReader& t) {
   const auto& p = s.physics;
   const Unused unused{s};
-  const bool tension = p.surface_tension && s.fluid.sigma > 0;
-  const bool viscous = p.viscosity && s.fluid.mu > 0;
-  for (const char* k : {"alpha_pi", "beta_pi"})
-    unused(t, k, p.artificial_viscosity, t, "artificial_viscosity",
-           "physics.artificial_viscosity = false");
-  unused(t, "xsph_epsilon", p.xsph, t, "xsph", "physics.xsph = false");
+  for (TermChoice& c : s.terms) {
+    const auto [key, because] = c.type->off(s, *c.settings);
+    c.on = key.empty();
+    for (const std::string& k : c.type->keys) unused(t, k, c.on, t, key, because);
+  }
   unused(t, "mls_every", p.mls, t, "mls", "physics.mls = false");
   unused(t, "mls_interval", p.mls, t, "mls", "physics.mls = false");
-  unused(t, "delta", p.density_diffusion != "none", t, "density_diffusion",
-         "physics.density_diffusion = \"none\"");
-  for (const char* k : {"surface_form", "surface_delta", "normal_threshold", "curvature_smoothing"})
-    unused(t, k, tension, t, "surface_tension",
-           p.surface_tension ? "surface tension with fluid.sigma = 0"
-                             : "physics.surface_tension = false");
-  for (const char* k : {"deviatoric", "viscous_form"})
-    unused(t, k, viscous, t, "viscosity",
-           p.viscosity ? "viscosity with fluid.mu = 0" : "physics.viscosity = false");
-  unused(t, "deviatoric", p.viscous_form == "stress", t, "viscous_form",
-         "physics.viscous_form = \"morris\" (no trace part: a Laplacian of u)");
   const auto& d = s.domain;
   unused(t, "wall_tension", d.wall_bottom || d.wall_left || d.wall_right || d.wall_top, t,
          "wall_tension", "a domain without walls");
@@ -751,6 +718,59 @@ void flatten(const toml::value& v, const std::string& prefix,
 }
 
 }  // namespace
+
+// KeyReader (term.hpp): the [physics] table's reader as the terms see it.
+bool KeyReader::has(const std::string& key) const {
+  return t_.has(key);
+}
+bool KeyReader::boolean(const std::string& key, bool fallback) {
+  return t_.boolean(key, fallback);
+}
+double KeyReader::number(const std::string& key, double fallback) {
+  return t_.number(key, fallback);
+}
+int KeyReader::integer(const std::string& key, int fallback) {
+  return t_.integer(key, fallback);
+}
+std::string KeyReader::choice(const std::string& key, const std::string& fallback,
+                              const std::vector<std::string>& allowed) {
+  const std::string v = t_.string(key, fallback);
+  std::string list;
+  for (const std::string& a : allowed) {
+    if (v == a) return v;
+    list += (list.empty() ? "" : ", ") + a;
+  }
+  t_.fail(key, "'" + v + "' is not one of: " + list);
+}
+double KeyReader::positive(const std::string& key, double fallback) {
+  const double v = t_.number(key, fallback);
+  crownsph::positive(t_, key, v);
+  return v;
+}
+double KeyReader::non_negative(const std::string& key, double fallback) {
+  const double v = t_.number(key, fallback);
+  crownsph::non_negative(t_, key, v);
+  return v;
+}
+double KeyReader::in_range(const std::string& key, double fallback, double lo, double hi) {
+  const double v = t_.number(key, fallback);
+  if (!(v >= lo && v <= hi))
+    t_.fail(key, "must lie in [" + fmt(lo) + ", " + fmt(hi) + "], got " + fmt(v));
+  return v;
+}
+void KeyReader::fail(const std::string& key, const std::string& what) const {
+  t_.fail(key, what);
+}
+void KeyReader::unused(const std::string& key, bool used, const std::string& choice_key,
+                       const std::string& because) {
+  Unused{s_}(t_, key, used, t_, choice_key, because);
+}
+
+bool Scene::term_on(const std::string& name) const {
+  for (const TermChoice& c : terms)
+    if (c.on && std::string(c.type->name) == name) return true;
+  return false;
+}
 
 Place Scene::place_of(const std::string& key) const {
   for (std::string k = key;;) {

@@ -1,5 +1,7 @@
-// Continuity (4), momentum (8) and XSPH (9). The pair loop is compiled once per combination
-// of enabled terms, so a term that is off costs nothing inside the loop.
+// Continuity (4), momentum (8) and XSPH (9): the one loop over the fluid's pairs. It is compiled
+// once per combination of the pair bits that the enabled terms declare (term.hpp), so a term that
+// is off costs nothing inside the loop. The pair terms keep their few lines here, fused, rather
+// than a pair loop each, which would read every pair's positions and kernel values again.
 #include <omp.h>
 
 #include <algorithm>
@@ -22,11 +24,9 @@ void pressure_factors(ParticleArrays& P) {
 
 namespace {
 
-constexpr unsigned kPressure = 1, kViscous = 2, kArtVisc = 4, kSurface = 8, kXsph = 16;
-
 template <unsigned Mask>
 ForceInfo force_kernel(const ParticleArrays& P, const PairSource& pairs, const ModelParams& mp,
-                       double* ydot) {
+                       const PairCoefficients& c, double* ydot) {
   const std::size_t nf = P.nf;
   double* dx = ydot;
   double* dy = ydot + nf;
@@ -35,7 +35,7 @@ ForceInfo force_kernel(const ParticleArrays& P, const PairSource& pairs, const M
   double* drho = ydot + 4 * nf;
   const double h = mp.h, eta2 = 0.01 * h * h, gy = mp.gravity_on ? mp.gravity : 0.0;
   const double gx = mp.gravity_on ? mp.gravity_x : 0.0;
-  const double beta2 = 2.0 * mp.beta_pi, alpha2c = 2.0 * mp.alpha_pi * mp.c;  // Pi_ij (6)
+  const double beta2 = 2.0 * c.beta, alpha2c = 2.0 * c.alpha * mp.c;  // Pi_ij (6)
   double max_phi = 0.0, max_acc2 = 0.0;  // |a|^2: a square root per pass, not per particle
   std::size_t n_pairs = 0;
 #pragma omp parallel
@@ -46,11 +46,8 @@ ForceInfo force_kernel(const ParticleArrays& P, const PairSource& pairs, const M
       const double xi = P.x[i], yi = P.y[i], ui = P.u[i], vi = P.v[i], ri = P.rho[i];
       const double inv_ri2 = P.inv_rho2[i];
       const double pi = P.p_rho2[i];
-      double txxi = 0, txyi = 0, tyyi = 0;
-      if constexpr ((Mask & kViscous) != 0)
-        txxi = P.txx[i] * inv_ri2, txyi = P.txy[i] * inv_ri2, tyyi = P.tyy[i] * inv_ri2;
       double sxxi = 0, sxyi = 0, syyi = 0;
-      if constexpr ((Mask & kSurface) != 0)
+      if constexpr ((Mask & kPairStress) != 0)
         sxxi = P.sxx[i] * inv_ri2, sxyi = P.sxy[i] * inv_ri2, syyi = P.syy[i] * inv_ri2;
       double ax = 0, ay = 0, cont = 0, xu = 0, xv = 0;
       const PairSource::Span nb = pairs.get(i, thread);
@@ -63,14 +60,14 @@ ForceInfo force_kernel(const ParticleArrays& P, const PairSource& pairs, const M
         cont += P.vol[j] * fq * ur;  // (4)
         const double inv_rj2 = P.inv_rho2[j];
         double iso = 0.0;  // coefficient of I in (8)
-        if constexpr ((Mask & kPressure) != 0) iso -= pi + P.p_rho2[j];
+        if constexpr ((Mask & kPairPressure) != 0) iso -= pi + P.p_rho2[j];
         // phi and Pi_ij (6) of approaching pairs, without a branch (in a flow half the pairs
         // approach, a coin toss for the branch predictor) and with one division: with
         // d2 = r^2 + eta^2, hu = h min(u.r, 0) and inv = 1 / (d2^2 (rho_i + rho_j)),
         // phi = -hu / d2 = -hu inv d2 (rho_i + rho_j) and Pi_ij = 2 hu inv (beta hu - alpha c d2).
         const double hu = h * std::min(ur, 0.0);
         const double d2 = xij * xij + yij * yij + eta2;
-        if constexpr ((Mask & kArtVisc) != 0) {
+        if constexpr ((Mask & kPairPi) != 0) {
           const double d2rs = d2 * (ri + rj), hu_inv = hu / (d2 * d2rs);
           max_phi = std::max(max_phi, -hu_inv * d2rs);
           iso -= hu_inv * (beta2 * hu - alpha2c * d2);
@@ -78,13 +75,7 @@ ForceInfo force_kernel(const ParticleArrays& P, const PairSource& pairs, const M
           max_phi = std::max(max_phi, -hu / d2);
         }
         double fx = iso * xij, fy = iso * yij;
-        if constexpr ((Mask & kViscous) != 0) {
-          const double txx = txxi + P.txx[j] * inv_rj2, txy = txyi + P.txy[j] * inv_rj2,
-                       tyy = tyyi + P.tyy[j] * inv_rj2;
-          fx += txx * xij + txy * yij;
-          fy += txy * xij + tyy * yij;
-        }
-        if constexpr ((Mask & kSurface) != 0) {
+        if constexpr ((Mask & kPairStress) != 0) {  // (S_i / rho_i^2 + S_j / rho_j^2) . r_ij
           const double sxx = sxxi + P.sxx[j] * inv_rj2, sxy = sxyi + P.sxy[j] * inv_rj2,
                        syy = syyi + P.syy[j] * inv_rj2;
           fx += sxx * xij + sxy * yij;
@@ -93,7 +84,7 @@ ForceInfo force_kernel(const ParticleArrays& P, const PairSource& pairs, const M
         const double mf = P.m[j] * fq;
         ax += mf * fx;
         ay += mf * fy;
-        if constexpr ((Mask & kXsph) != 0) {
+        if constexpr ((Mask & kPairXsph) != 0) {
           const double k = P.m[j] * nb.w[q] / (0.5 * (ri + rj));  // (9)
           xu += k * uij;
           xv += k * vij;
@@ -104,43 +95,30 @@ ForceInfo force_kernel(const ParticleArrays& P, const PairSource& pairs, const M
       du[i] = ax;
       dv[i] = ay;
       drho[i] = ri * cont;
-      dx[i] = ui - mp.xsph_epsilon * xu;
-      dy[i] = vi - mp.xsph_epsilon * xv;
+      dx[i] = ui - c.xsph_epsilon * xu;
+      dy[i] = vi - c.xsph_epsilon * xv;
       max_acc2 = std::max(max_acc2, ax * ax + ay * ay);
     }
   }
   return {max_phi, std::sqrt(max_acc2), n_pairs};
 }
 
-using Kernel = ForceInfo (*)(const ParticleArrays&, const PairSource&, const ModelParams&, double*);
+using Kernel = ForceInfo (*)(const ParticleArrays&, const PairSource&, const ModelParams&,
+                             const PairCoefficients&, double*);
 
 template <unsigned... M>
 constexpr std::array<Kernel, sizeof...(M)> make_table(std::integer_sequence<unsigned, M...>) {
   return {&force_kernel<M>...};
 }
 
-constexpr auto kKernels = make_table(std::make_integer_sequence<unsigned, 32>{});
+constexpr auto kKernels = make_table(std::make_integer_sequence<unsigned, 16>{});
 
 }  // namespace
 
 ForceInfo force_pass(const ParticleArrays& P, const PairSource& pairs, const ModelParams& mp,
-                     double* ydot) {
-  const bool stress = mp.viscosity && !mp.viscous_laplacian;
-  const unsigned mask = (mp.pressure ? kPressure : 0) | (stress ? kViscous : 0) |
-                        (mp.artificial_viscosity ? kArtVisc : 0) |
-                        (mp.surface_tension && !mp.surface_csf ? kSurface : 0) |
-                        (mp.xsph ? kXsph : 0);
-  ForceInfo info = kKernels[mask](P, pairs, mp, ydot);
-  if (mp.surface_tension && mp.surface_csf) {  // a_i += sigma kappa_i n_i / rho_i (per particle)
-    const std::size_t nf = P.nf;
-#pragma omp parallel for schedule(static)
-    for (std::size_t i = 0; i < nf; ++i) {
-      const double k = mp.sigma * P.kappa[i] * P.nmag[i] / P.rho[i];
-      ydot[2 * nf + i] += k * P.nx[i];
-      ydot[3 * nf + i] += k * P.ny[i];
-    }
-  }
-  return info;
+                     unsigned bits, const PairCoefficients& c, double* ydot) {
+  if (mp.pressure) bits |= kPairPressure;
+  return kKernels[bits & 15u](P, pairs, mp, c, ydot);
 }
 
 }  // namespace crownsph

@@ -2,6 +2,7 @@
 // Crown measurements of one fluid state (docs/crown-metrics.md). Lengths in m.
 #include <cmath>
 #include <cstddef>
+#include <vector>
 
 namespace crownsph {
 
@@ -12,7 +13,11 @@ struct CrownMetrics {
   double height = 0;                        // highest point of the raised main body above the film
   double cavity_depth = 0;   // film level minus the lowest free surface inside the crown
   std::size_t droplets = 0;  // clusters detached from the main body (whole domain)
-  bool crown = false;        // false: no raised sheet (all fields 0)
+  // Their sizes [particles], ascending, over the whole domain: with a symmetry plane a droplet
+  // away from the plane is listed twice (its mirror twin), one touching it once, with its image's
+  // particles (as the whole domain would have it).
+  std::vector<std::size_t> droplet_sizes;
+  bool crown = false;  // false: no raised sheet (all fields 0)
 };
 
 struct CrownInput {

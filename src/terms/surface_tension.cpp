@@ -1,0 +1,255 @@
+// Surface tension (MODEL.md (7), Morris 2000): smoothed colour, normals, and either the surface
+// stress phi = sigma |n| (I - n^ n^) in the momentum equation (8) ("stress", the model as
+// written) or Morris' curvature force sigma kappa n ("csf").
+// Keys: physics.surface_tension (on/off), surface_form, surface_delta, normal_threshold,
+// curvature_smoothing. Step bound: capillary (MODEL.md section 4).
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "crownsph/ghosts.hpp"
+#include "crownsph/term.hpp"
+
+namespace crownsph {
+
+// The integral of |n| across a flat free surface of the square lattice (in units where the
+// colour jumps by 1), over the rows where |n| exceeds the threshold zeta = normal_threshold / h:
+// the fraction of the unit jump that the smoothed colour of a free surface captures. About 0.23
+// at h/d0 = 1.5 (a two-phase interface would give 1).
+double flat_surface_band_integral(double h_over_d0, double normal_threshold) {
+  // Lattice d0 = 1, rows y = 0, -1, -2, ... (top row y = 0), columns |x| <= 12: deep and wide
+  // enough that the central column sees a full support below the band. Same sums as the passes.
+  const CubicSpline k(h_over_d0);
+  const int w = 12, depth = static_cast<int>(4 * h_over_d0) + 8;
+  auto colour = [&](double x, double y) {
+    double a = 0;
+    for (int j = 0; j >= -depth; --j)
+      for (int i = -w; i <= w; ++i) a += k.w(std::hypot(x - i, y - j));
+    return a;
+  };
+  const double zeta = normal_threshold / h_over_d0;  // in units of 1/d0
+  double integral = 0;
+  for (int j = 0; j >= -depth + static_cast<int>(2 * h_over_d0) + 2; --j) {
+    const double ai = colour(0, j);
+    double ny = 0;
+    for (int jj = 0; jj >= -depth; --jj)
+      for (int i = -w; i <= w; ++i) {
+        const double r = std::hypot(0.0 - i, j - jj);
+        ny += (colour(i, jj) - ai) * k.f(r) * (j - jj);
+      }
+    if (std::abs(ny) > zeta) integral += std::abs(ny);  // times d0 = 1
+  }
+  return integral;
+}
+
+namespace {
+
+struct Settings : TermSettings {
+  bool on = true;
+  bool csf = false;         // the curvature form instead of the stress form (7)
+  std::string delta;        // "none" | "flat" (docs/model.md)
+  double threshold = 0.01;  // zeta h: a particle has a normal where |n| > zeta (MODEL.md: 0.01)
+  int smoothing = 0;        // csf: Shepard passes over the curvature
+};
+
+class SurfaceTension final : public Term {
+ public:
+  SurfaceTension(const Settings& s, const Scene& scene, ParticleArrays& P)
+      : s_(s),
+        scale_(s.delta == "flat" ? 1.0 / flat_surface_band_integral(scene.h_over_d0, s.threshold)
+                                 : 1.0),
+        colour_(P.add_field("colour")) {
+    if (!s.csf) return;
+    nx_ = P.add_field("normal_x");
+    ny_ = P.add_field("normal_y");
+    nmag_ = P.add_field("normal_magnitude");
+    kappa_ = P.add_field("curvature");
+    kappa_prev_ = P.add_field("curvature_before_smoothing");
+  }
+
+  TermNeeds needs() const override { return {.fluid_lists = true, .stress = !s_.csf}; }
+
+  void fields(TermContext& c) override {
+    colour(c);
+    c.ghosts.refresh(c.P, {{&c.P.field(colour_), Parity::Even}});
+    normals(c);
+    if (!s_.csf) return;  // the stress went into S, whose ghosts the right-hand side refreshes
+    c.ghosts.refresh(c.P, {{&c.P.field(nx_), Parity::Odd},
+                           {&c.P.field(ny_), Parity::Even},
+                           {&c.P.field(nmag_), Parity::Even}});
+    curvature(c);
+    for (int k = 0; k < s_.smoothing; ++k) {
+      c.ghosts.refresh(c.P, {{&c.P.field(kappa_), Parity::Even}});
+      smooth_curvature(c);
+    }
+  }
+
+  // csf: a_i += sigma kappa_i n_i / rho_i, per particle.
+  void rates(TermContext& c, double* ydot) override {
+    if (!s_.csf) return;
+    const ParticleArrays& P = c.P;
+    const std::size_t nf = P.nf;
+    const double* nx = P.field(nx_).data();
+    const double* ny = P.field(ny_).data();
+    const double* nmag = P.field(nmag_).data();
+    const double* kappa = P.field(kappa_).data();
+    const double sigma = c.mp.sigma;
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < nf; ++i) {
+      const double k = sigma * kappa[i] * nmag[i] / P.rho[i];
+      ydot[2 * nf + i] += k * nx[i];
+      ydot[3 * nf + i] += k * ny[i];
+    }
+  }
+
+  double step_bound(const ModelParams& mp, const IntegratorSpec& ig) const override {
+    const double h = mp.h;
+    return ig.capillary_coeff *
+           std::sqrt(mp.rho0 * h * h * h / (2.0 * std::numbers::pi * mp.sigma));
+  }
+
+ private:
+  // Smoothed colour a^_i = sum_j V_j W_ij for fluid particles; walls keep a = 1 (they are never
+  // a free surface).
+  void colour(TermContext& c) const {
+    ParticleArrays& P = c.P;
+    const NeighbourList& nl = c.nl;
+    double* a = P.field(colour_).data();
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < P.nf; ++i) {
+      double s = 0;
+      for (std::uint32_t q = nl.first[i]; q < nl.last[i]; ++q) s += P.vol[nl.j[q]] * nl.w[q];
+      a[i] = s;
+    }
+    for (std::size_t i = P.nf; i < P.nf + P.nw; ++i) a[i] = 1.0;
+  }
+
+  // Normals n_i = sum_j V_j (a^_j - a^_i) grad W_ij; then the surface stress phi_i (7) added to
+  // S, or (csf) the unit normal and the scaled |n|.
+  void normals(TermContext& c) const {
+    ParticleArrays& P = c.P;
+    const NeighbourList& nl = c.nl;
+    const double* a = P.field(colour_).data();
+    const double zeta = s_.threshold / c.mp.h, sigma = c.mp.sigma, scale = scale_;
+    const bool csf = s_.csf;
+    double* nxo = csf ? P.field(nx_).data() : nullptr;
+    double* nyo = csf ? P.field(ny_).data() : nullptr;
+    double* nmo = csf ? P.field(nmag_).data() : nullptr;
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < P.nf; ++i) {
+      double nx = 0, ny = 0;
+      const double ai = a[i], xi = P.x[i], yi = P.y[i];
+      for (std::uint32_t q = nl.first[i]; q < nl.last[i]; ++q) {
+        const std::uint32_t j = nl.j[q];
+        const double s = P.vol[j] * (a[j] - ai);
+        nx += s * (nl.f[q] * (xi - P.x[j]));
+        ny += s * (nl.f[q] * (yi - P.y[j]));
+      }
+      const double n = std::hypot(nx, ny);
+      const bool ok = n > zeta;
+      if (csf) {
+        nxo[i] = ok ? nx / n : 0.0;
+        nyo[i] = ok ? ny / n : 0.0;
+        nmo[i] = ok ? scale * n : 0.0;
+      } else if (ok) {
+        const double ex = nx / n, ey = ny / n, k = sigma * scale * n;  // phi = sigma |n| (I - n^n^)
+        P.sxx[i] += k * (1.0 - ex * ex);
+        P.sxy[i] += -k * ex * ey;
+        P.syy[i] += k * (1.0 - ey * ey);
+      }
+    }
+  }
+
+  // csf: kappa_i = -sum_j V_j (n^_j - n^_i).grad W_ij / sum_j V_j W_ij over the particles j that
+  // have a normal (Morris 2000's correction for the truncated support near the surface).
+  void curvature(TermContext& c) const {
+    ParticleArrays& P = c.P;
+    const NeighbourList& nl = c.nl;
+    const double* nx = P.field(nx_).data();
+    const double* ny = P.field(ny_).data();
+    const double* nmag = P.field(nmag_).data();
+    double* kappa = P.field(kappa_).data();
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < P.nf; ++i) {
+      if (nmag[i] == 0.0) {
+        kappa[i] = 0.0;
+        continue;
+      }
+      double div = 0, norm = 0;
+      const double xi = P.x[i], yi = P.y[i];
+      for (std::uint32_t q = nl.first[i]; q < nl.last[i]; ++q) {
+        const std::uint32_t j = nl.j[q];
+        if (nmag[j] == 0.0) continue;  // walls have none
+        const double gx = nl.f[q] * (xi - P.x[j]), gy = nl.f[q] * (yi - P.y[j]);
+        div += P.vol[j] * ((nx[j] - nx[i]) * gx + (ny[j] - ny[i]) * gy);
+        norm += P.vol[j] * nl.w[q];
+      }
+      kappa[i] = norm > 0 ? -div / norm : 0.0;
+    }
+  }
+
+  // csf: one pass of kappa_i <- sum_j V_j W_ij kappa_j / sum_j V_j W_ij over the particles j
+  // (self included) that have a normal; needs the ghosts' curvature.
+  void smooth_curvature(TermContext& c) const {
+    ParticleArrays& P = c.P;
+    const NeighbourList& nl = c.nl;
+    std::vector<double>& kv = P.field(kappa_);
+    std::vector<double>& prev = P.field(kappa_prev_);
+    std::copy(kv.begin(), kv.begin() + static_cast<std::ptrdiff_t>(P.size()), prev.begin());
+    const double* nmag = P.field(nmag_).data();
+    double* kappa = kv.data();
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < P.nf; ++i) {
+      if (nmag[i] == 0.0) continue;
+      double sk = 0, sw = 0;
+      for (std::uint32_t q = nl.first[i]; q < nl.last[i]; ++q) {
+        const std::uint32_t j = nl.j[q];
+        if (nmag[j] == 0.0) continue;
+        const double vw = P.vol[j] * nl.w[q];
+        sk += vw * prev[j];
+        sw += vw;
+      }
+      kappa[i] = sk / sw;  // sw > 0: i itself has a normal
+    }
+  }
+
+  Settings s_;
+  double scale_;  // multiplies |n|: 1, or 1 / (band integral) with surface_delta = "flat"
+  ParticleArrays::FieldId colour_, nx_ = 0, ny_ = 0, nmag_ = 0, kappa_ = 0, kappa_prev_ = 0;
+};
+
+std::shared_ptr<const TermSettings> read(KeyReader& k) {
+  auto s = std::make_shared<Settings>();
+  s->on = k.boolean("surface_tension", true);
+  s->csf = k.choice("surface_form", "stress", {"stress", "csf"}) == "csf";
+  s->delta = k.choice("surface_delta", "none", {"none", "flat"});
+  s->threshold = k.positive("normal_threshold", s->threshold);
+  s->smoothing = k.integer("curvature_smoothing", 0);
+  if (s->smoothing < 0) k.fail("curvature_smoothing", "must be >= 0");
+  if (k.has("curvature_smoothing") && !s->csf)
+    k.fail("curvature_smoothing", "not used by physics.surface_form = \"stress\"");
+  return s;
+}
+
+std::pair<std::string, std::string> off(const Scene& scene, const TermSettings& t) {
+  const auto& s = static_cast<const Settings&>(t);
+  if (!s.on) return {"surface_tension", "physics.surface_tension = false"};
+  if (!(scene.fluid.sigma > 0)) return {"surface_tension", "surface tension with fluid.sigma = 0"};
+  return {};
+}
+
+std::unique_ptr<Term> make(const TermSettings& t, const Scene& scene, ParticleArrays& P) {
+  return std::make_unique<SurfaceTension>(static_cast<const Settings&>(t), scene, P);
+}
+
+}  // namespace
+
+extern const TermType kSurfaceTensionTerm{
+    "surface_tension",
+    "capillary",
+    read,
+    off,
+    {"surface_form", "surface_delta", "normal_threshold", "curvature_smoothing"},
+    make};
+
+}  // namespace crownsph

@@ -1,0 +1,119 @@
+// Physical viscosity (MODEL.md section 2): the velocity gradient, the deviatoric strain rate and
+// tau = 2 mu eps added to the stress S of (8) ("stress", the model as written); or Morris, Fox &
+// Zhu 1997's Laplacian of u, one pair sum ("morris": docs/validation.md, Poiseuille).
+// Keys: physics.viscosity (on/off), viscous_form, deviatoric. Step bound: viscous (section 4).
+#include <cmath>
+
+#include "crownsph/term.hpp"
+
+namespace crownsph {
+
+namespace {
+
+struct Settings : TermSettings {
+  bool on = true;
+  bool morris = false;
+  double deviatoric = 1.0 / 3.0;  // trace factor of the strain rate: 1/3 (paper) or 1/2 (2D)
+};
+
+class Viscosity final : public Term {
+ public:
+  explicit Viscosity(const Settings& s) : s_(s) {}
+
+  // The stress form also needs the walls' velocity gradients, from all their neighbours.
+  TermNeeds needs() const override {
+    return {.fluid_lists = true, .wall_lists = !s_.morris, .stress = !s_.morris};
+  }
+
+  void fields(TermContext& c) override {
+    if (!s_.morris) add_stress(c);
+  }
+  void rates(TermContext& c, double* ydot) override {
+    if (s_.morris) add_laplacian(c, ydot);
+  }
+
+  double step_bound(const ModelParams& mp, const IntegratorSpec& ig) const override {
+    return ig.viscous_coeff * mp.rho0 * mp.h * mp.h / mp.mu;
+  }
+
+ private:
+  // tau = 2 mu (g_sym - deviatoric tr(g) I) of fluid and wall particles, added to S.
+  void add_stress(TermContext& c) const {
+    ParticleArrays& P = c.P;
+    const NeighbourList& nl = c.nl;
+    const std::size_t n = P.targets();
+    const double dev = s_.deviatoric, two_mu = 2.0 * c.mp.mu;
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < n; ++i) {
+      double gxx = 0, gxy = 0, gyx = 0, gyy = 0;  // g_ab = d u^a / d x^b
+      const double ui = P.u[i], vi = P.v[i], xi = P.x[i], yi = P.y[i];
+      for (std::uint32_t q = nl.first[i]; q < nl.last[i]; ++q) {
+        const std::uint32_t j = nl.j[q];
+        const double du = P.vol[j] * (P.u[j] - ui), dv = P.vol[j] * (P.v[j] - vi);
+        const double gx = nl.f[q] * (xi - P.x[j]), gy = nl.f[q] * (yi - P.y[j]);
+        gxx += du * gx;
+        gxy += du * gy;
+        gyx += dv * gx;
+        gyy += dv * gy;
+      }
+      const double div = dev * (gxx + gyy);
+      P.sxx[i] += two_mu * (gxx - div);
+      P.syy[i] += two_mu * (gyy - div);
+      P.sxy[i] += two_mu * 0.5 * (gxy + gyx);
+    }
+  }
+
+  //   du_i/dt += sum_j m_j 2 mu (r_ij . grad_i W_ij) / (rho_i rho_j (r_ij^2 + eta^2)) u_ij
+  // (eta^2 = 0.01 h^2). One pair sum of first differences, so it sees the odd-even velocity
+  // mode that the stress form's two first derivatives miss.
+  static void add_laplacian(TermContext& c, double* ydot) {
+    const ParticleArrays& P = c.P;
+    const NeighbourList& nl = c.nl;
+    const std::size_t nf = P.nf;
+    const double eta2 = 0.01 * c.mp.h * c.mp.h, two_mu = 2.0 * c.mp.mu;
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < nf; ++i) {
+      const double xi = P.x[i], yi = P.y[i], ui = P.u[i], vi = P.v[i], ri = P.rho[i];
+      double ax = 0, ay = 0;
+      for (std::uint32_t q = nl.first[i]; q < nl.last[i]; ++q) {
+        const std::uint32_t j = nl.j[q];
+        const double dx = xi - P.x[j], dy = yi - P.y[j], r2 = dx * dx + dy * dy;
+        // r_ij . grad_i W_ij = F r^2 (the self pair has r = 0 and adds nothing)
+        const double k = P.m[j] * nl.f[q] * r2 / (P.rho[j] * (r2 + eta2));
+        ax += k * (ui - P.u[j]);
+        ay += k * (vi - P.v[j]);
+      }
+      ydot[2 * nf + i] += two_mu / ri * ax;
+      ydot[3 * nf + i] += two_mu / ri * ay;
+    }
+  }
+
+  Settings s_;
+};
+
+std::shared_ptr<const TermSettings> read(KeyReader& k) {
+  auto s = std::make_shared<Settings>();
+  s->on = k.boolean("viscosity", true);
+  s->morris = k.choice("viscous_form", "stress", {"stress", "morris"}) == "morris";
+  s->deviatoric = k.choice("deviatoric", "paper", {"paper", "2d"}) == "paper" ? 1.0 / 3.0 : 0.5;
+  k.unused("deviatoric", !s->morris, "viscous_form",
+           "physics.viscous_form = \"morris\" (no trace part: a Laplacian of u)");
+  return s;
+}
+
+std::pair<std::string, std::string> off(const Scene& scene, const TermSettings& t) {
+  if (!static_cast<const Settings&>(t).on) return {"viscosity", "physics.viscosity = false"};
+  if (!(scene.fluid.mu > 0)) return {"viscosity", "viscosity with fluid.mu = 0"};
+  return {};
+}
+
+std::unique_ptr<Term> make(const TermSettings& t, const Scene& /*scene*/, ParticleArrays& /*P*/) {
+  return std::make_unique<Viscosity>(static_cast<const Settings&>(t));
+}
+
+}  // namespace
+
+extern const TermType kViscosityTerm{
+    "viscosity", "viscous", read, off, {"viscous_form", "deviatoric"}, make};
+
+}  // namespace crownsph
