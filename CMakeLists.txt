@@ -56,21 +56,17 @@ if(NOT CROWNSPH_GIT_COMMIT)
 endif()
 configure_file(src/version.hpp.in ${CMAKE_BINARY_DIR}/generated/crownsph/version.hpp @ONLY)
 
+# Every file in src/terms/ is a term or a pass of the model (term.hpp): a new term is its file and
+# one line in src/terms/registry.def, nothing here.
+file(GLOB CROWNSPH_TERM_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/terms/*.cpp)
 add_library(crownsph_lib
+  ${CROWNSPH_TERM_SOURCES}
   src/scene/toml_reader.cpp
   src/scene/scene.cpp
   src/layout/layout.cpp
   src/neighbours/cell_list.cpp
   src/walls/walls.cpp
   src/ghosts/ghosts.cpp
-  src/terms/registry.cpp
-  src/terms/forces.cpp
-  src/terms/mls.cpp
-  src/terms/surface_tension.cpp
-  src/terms/viscosity.cpp
-  src/terms/artificial_viscosity.cpp
-  src/terms/xsph.cpp
-  src/terms/density_diffusion.cpp
   src/rhs/rhs.cpp
   src/rhs/semidiscretisation.cpp
   src/parallel/thread_governor.cpp
