@@ -187,6 +187,27 @@ TEST_P(ErkOrder, FixedStepConvergesAtDesignOrderWithMlsAtFixedTimes) {
   EXPECT_GT(p, tc.order == 8 ? 7.0 : tc.order - 0.3);
 }
 
+// delta-SPH keeps the model an ODE: every table keeps its order. Molteni's form, which is smooth
+// in the state. Antuono's switches to molteni's sum where a particle's renormalisation matrix
+// crosses the conditioning threshold, a jump in f: every table still meets its bound with it
+// except Fehlberg 7(8), which reads 6.64 (measured; docs/integrators.md). Fehlberg 7(8) is
+// measured at 3 and 6 steps (errors 2.4e-10, 1.8e-12, above the reference's ~1e-13 floor).
+TEST_P(ErkOrder, FixedStepConvergesAtDesignOrderWithDensityDiffusion) {
+  const auto tc = GetParam();
+  Drop d({"physics.density_diffusion=molteni"});
+  const auto ref = reference(d);
+  ErkOptions o;
+  o.table = tc.name;
+  const double p = observed_order(
+      [&](double dt) {
+        o.dt_fixed = dt;
+        return std::make_unique<ArkodeErk>(d.problem(), d.y0.data(), 0.0, o);
+      },
+      d, ref, tc.order == 8 ? 3 : tc.n);
+  std::printf("%s with delta-SPH: observed order %.2f (design %d)\n", tc.name, p, tc.order);
+  EXPECT_GT(p, tc.order == 8 ? 7.0 : tc.order - 0.3);  // as without it (above)
+}
+
 INSTANTIATE_TEST_SUITE_P(
     Tables, ErkOrder,
     ::testing::Values(TableCase{"HEUN_EULER_2_1_2", 2}, TableCase{"BOGACKI_SHAMPINE_4_2_3", 3},
