@@ -152,18 +152,25 @@ struct TableCase {
 
 class ErkOrder : public ::testing::TestWithParam<TableCase> {};
 
-TEST_P(ErkOrder, FixedStepConvergesAtDesignOrder) {
-  const auto tc = GetParam();
-  Drop d;
+namespace {
+// The observed order of table tc at fixed steps n and 2n on the drop with `sets`.
+double erk_order(const TableCase& tc, const std::vector<std::string>& sets, int n) {
+  Drop d(sets);
   const auto ref = reference(d);
   ErkOptions o;
   o.table = tc.name;
-  const double p = observed_order(
+  return observed_order(
       [&](double dt) {
         o.dt_fixed = dt;
         return std::make_unique<ArkodeErk>(d.problem(), d.y0.data(), 0.0, o);
       },
-      d, ref, tc.n);
+      d, ref, n);
+}
+}  // namespace
+
+TEST_P(ErkOrder, FixedStepConvergesAtDesignOrder) {
+  const auto tc = GetParam();
+  const double p = erk_order(tc, {}, tc.n);
   std::printf("%s: observed order %.2f (design %d)\n", tc.name, p, tc.order);
   // Within 0.3 of the design order. Fehlberg 7(8) reaches the reference's 1e-13 floor after 8
   // steps, so it is measured at 2 and 4 steps, still short of its asymptote: 7.2, bound 7.
@@ -194,16 +201,7 @@ TEST_P(ErkOrder, FixedStepConvergesAtDesignOrderWithMlsAtFixedTimes) {
 // measured at 3 and 6 steps (errors 2.4e-10, 1.8e-12, above the reference's ~1e-13 floor).
 TEST_P(ErkOrder, FixedStepConvergesAtDesignOrderWithDensityDiffusion) {
   const auto tc = GetParam();
-  Drop d({"physics.density_diffusion=molteni"});
-  const auto ref = reference(d);
-  ErkOptions o;
-  o.table = tc.name;
-  const double p = observed_order(
-      [&](double dt) {
-        o.dt_fixed = dt;
-        return std::make_unique<ArkodeErk>(d.problem(), d.y0.data(), 0.0, o);
-      },
-      d, ref, tc.order == 8 ? 3 : tc.n);
+  const double p = erk_order(tc, {"physics.density_diffusion=molteni"}, tc.order == 8 ? 3 : tc.n);
   std::printf("%s with delta-SPH: observed order %.2f (design %d)\n", tc.name, p, tc.order);
   EXPECT_GT(p, tc.order == 8 ? 7.0 : tc.order - 0.3);  // as without it (above)
 }
