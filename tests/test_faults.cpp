@@ -71,7 +71,7 @@ void expect_readable(const fs::path& dir) {
       for (std::size_t k = 0; k < rows; ++k) {
         const std::size_t end = csv.find('\n', line_start);
         const std::string line = csv.substr(line_start, end - line_start);
-        EXPECT_EQ(std::count(line.begin(), line.end(), ','), 17) << "row " << k << ": " << line;
+        EXPECT_EQ(std::count(line.begin(), line.end(), ','), 18) << "row " << k << ": " << line;
         line_start = end + 1;
       }
     }

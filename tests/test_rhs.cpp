@@ -172,6 +172,40 @@ TEST(Rhs, FusionFollowsTheTermsNeeds) {
   }
 }
 
+// Wall repulsion (src/terms/wall_repulsion.cpp): a particle moved to r = 0.3 d0 above the bottom
+// wall line gets exactly c^2 [(r0/r)^12 - (r0/r)^4] / r upwards, r0 = d0/2, on top of everything
+// else; every other particle, at d0 or more from every wall, gets nothing.
+TEST(Rhs, WallRepulsionPushesOnlyWithinHalfASpacing) {
+  auto rates = [](bool on, std::size_t* moved, double* r, double* c, double* d0) {
+    const Scene s = load_scene_text(
+        kImpact, "impact.toml", {std::string("physics.wall_repulsion=") + (on ? "true" : "false")});
+    const Layout L = make_layout(s);
+    RightHandSide f(s, L);
+    const std::size_t n = L.fluid.size();
+    std::vector<double> y(f.state_size()), yd(y.size());
+    pack_initial_state(L.fluid, y.data());
+    *moved = static_cast<std::size_t>(
+        std::min_element(y.begin() + static_cast<std::ptrdiff_t>(n),
+                         y.begin() + 2 * static_cast<std::ptrdiff_t>(n)) -
+        (y.begin() + static_cast<std::ptrdiff_t>(n)));  // a particle of the bottom row
+    y[n + *moved] = L.lines.bottom + 0.3 * L.d0;
+    f.evaluate(0, y.data(), yd.data());
+    *r = 0.3 * L.d0, *c = s.fluid.c, *d0 = L.d0;
+    return yd;
+  };
+  std::size_t i = 0;
+  double r = 0, c = 0, d0 = 0;
+  const auto off = rates(false, &i, &r, &c, &d0), on = rates(true, &i, &r, &c, &d0);
+  const std::size_t n = off.size() / 5;
+  const double q = 0.5 * d0 / r;
+  const double expected = c * c * (std::pow(q, 12) - std::pow(q, 4)) / r;
+  EXPECT_NEAR(on[3 * n + i] - off[3 * n + i], expected, 1e-9 * expected);
+  for (std::size_t k = 0; k < 5 * n; ++k) {
+    if (k == 3 * n + i) continue;
+    EXPECT_EQ(on[k], off[k]) << k;
+  }
+}
+
 TEST(Rhs, ResultDoesNotDependOnThreadCount) {
   const Scene s = load_scene_text(kFreeDrop, "drop.toml");
   const Layout L = make_layout(s);

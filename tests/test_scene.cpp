@@ -288,6 +288,16 @@ TEST(Scene, MlsIntervalInput) {
                    1e-4);
 }
 
+// The wall repulsion's keys (src/terms/wall_repulsion.cpp).
+TEST(Scene, WallRepulsionInput) {
+  const std::string phys = kBase + "[physics]\n";  // line 19
+  EXPECT_EQ(error_of(phys + "wall_repulsion_range = 2.0\n"),
+            "t.toml:20: physics.wall_repulsion_range: must lie in [0.05, 1], got 2");
+  EXPECT_EQ(error_of(phys + "wall_repulsion = false\nwall_repulsion_range = 0.4\n"),
+            "t.toml:21: physics.wall_repulsion_range: not used by physics.wall_repulsion = false");
+  EXPECT_TRUE(load_scene_text(phys, "t.toml").term_on("wall_repulsion"));  // walls: on
+}
+
 // delta-SPH's keys (issue 17).
 TEST(Scene, DensityDiffusionInput) {
   const std::string phys = kBase + "[physics]\n";  // line 19

@@ -39,6 +39,10 @@ TEST(Validation, HydrostaticTank) {
   const auto c = run_case("hydrostatic_tank",
                           {"resolution.d0=0.01", "output.end_time=1.0", "output.interval=0.05"});
   ASSERT_EQ(c.result.status, "finished") << c.result.message;
+  // The wall repulsion is on (the tank has walls) and never pushes a liquid at rest.
+  ASSERT_EQ(c.result.term_counters.size(), 1u);
+  EXPECT_EQ(c.result.term_counters[0],
+            std::make_pair(std::string("wall_repulsion.evaluations_pushing"), 0L));
   const double g = 9.81, H = 0.2, rho0 = 1000;  // block top row at y = H
   auto rms_speed = [](const Frame& f) {
     double s = 0;
@@ -72,6 +76,35 @@ TEST(Validation, HydrostaticTank) {
   EXPECT_EQ(count_fluid(c.frames.back()), count_fluid(c.frames.front()));  // mass: no particle lost
   expect_no_wall_crossing(c);
 }
+
+// Walls that never leak (issue 17; docs/model.md): the coarse dam break to T = 3 with MLS on,
+// off and with delta-SPH. At a/40 with MLS off and no wall repulsion a particle passed the left
+// wall at 0.525 s and the run stopped (measured); with it every frame keeps the fluid at least
+// 0.50 d0 from every wall line (measured 0.500, 0.514, 0.532). The bound 0.4 d0 leaves room for a
+// faster approach: the push grows as r^-13 below 0.5 d0.
+class DamBreakWalls : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(DamBreakWalls, NoFluidPastAnyWallInAnyFrame) {
+  std::vector<std::string> sets{"resolution.d0=0.025"};
+  const std::string v = GetParam();
+  if (v != "mls") sets.emplace_back("physics.mls=false");
+  if (v == "fourtakas") sets.emplace_back("physics.density_diffusion=fourtakas");
+  const auto c = run_case("dam_break", sets);
+  ASSERT_EQ(c.result.status, "finished") << c.result.message;
+  EXPECT_NEAR(c.frames.back().time, 0.675, 1e-9);  // T = t sqrt(2g/a) = 2.99
+  expect_no_wall_crossing(c);
+  const Layout L = make_layout(c.scene);
+  for (const auto& f : c.frames) {
+    std::vector<double> x, y;
+    for (std::size_t i = 0; i < f.size(); ++i)
+      if (f.kind[i] == 0) x.push_back(f.x[i]), y.push_back(f.y[i]);
+    EXPECT_GT(wall_clearance(L, x.data(), y.data(), x.size()), 0.4 * L.d0) << "t = " << f.time;
+  }
+  EXPECT_EQ(count_fluid(c.frames.back()), count_fluid(c.frames.front()));
+}
+
+INSTANTIATE_TEST_SUITE_P(Validation, DamBreakWalls, ::testing::Values("mls", "no_mls", "fourtakas"),
+                         [](const auto& info) { return std::string(info.param); });
 
 TEST(Validation, DamBreakSurgeFront) {
   // Martin & Moyce (1952), a = 1 m, coarse d0 = a/20.

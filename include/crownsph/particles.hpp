@@ -51,6 +51,7 @@ struct ParticleArrays {
 struct ModelParams {
   double rho0, c, mu, sigma, gravity, gravity_x;  // body force (gravity_x, gravity) [m/s^2]
   double h, d0;
+  WallLines walls;  // the wall lines [m] (absent walls at +-infinity)
   bool pressure, gravity_on;
   bool wall_tension;  // wall particles may take negative pressure (MODEL.md: yes)
   double p_of_rho(double rho) const { return c * c * (rho - rho0); }  // (1)

@@ -23,6 +23,7 @@ DiagnosticsRow diagnose(const Layout& L, const double* y, double rho0, double gx
   r.potential = k * pe;
   r.max_density_dev = dev;
   r.past_walls = count_past_walls(L, y, y + n, n);
+  r.wall_clearance = wall_clearance(L, y, y + n, n);
   return r;
 }
 

@@ -1,5 +1,6 @@
 #include "crownsph/io/output.hpp"
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iomanip>
@@ -92,9 +93,9 @@ OutputWriter::OutputWriter(const std::string& dir, bool append) : dir_(dir) {
   if (!append) {
     csv_.append(
         "t [s],step,dt [s],n_fluid,mass [kg/m],kinetic_energy [J/m],potential_energy [J/m],"
-        "max_density_deviation [-],fluid_past_walls,wall_time [s],crown_outer [m],crown_inner "
-        "[m],"
-        "crown_full_width [m],crown_half_width [m],crown_height [m],cavity_depth [m],droplets,"
+        "max_density_deviation [-],fluid_past_walls,wall_clearance [m],wall_time [s],"
+        "crown_outer [m],crown_inner [m],crown_full_width [m],crown_half_width [m],crown_height "
+        "[m],cavity_depth [m],droplets,"
         "droplet_sizes [particles]\n");
   }
 }
@@ -132,7 +133,9 @@ void OutputWriter::write_diagnostics(const DiagnosticsRow& r) {
   std::ostringstream row;  // one record, appended whole
   row << std::setprecision(10) << r.t << ',' << r.step << ',' << r.dt << ',' << r.n_fluid << ','
       << r.mass << ',' << r.kinetic << ',' << r.potential << ',' << r.max_density_dev << ','
-      << r.past_walls << ',' << r.wall_time;
+      << r.past_walls << ',';
+  if (std::isfinite(r.wall_clearance)) row << r.wall_clearance;  // blank without walls
+  row << ',' << r.wall_time;
   const auto& c = r.crown;
   if (r.has_crown) {  // right-hand side positions; blank fields before the crown rises
     for (double v :

@@ -254,4 +254,12 @@ std::size_t count_past_walls(const Layout& L, const double* x, const double* y, 
   return c;
 }
 
+double wall_clearance(const Layout& L, const double* x, const double* y, std::size_t n) {
+  const auto& w = L.lines;
+  double c = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < n; ++i)
+    c = std::min({c, x[i] - w.left, w.right - x[i], y[i] - w.bottom, w.top - y[i]});
+  return c;
+}
+
 }  // namespace crownsph

@@ -45,6 +45,7 @@ ModelParams model_params(const Scene& s, const Layout& L) {
           f.gravity_x,
           L.h,
           L.d0,
+          L.lines,
           s.physics.pressure,
           s.physics.gravity,
           s.physics.wall_tension};

@@ -29,6 +29,7 @@ struct DiagnosticsRow {
   std::size_t n_fluid;
   double mass, kinetic, potential, max_density_dev;
   std::size_t past_walls;
+  double wall_clearance;  // [m] (wall_clearance in layout.hpp)
   double wall_time;
   bool has_crown = false;  // scenes with a film: the crown metrics below are measured
   CrownMetrics crown;
