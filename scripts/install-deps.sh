@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages crownsph needs, only those that are missing.
 # Cheap when nothing is missing: one dpkg query, no apt-get call.
-#   --full: also what scripts/test.sh --full needs (clang and its sanitizer and libFuzzer
-#   runtimes, for scripts/fuzz.sh).
+#   --full: also what scripts/test.sh --full needs (clang, its sanitizer and libFuzzer
+#   runtimes and its OpenMP, for scripts/fuzz.sh: the terms it reads keys through use it).
 set -euo pipefail
 
 PACKAGES=(
@@ -12,7 +12,7 @@ PACKAGES=(
   python3-numpy python3-matplotlib python3-h5py
 )
 if [ "${1:-}" = "--full" ]; then
-  PACKAGES+=(clang libclang-rt-14-dev)
+  PACKAGES+=(clang libclang-rt-14-dev libomp-dev)
 fi
 
 missing=()
