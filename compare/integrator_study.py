@@ -91,10 +91,19 @@ def erk_alone(table, rtol):
     return erk(table, rtol, ["integrator.stability_limit=false"])
 
 
-def work_precision(st, sc, mls, tols, pc_divs):
+# The models of the work-precision rows: each an ODE whose solution depends on time and state
+# only, so that every method converges to the same answer (docs/integrators.md). The paper's
+# MLS every K steps is not one of them ("MLS effect" below).
+MODELS = {
+    "MLS off": ("mls_off", ["physics.mls=false"]),
+    "MLS at fixed times (25 us)": ("mls_fixed", ["physics.mls=true", "physics.mls_interval=2.5e-5"]),
+    "delta-SPH (fourtakas)": ("dsph", ["physics.mls=false", "physics.density_diffusion=fourtakas"]),
+}
+
+
+def work_precision(st, sc, model, tols, pc_divs):
     """pc at fixed steps, ERK tables and CVODE Adams at tolerances; errors against the reference."""
-    m = [f"physics.mls={'true' if mls else 'false'}"]
-    tag = "mls_on" if mls else "mls_off"
+    tag, m = MODELS[model]
     ref = st.run(sc, f"{tag}_reference_DP5_1e-10", m + erk("DORMAND_PRINCE_7_4_5", 1e-10))
     check = st.run(sc, f"{tag}_check_pc_dt{pc_divs[-1] * 4}", m + [f"integrator.dt={sc.dt_bound / (pc_divs[-1] * 4)}"])
     jobs = []
@@ -118,6 +127,28 @@ def work_precision(st, sc, mls, tols, pc_divs):
                      "rejected": s["error_test_failures"]})
     return {"rows": rows, "reference_own_error_d0": st.error(check_out, ref_out)[0],
             "reference_check": f"pc at dt = dt_bound/{pc_divs[-1] * 4}"}
+
+
+def headline(wp_model, targets=(1e-3, 1e-5)):
+    """The cheapest configuration (method, table, tolerance or step) that reaches each RMS error
+    target [d0], by wall time and by evaluations, and its speed-up over pc at the scene's CFL 0.3
+    (the pc row at dt = dt_bound)."""
+    rows = [r for r in wp_model["rows"] if r["status"] == "finished" and math.isfinite(r["rms_d0"])]
+    pc = max((r for r in rows if r["method"] == "pc (fixed dt)"), key=lambda r: r["param"])
+    out = {"pc at CFL 0.3": {"wall_s": pc["wall_s"], "rhs_evals": pc["rhs_evals"], "rms_d0": pc["rms_d0"]}}
+    for t in targets:
+        ok = [r for r in rows if r["rms_d0"] <= t]
+        if not ok:
+            out[f"{t:g} d0"] = None
+            continue
+        best = {}
+        for cost in ("wall_s", "rhs_evals"):
+            r = min(ok, key=lambda x: x[cost])
+            best[f"cheapest by {cost}"] = {"method": r["method"], "param": r["param"], "wall_s": r["wall_s"],
+                                           "rhs_evals": r["rhs_evals"], "rms_d0": r["rms_d0"],
+                                           "speed_up_over_pc": pc[cost] / r[cost]}
+        out[f"{t:g} d0"] = best
+    return out
 
 
 def stability(st, sc, ref_out, methods, iterations):
@@ -308,18 +339,23 @@ def main():
     pc_divs = [1, 2, 4] if a.quick else [1, 2, 4, 8, 16]
     ellipse = Scene("ellipse", "elliptical_drop", 0.0076, [f"resolution.d0={0.1 if a.quick else 0.05}"])
     impact = Scene("impact", "paper_case2_coarse", 5e-4, [])
-    wp = {}
+    wp, heads = {}, {}
     for sc in (ellipse, impact):
-        for mls in ((False,) if a.quick and sc is ellipse else (False, True)):
-            key = f"{sc.key}, MLS {'on' if mls else 'off'}"
+        for model in (["MLS off"] if a.quick and sc is ellipse else list(MODELS)):
+            key = f"{sc.key}, {model}"
             print(f"work-precision: {key}", flush=True)
-            wp[key] = work_precision(st, sc, mls, tols, pc_divs)
+            wp[key] = work_precision(st, sc, model, tols, pc_divs)
             wp[key]["observed_order_vs_evals"] = observed_orders(wp[key]["rows"])
+            if sc is impact and model != "MLS off":
+                heads[key] = headline(wp[key])
+                print(f"headline, {key}: {json.dumps(heads[key], default=str)}", flush=True)
     figs = common.figures_dir()
     plot_work_precision(wp, os.path.join(figs, "integrators_work_precision.png"))
 
     print("stability (bisection)", flush=True)
-    methods = [("pc", [])] + [(SHORT[t], erk(t, 1e-4)) for t in ERK_TABLES]
+    # At a fixed step the tolerance is not used (and refused: integrator.rtol with dt > 0).
+    methods = [("pc", [])] + [(SHORT[t], ['integrator.method="arkode-erk"', f'integrator.table="{t}"'])
+                              for t in ERK_TABLES]
     stab = {}
     for sc in ((impact,) if a.quick else (ellipse, impact)):
         ref_out = sc.dir("mls_off_reference_DP5_1e-10")
@@ -342,7 +378,8 @@ def main():
     plot_mls(mls, os.path.join(figs, "integrators_mls.png"))
 
     with open(os.path.join(figs, "integrator_study.json"), "w") as f:
-        json.dump({"quick": a.quick, "work_precision": wp, "stability": stab, "step_history": hist_summary,
+        json.dump({"quick": a.quick, "work_precision": wp, "headline": heads, "stability": stab,
+                   "step_history": hist_summary,
                    "mls": mls, "stability_error_bound_d0": STABILITY_ERROR_BOUND}, f, indent=1, default=str)
     print("wrote docs/figures/integrators_{work_precision,stability,step_history,mls}.png and integrator_study.json")
 
