@@ -1,6 +1,7 @@
 #pragma once
 // Everything one evaluation of f(t, y) sees, structure of arrays: fluid particles [0, nf),
 // wall particles [nf, nf + nw), ghosts (mirror and periodic images, ghosts.hpp) [nf + nw, n).
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -31,17 +32,22 @@ struct ParticleArrays {
   const std::vector<double>& field(FieldId id) const { return fields_[id]; }
   const std::vector<std::string>& field_names() const { return field_names_; }
   // Arrays of doubles per particle, the terms' included (for memory estimates).
-  std::size_t arrays() const { return 13 + fields_.size(); }
+  std::size_t arrays() const { return kCoreArrays + fields_.size(); }
 
   // Room for n particles in every array (new entries zero, Kind::Fluid).
   void resize(std::size_t n) {
-    for (auto* a : {&x, &y, &u, &v, &rho, &p, &m, &vol, &inv_rho2, &p_rho2, &sxx, &sxy, &syy})
-      a->resize(n, 0.0);
+    for (auto* a : core()) a->resize(n, 0.0);
     for (auto& f : fields_) f.resize(n, 0.0);
     kind.resize(n, Kind::Fluid);
   }
 
  private:
+  // The model's own arrays of doubles (the terms' are fields_).
+  static constexpr std::size_t kCoreArrays = 13;
+  std::array<std::vector<double>*, kCoreArrays> core() {
+    return {&x, &y, &u, &v, &rho, &p, &m, &vol, &inv_rho2, &p_rho2, &sxx, &sxy, &syy};
+  }
+
   std::vector<std::vector<double>> fields_;
   std::vector<std::string> field_names_;
 };

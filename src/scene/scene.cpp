@@ -35,11 +35,11 @@ void non_negative(TableReader& t, const std::string& key, double v) {
 }
 
 void one_of(TableReader& t, const std::string& key, const std::string& v,
-            std::initializer_list<const char*> allowed) {
+            const std::vector<std::string>& allowed) {
   std::string list;
-  for (const char* a : allowed) {
+  for (const std::string& a : allowed) {
     if (v == a) return;
-    list += std::string(list.empty() ? "" : ", ") + a;
+    list += (list.empty() ? "" : ", ") + a;
   }
   t.fail(key, "'" + v + "' is not one of: " + list);
 }
@@ -735,12 +735,8 @@ int KeyReader::integer(const std::string& key, int fallback) {
 std::string KeyReader::choice(const std::string& key, const std::string& fallback,
                               const std::vector<std::string>& allowed) {
   const std::string v = t_.string(key, fallback);
-  std::string list;
-  for (const std::string& a : allowed) {
-    if (v == a) return v;
-    list += (list.empty() ? "" : ", ") + a;
-  }
-  t_.fail(key, "'" + v + "' is not one of: " + list);
+  one_of(t_, key, v, allowed);
+  return v;
 }
 double KeyReader::positive(const std::string& key, double fallback) {
   const double v = t_.number(key, fallback);

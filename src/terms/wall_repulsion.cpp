@@ -34,8 +34,8 @@ class WallRepulsion final : public Term {
     // line (r <= 0) the state is already wrong; the force stays finite there.
     auto push = [r0, c2](double r) {
       if (!(r < r0)) return 0.0;
-      const double q = r0 / std::max(r, 0.05 * r0), q4 = q * q * q * q;
-      return c2 * (q4 * q4 * q4 - q4) / std::max(r, 0.05 * r0);
+      const double rr = std::max(r, 0.05 * r0), q = r0 / rr, q4 = q * q * q * q;
+      return c2 * (q4 * q4 * q4 - q4) / rr;
     };
     double a_max = 0.0;
 #pragma omp parallel for schedule(static) reduction(max : a_max)
