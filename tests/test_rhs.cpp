@@ -295,7 +295,7 @@ TEST(Rhs, WallWithoutTensionPushesAndNeverPulls) {
   for (bool tension : {true, false}) {
     const Scene s =
         load_scene_text(kTensionBlock, "tension.toml",
-                        {std::string("physics.wall_tension=") + (tension ? "true" : "false")});
+                        {tension ? "physics.wall_tension_cover=0" : "physics.wall_tension=false"});
     const Layout L = make_layout(s);
     RightHandSide f(s, L);
     const std::size_t n = L.fluid.size();

@@ -301,14 +301,20 @@ TEST(Scene, WallRepulsionInput) {
 TEST(Scene, WallTensionCoverInput) {
   const std::string phys = kBase + "[physics]\n";  // line 19
   EXPECT_EQ(error_of(phys + "wall_tension_cover = 1.0\n"),
-            "t.toml:20: physics.wall_tension_cover: must lie in (0, 1), got 1");
+            "t.toml:20: physics.wall_tension_cover: must lie in [0, 1), got 1");
   EXPECT_EQ(error_of(phys + "wall_tension_cover = nan\n"),
-            "t.toml:20: physics.wall_tension_cover: must lie in (0, 1), got nan");
+            "t.toml:20: physics.wall_tension_cover: must lie in [0, 1), got nan");
   EXPECT_EQ(error_of(phys + "wall_tension = false\nwall_tension_cover = 0.5\n"),
             "t.toml:21: physics.wall_tension_cover: not used by physics.wall_tension = false");
+  EXPECT_EQ(error_of(phys + "wall_tension_cover = -0.1\n"),
+            "t.toml:20: physics.wall_tension_cover: must lie in [0, 1), got -0.1");
   EXPECT_EQ(
-      load_scene_text(phys + "wall_tension_cover = 0.5\n", "t.toml").physics.wall_tension_cover,
-      0.5);
+      load_scene_text(phys + "wall_tension_cover = 0.8\n", "t.toml").physics.wall_tension_cover,
+      0.8);
+  // 0.5 by default; 0 gives MODEL.md's walls.
+  EXPECT_EQ(load_scene_text(phys, "t.toml").physics.wall_tension_cover, 0.5);
+  EXPECT_EQ(load_scene_text(phys + "wall_tension_cover = 0\n", "t.toml").physics.wall_tension_cover,
+            0.0);
 }
 
 // delta-SPH's keys (issue 17).

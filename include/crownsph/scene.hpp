@@ -65,9 +65,10 @@ struct PhysicsSpec {
   // Wall particles take the (possibly negative) pressure of section 3 (MODEL.md: yes). False
   // clamps it at zero, so that a wall never pulls fluid under tension into itself.
   bool wall_tension = true;
-  // > 0: a wall particle carries tension only in proportion to how fully liquid covers its
-  // kernel (docs/model.md, "Walls under tension"): none at or below this coverage, all at 1.
-  double wall_tension_cover = 0.0;
+  // A wall particle carries tension only in proportion to how fully liquid covers its kernel
+  // (docs/model.md, "Walls under tension"): none at or below this coverage, all at 1. 0 gives
+  // MODEL.md's walls as written; 0.5 by default, so that no shipped scene needs a clamp.
+  double wall_tension_cover = 0.5;
 };
 
 struct TermType;

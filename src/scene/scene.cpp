@@ -268,8 +268,8 @@ void read_physics(TableReader& t, Scene& s) {
   p.wall_tension = t.boolean("wall_tension", p.wall_tension);
   if (t.has("wall_tension_cover")) {
     p.wall_tension_cover = t.number("wall_tension_cover");
-    if (!(p.wall_tension_cover > 0 && p.wall_tension_cover < 1))
-      t.fail("wall_tension_cover", "must lie in (0, 1), got " + fmt(p.wall_tension_cover));
+    if (!(p.wall_tension_cover >= 0 && p.wall_tension_cover < 1))
+      t.fail("wall_tension_cover", "must lie in [0, 1), got " + fmt(p.wall_tension_cover));
   }
 }
 
