@@ -73,6 +73,7 @@ add_library(crownsph_lib
   src/integrators/predictor_corrector.cpp
   src/integrators/sundials.cpp
   src/integrators/arkode_erk.cpp
+  src/integrators/erk_tables.cpp
   src/integrators/cvode_adams.cpp
   src/integrators/factory.cpp
   src/io/hdf5.cpp

@@ -484,8 +484,10 @@ TEST(Validation, DropImpactWithDensityDiffusion) {
 // MLS every K steps, ARKODE 6.4.1 evaluated f afresh after every step: 4 and 7 (measured: 401
 // and 702 evaluations for 100 steps, now 301 and 602).
 TEST(Validation, ReadOnlyHooksCostNoEvaluation) {
-  for (const auto& [table, stages] :
-       {std::pair<std::string, long>{"BOGACKI_SHAMPINE_4_2_3", 3}, {"DORMAND_PRINCE_7_4_5", 6}}) {
+  for (const auto& [table, stages] : {std::pair<std::string, long>{"BOGACKI_SHAMPINE_4_2_3", 3},
+                                      {"DORMAND_PRINCE_7_4_5", 6},
+                                      {"RDPK3SpFSAL35", 5},
+                                      {"RDPK3Sp35", 5}}) {
     const auto c =
         run_case("paper_case2_coarse",
                  {"integrator.method=arkode-erk", "integrator.table=" + table, "integrator.dt=5e-7",

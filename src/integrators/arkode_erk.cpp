@@ -35,22 +35,9 @@ int controller_id(const std::string& c) {
 
 }  // namespace
 
-std::string erk_table_name(const std::string& name) {
-  const std::string full = name.rfind("ARKODE_", 0) == 0 ? name : "ARKODE_" + name;
-  ARKodeButcherTable B = ARKodeButcherTable_LoadERKByName(full.c_str());
-  if (!B) throw std::invalid_argument("'" + name + "' is not an ARKODE explicit Runge-Kutta table");
-  ARKodeButcherTable_Free(B);
-  return full;
-}
-
 bool erk_table_needs_fresh_evaluation(const std::string& name) {
-  ARKodeButcherTable B = ARKodeButcherTable_LoadERKByName(erk_table_name(name).c_str());
-  const int s = B->stages;
-  bool fsal = true;
-  for (int j = 0; j < s; ++j) fsal = fsal && B->A[s - 1][j] == B->b[j];
-  const bool last_node_one = B->c[s - 1] == 1.0;
-  ARKodeButcherTable_Free(B);
-  return last_node_one && !fsal;
+  const ErkTable t = erk_table(name);
+  return t.c[t.stages - 1] == 1.0 && !t.fsal();
 }
 
 ArkodeErk::ArkodeErk(OdeProblem problem, const double* y0, double t0, const ErkOptions& options)
@@ -58,13 +45,14 @@ ArkodeErk::ArkodeErk(OdeProblem problem, const double* y0, double t0, const ErkO
       opt_(options),
       y_(pb_.size, ctx_),
       atol_(pb_.size, ctx_),
+      table_(make_butcher_table(erk_table(opt_.table))),
       t_(t0),
       t_last_step_(t0) {
   std::copy(y0, y0 + pb_.size, y_.data());
   mem_ = ERKStepCreate(rhs_tramp, t0, y_.get(), ctx_.get());
   if (!mem_) throw SystemError("ERKStepCreate failed");
   check(ERKStepSetUserData(mem_, this), "ERKStepSetUserData");
-  check(ERKStepSetTableName(mem_, erk_table_name(opt_.table).c_str()), "ERKStepSetTableName");
+  check(ERKStepSetTable(mem_, table_.get()), "ERKStepSetTable");
   check(ERKStepSetMaxNumSteps(mem_, 100'000'000L), "ERKStepSetMaxNumSteps");
   if (opt_.dt_fixed > 0) {
     check(ERKStepSetFixedStep(mem_, opt_.dt_fixed), "ERKStepSetFixedStep");

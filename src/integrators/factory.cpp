@@ -12,7 +12,7 @@ void check_integrator_choice(const Scene& s) {
   const auto& in = s.integrator;
   if (in.method != "arkode-erk") return;
   try {
-    erk_table_name(in.table);
+    erk_table(in.table);
   } catch (const std::invalid_argument& e) {
     s.fail("integrator.table", e.what());
   }

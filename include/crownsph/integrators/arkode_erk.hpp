@@ -1,7 +1,8 @@
 #pragma once
-// ARKODE's explicit Runge-Kutta stepper (ERKStep) with any built-in table.
+// ARKODE's explicit Runge-Kutta stepper (ERKStep) with any table of erk_tables.hpp.
 #include <string>
 
+#include "crownsph/integrators/erk_tables.hpp"
 #include "crownsph/integrators/integrator.hpp"
 #include "crownsph/integrators/sundials.hpp"
 
@@ -19,10 +20,6 @@ struct ErkOptions {
   bool sundials_311_workaround = true;
   double initial_dt = 0.0;  // > 0: the first step (a resumed run continues with its step size)
 };
-
-// The ARKODE name of a table given as "DORMAND_PRINCE_7_4_5" or "ARKODE_DORMAND_PRINCE_7_4_5";
-// throws std::invalid_argument for an unknown one.
-std::string erk_table_name(const std::string& name);
 
 // True for tables whose last node is 1 but whose last stage is not the solution (not truly
 // first-same-as-last): ARKODE 6.4.1 reuses that stage as f(y_{n+1}) (LLNL/sundials#311)
@@ -50,6 +47,7 @@ class ArkodeErk final : public Integrator {
   ErkOptions opt_;
   sun::Context ctx_;
   sun::Vector y_, atol_;
+  ButcherTable table_;
   void* mem_ = nullptr;
   double t_, t_last_step_;
   long logged_failures_ = 0;       // error-test failures already reported to the step log
