@@ -22,6 +22,7 @@ option(CROWNSPH_NATIVE "Optimise for the building machine's CPU (-march=native)"
 
 find_package(SUNDIALS 6.4 REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(spectra 1.0 REQUIRED)  # Arnoldi for `crownsph spectrum` (header-only)
 find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(toml11 REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS C CXX)
@@ -82,15 +83,20 @@ add_library(crownsph_lib
   src/analysis/diagnostics.cpp
   src/analysis/state_diff.cpp
   src/analysis/crown.cpp
+  src/analysis/spectrum.cpp
   src/run/simulation.cpp
 )
 set_target_properties(crownsph_lib PROPERTIES OUTPUT_NAME crownsph)
+# GCC 12 sees a "maybe uninitialized" AVX-512 register inside Eigen's dense eigensolver
+# (avx512fintrin.h, -march=native): a false positive in a system header's code instantiated here.
+set_source_files_properties(src/analysis/spectrum.cpp PROPERTIES COMPILE_OPTIONS
+  -Wno-maybe-uninitialized)
 target_include_directories(crownsph_lib PUBLIC include ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(crownsph_lib PUBLIC
   SUNDIALS::arkode SUNDIALS::cvode SUNDIALS::nvecserial
-  Eigen3::Eigen hdf5::hdf5 toml11::toml11 OpenMP::OpenMP_CXX)
+  Eigen3::Eigen Spectra::Spectra hdf5::hdf5 toml11::toml11 OpenMP::OpenMP_CXX)
 
-add_executable(crownsph src/cli/main.cpp src/cli/progress.cpp)
+add_executable(crownsph src/cli/main.cpp src/cli/progress.cpp src/cli/spectrum.cpp)
 target_link_libraries(crownsph PRIVATE crownsph_lib)
 
 if(CROWNSPH_BUILD_BENCHMARKS)

@@ -7,7 +7,7 @@ set -euo pipefail
 
 PACKAGES=(
   cmake g++ make pkg-config git
-  libsundials-dev libeigen3-dev libhdf5-dev libtoml11-dev
+  libsundials-dev libeigen3-dev libspectra-dev libhdf5-dev libtoml11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   python3-numpy python3-matplotlib python3-h5py
 )

@@ -10,6 +10,7 @@ add_executable(crownsph_tests
   test_mls.cpp
   test_cli.cpp
   test_erk_tables.cpp
+  test_spectrum.cpp
   test_integrators.cpp
   test_robustness.cpp
   test_fuzz_regressions.cpp

@@ -120,6 +120,32 @@ TEST(Cli, DiffOfTwoRuns) {
 // Issue 15, items 2 and 4 through the command: the step bound at t = 0 makes an end time that
 // would take more than limits.max_steps steps an input error (exit 2, the key's real line), and
 // the memory limit names its line, not line 0.
+// issue 19: `crownsph spectrum` on a run's frame, and its bad input (one line, exit 1/2/4).
+TEST(Cli, SpectrumOfARunsFrame) {
+  const fs::path a = fs::temp_directory_path() / ("crownsph_spec_" + std::to_string(getpid()));
+  ASSERT_EQ(run("run " + src("cases/elliptical_drop.toml") +
+                " --set resolution.d0=0.2 --set output.end_time=5e-4 --set output.interval=2.5e-4"
+                " --out " +
+                a.string() + " --overwrite")
+                .status,
+            0);
+  const Result r = run("spectrum " + a.string() + " --time 2.5e-4 --nev 6 --horizon 5e-4");
+  EXPECT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("t = 0.00025 s, 400 unknowns"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("RDPK3SpFSAL49"), std::string::npos) << r.output;
+  EXPECT_TRUE(fs::exists(a / "spectrum_t0.00025.json"));
+  const Result none = run("spectrum " + a.string() + " --time 1e-4");  // frames at 0, 2.5, 5e-4
+  EXPECT_EQ(none.status, 4);
+  EXPECT_NE(none.output.find("no frame at t = 0.0001 s (nearest: 0 s)"), std::string::npos)
+      << none.output;
+  const Result not_run = run("spectrum " + src("cases"));
+  EXPECT_EQ(not_run.status, 4);
+  EXPECT_NE(not_run.output.find("not a crownsph run folder (no scene.toml)"), std::string::npos);
+  EXPECT_EQ(run("spectrum " + a.string() + " --set physics.nope=1").status, 2);
+  EXPECT_EQ(run("spectrum " + a.string() + " --growth 0.5 --horizon 1").status, 1);
+  fs::remove_all(a);
+}
+
 TEST(Cli, ImpossibleRunsAreRefusedBeforeTheyStart) {
   const std::string scene = src("cases/paper_case2_coarse.toml");
   Result r = run("run " + scene +

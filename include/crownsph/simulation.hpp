@@ -78,6 +78,11 @@ struct Stop {
 std::vector<Stop> stop_schedule(const std::vector<double>& outputs, double mls_interval,
                                 double after);
 
+// The fluid state y (rhs.hpp's layout) held by a frame of `dir`, for the layout's particles;
+// throws SystemError when the frame holds other particles than the layout makes.
+void fluid_state_from_frame(const Frame& f, const Layout& layout, const std::string& dir,
+                            double* y);
+
 // Throws InputError when the scene names an integrator setting that does not exist (an
 // unknown ARKODE table).
 void check_integrator_choice(const Scene& scene);

@@ -21,6 +21,7 @@
 #include "crownsph/simulation.hpp"
 #include "crownsph/version.hpp"
 #include "progress.hpp"
+#include "spectrum.hpp"
 
 namespace fs = std::filesystem;
 using namespace crownsph;
@@ -34,6 +35,8 @@ usage:
   crownsph run --resume DIR [SCENE.toml] [--set KEY=VALUE ...] [--force] [--fixed-threads]
   crownsph info SCENE.toml [--set KEY=VALUE ...] [--json]
   crownsph diff RUN_A RUN_B [--time T]
+  crownsph spectrum RUN_DIR [--time T] [--set KEY=VALUE ...] [--nev N] [--out FILE]
+                    [--horizon T_H [--growth G]]
   crownsph --help | --version
 
 run    advances the scene and writes DIR/particles.h5, particles.xdmf, diagnostics.csv,
@@ -42,6 +45,11 @@ info   prints particle counts, derived parameters, the step size and a cost esti
        (--json: the same as one JSON object, SI units, for scripts)
 diff   RMS and maximum differences of the fluid state between two runs of the same particles
        at time T [s] (default: the last frames), positions / d0, velocities / U, densities / rho0
+spectrum  the N (24) eigenvalues of largest magnitude of the Jacobian df/dy at a frame (time T
+       [s], default the last), by Arnoldi, and the largest stable Courant number dt c/h that pc's
+       and every ERK table's stability function predicts for them; writes
+       RUN_DIR/spectrum_tT.json (--set: switch terms off, e.g. --set physics.viscosity=false);
+       --horizon: also the largest C at which no mode grows by more than G (1e4) in T_H [s]
 --resume  continues DIR's run from its last complete frame (bit-identical for pc); a scene
        given with it must match the run's (--force to override)
 Ctrl-C / TERM  finishes the step, writes a frame, exits 130 / 143; a second one exits at once
@@ -428,6 +436,19 @@ int main(int argc, char** argv) {
       try {
         return cmd_diff(argc, argv);
       } catch (const SystemError& e) {
+        std::fprintf(stderr, "error: %s\n", e.what());
+        return 4;
+      }
+    }
+    if (argc >= 2 && std::strcmp(argv[1], "spectrum") == 0) {
+      try {
+        return cmd_spectrum(argc, argv);
+      } catch (const InputError& e) {
+        std::fprintf(stderr, "error: %s\n", e.what());
+        return 2;
+      } catch (const std::invalid_argument&) {
+        throw;  // usage
+      } catch (const std::exception& e) {
         std::fprintf(stderr, "error: %s\n", e.what());
         return 4;
       }

@@ -72,6 +72,24 @@ Frame Simulation::make_frame(const double* y, double t, long step, double dt) {
   return f;
 }
 
+void fluid_state_from_frame(const Frame& f, const Layout& layout, const std::string& dir,
+                            double* y) {
+  const std::size_t nf = layout.fluid.size();
+  std::size_t fluid = 0;
+  for (auto k : f.kind) fluid += (k == 0);
+  if (fluid != nf || f.size() != nf + layout.walls.size())
+    throw SystemError(dir + ": the frame at t = " + std::to_string(f.time) + " s holds " +
+                      std::to_string(fluid) + " fluid particles, the scene makes " +
+                      std::to_string(nf));
+  for (std::size_t i = 0; i < nf; ++i) {
+    y[i] = f.x[i];
+    y[nf + i] = f.y[i];
+    y[2 * nf + i] = f.u[i];
+    y[3 * nf + i] = f.v[i];
+    y[4 * nf + i] = f.rho[i];
+  }
+}
+
 namespace {
 
 // Thrown by the step hook when a stop signal arrived.
@@ -84,19 +102,7 @@ StartPoint load_resume_point(const std::string& dir, const Layout& layout, std::
   const std::size_t frames = count_frames(dir);
   if (frames == 0) return {};  // killed before its first frame: start afresh
   const Frame f = read_frame(dir, frames - 1);
-  const std::size_t nf = layout.fluid.size();
-  std::size_t fluid = 0;
-  for (auto k : f.kind) fluid += (k == 0);
-  if (fluid != nf || f.size() != nf + layout.walls.size())
-    throw SystemError(dir + ": the last frame holds " + std::to_string(fluid) +
-                      " fluid particles, the scene makes " + std::to_string(nf));
-  for (std::size_t i = 0; i < nf; ++i) {
-    y[i] = f.x[i];
-    y[nf + i] = f.y[i];
-    y[2 * nf + i] = f.u[i];
-    y[3 * nf + i] = f.v[i];
-    y[4 * nf + i] = f.rho[i];
-  }
+  fluid_state_from_frame(f, layout, dir, y.data());
   return {f.time, f.step, f.dt};
 }
 
