@@ -346,6 +346,22 @@ def headline_1ms(st):
     print("wrote docs/figures/integrator_headline_1ms.json")
 
 
+def stability_of_tables(st, tables):
+    """The section-2 bisection (impact, MLS off, 4 bisections) for the given tables only; merged
+    into docs/figures/integrator_stability_tables.json, which compare/stability.py reads."""
+    impact = Scene("impact", "paper_case2_coarse", 5e-4, [])
+    ref = st.run(impact, "mls_off_reference_DP5_1e-10", MODELS["MLS off"][1] + erk("DORMAND_PRINCE_7_4_5", 1e-10))
+    _, ref_out = ref.result()
+    methods = [(t, ['integrator.method="arkode-erk"', f'integrator.table="{t}"']) for t in tables]
+    path = os.path.join(common.figures_dir(), "integrator_stability_tables.json")
+    res = json.load(open(path)) if os.path.exists(path) else {}
+    res.update(stability(st, impact, ref_out, methods, 4))
+    with open(path, "w") as f:
+        json.dump(res, f, indent=1)
+    for t in tables:
+        print(f"{t}: C_max {res[t]['C_max']:.3f} ({res[t]['C_max_per_eval']:.3f} per evaluation)")
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--quick", action="store_true")
@@ -353,8 +369,13 @@ def main():
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--headline", action="store_true",
                     help="only the headline, on the impact to 1 ms: integrator_headline_1ms.json")
+    ap.add_argument("--stability-tables", metavar="T1,T2",
+                    help="only the stability bisection on the impact for these tables")
     a = ap.parse_args()
     st = Study(a.force, a.jobs)
+    if a.stability_tables:
+        stability_of_tables(st, a.stability_tables.split(","))
+        return
     if a.headline:
         headline_1ms(st)
         return

@@ -76,6 +76,19 @@ TEST(Crown, DetachedDropletsAreCounted) {
   EXPECT_EQ(m.droplet_sizes, (std::vector<std::size_t>{1, 4, 9}));
 }
 
+TEST(Crown, AFrameOfABlownUpRunIsMeasured) {
+  // The last frame of a run that went unstable can hold particles at 1e150 m, or NaN: the
+  // clustering's cell list once tried to cover them and threw std::length_error, which turned
+  // the unstable run's exit 3 into a system error. Far particles now join no cluster.
+  Set s = crown_set();
+  s.add(1e150, 1e150);  // a lone far particle: one droplet of 1
+  s.add(NAN, 5 * d0);
+  const auto m = measure_crown(s.input(d0, 10 * d0));
+  EXPECT_TRUE(m.crown);
+  EXPECT_NEAR(m.half_width, 22 * d0, 1e-12);  // as without them
+  EXPECT_GE(m.droplets, 1u);
+}
+
 TEST(Crown, SymmetryPlaneMirrorsTheHalfDomain) {
   // The half x > 0 of the crown set on the (i + 1/2) d0 columns of a symmetry-plane run.
   Set s;

@@ -26,18 +26,36 @@ struct UnionFind {
   void unite(std::size_t a, std::size_t b) { parent[find(a)] = find(b); }
 };
 
+// The box of the clustering's cell list: around the finite positions, but at most
+// sqrt(64 n + 4096) cells a side, centred on the median particle. A frame written as a run blows
+// up can hold particles at 1e100 m; outside the box they join no cluster.
+Box cluster_box(const CrownInput& in, double reach) {
+  std::vector<double> xs, ys;
+  for (std::size_t i = 0; i < in.n; ++i)
+    if (std::isfinite(in.x[i]) && std::isfinite(in.y[i]))
+      xs.push_back(in.x[i]), ys.push_back(in.y[i]);
+  if (xs.empty()) return {0, 0, 0, 0};
+  const double half = 0.5 * std::sqrt(64.0 * static_cast<double>(in.n) + 4096.0) * reach;
+  const auto side = [&](std::vector<double>& v, double& lo, double& hi) {
+    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+    const double mid = v[v.size() / 2];
+    const auto [a, b] = std::minmax_element(v.begin(), v.end());
+    lo = std::max(*a, mid - half) - reach;
+    hi = std::min(*b, mid + half) + reach;
+  };
+  Box box{};
+  side(xs, box.x_min, box.x_max);
+  side(ys, box.y_min, box.y_max);
+  return box;
+}
+
 // Cluster label (root index) of every particle.
 std::vector<std::size_t> clusters(const CrownInput& in) {
   UnionFind uf(in.n);
   if (in.n == 0) return {};
-  double x0 = in.x[0], x1 = in.x[0], y0 = in.y[0], y1 = in.y[0];
-  for (std::size_t i = 0; i < in.n; ++i) {
-    x0 = std::min(x0, in.x[i]), x1 = std::max(x1, in.x[i]);
-    y0 = std::min(y0, in.y[i]), y1 = std::max(y1, in.y[i]);
-  }
   const double reach = in.link * in.d0;
   CellList cells;
-  cells.build(in.x, in.y, in.n, Box{x0 - reach, x1 + reach, y0 - reach, y1 + reach}, reach);
+  cells.build(in.x, in.y, in.n, cluster_box(in, reach), reach);
   for (std::size_t i = 0; i < in.n; ++i)
     cells.for_each_candidate(in.x[i], in.y[i], [&](std::uint32_t j) {
       const double dx = in.x[i] - in.x[j], dy = in.y[i] - in.y[j];
