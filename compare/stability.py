@@ -6,7 +6,8 @@ integrator_study.py), asks `crownsph spectrum` for the Jacobian's extreme eigenv
 0.1, 0.25 and 0.5 ms (at 0.1 ms also with the artificial viscosity, the viscous stress and
 surface tension switched off in turn), and charts the largest stable Courant number each method's
 stability function predicts, over the run, against the one the bisection measured
-(docs/figures/integrator_study.json). All numbers come from crownsph; this script runs it and
+(docs/figures/integrator_study.json, and integrator_stability_tables.json from
+`integrator_study.py --stability-tables`). All numbers come from crownsph; this script runs it and
 draws. Writes docs/figures/stability_{spectra,predicted}.png, stability_predicted.{json,md}.
 
   /usr/bin/python3 compare/stability.py [--force]
@@ -73,7 +74,11 @@ def main():
     spectra = {t: spectrum(run_dir, t, [], os.path.join(root, f"spectrum_t{t:g}.json"), a.force) for t in TIMES}
     off = {k: spectrum(run_dir, 1e-4, s, os.path.join(root, f"spectrum_t0.0001_{k.replace(' ', '_')}.json"), a.force)
            for k, s in TERMS_OFF.items()}
-    measured = json.load(open(os.path.join(common.figures_dir(), "integrator_study.json")))["stability"]["impact"]
+    study = json.load(open(os.path.join(common.figures_dir(), "integrator_study.json")))["stability"]["impact"]
+    measured = {m: study[n] for m, n in MEASURED_NAMES.items() if n in study}
+    extra = os.path.join(common.figures_dir(), "integrator_stability_tables.json")  # --stability-tables
+    if os.path.exists(extra):
+        measured.update(json.load(open(extra)))
 
     methods = list(spectra[TIMES[0]]["predicted"])
     result = {"horizon [s]": HORIZON, "growth": GROWTH, "times [s]": TIMES, "methods": {}}
@@ -82,8 +87,8 @@ def main():
         horizon = min(spectra[t]["predicted"][m]["courant_max_horizon"] for t in TIMES)
         e = {"predicted_strict": strict, "predicted_horizon": horizon,
              "evaluations_per_step": spectra[TIMES[0]]["predicted"][m]["evaluations_per_step"]}
-        if m in MEASURED_NAMES and MEASURED_NAMES[m] in measured:
-            mm = measured[MEASURED_NAMES[m]]
+        if m in measured:
+            mm = measured[m]
             e.update({"measured": mm["C_max"], "measured_unstable": mm.get("C_unstable"),
                       "horizon_over_measured": horizon / mm["C_max"], "strict_over_measured": strict / mm["C_max"]})
         result["methods"][m] = e
@@ -112,7 +117,7 @@ def main():
     common.finish_axes(ax, "Re z", "Im z", "Impact, MLS off: eigenvalues λh/c (z at C = 1) and |R(z)| = 1")
     common.save_figure(fig, os.path.join(figs, "stability_spectra.png"))
 
-    named = [m for m in methods if "measured" in result["methods"][m]] + ["RDPK3Sp35", "RDPK3SpFSAL49"]
+    named = [m for m in methods if "measured" in result["methods"][m]]
     fig, ax = plt.subplots(figsize=(8, 4))
     x = np.arange(len(named))
     r = result["methods"]

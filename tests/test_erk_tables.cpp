@@ -86,6 +86,16 @@ TEST(ErkTables, StabilityLimitsMatchTheAnalyticOnes) {
     EXPECT_NEAR(imaginary_limit(m), 5.03, 0.006) << m;
     EXPECT_NEAR(real_limit(m), 9.47, 0.006) << m;
   }
+  // crownsph's SPH_IMAG2_16, designed for |R| <= 1 on [-13.9965i, 13.9965i] (0.875 per stage;
+  // the bound for 16 stages is 15), on [-0.2, 0] and the rays y(-0.02 + i)
+  // (scripts/design_imaginary_table.py, checked there on 200 000 points of the axis). The strict
+  // radius may only pass Y where |R| is still <= 1 beyond it: 0.1 % is the scan's resolution.
+  EXPECT_GE(imaginary_limit("SPH_IMAG2_16"), 13.9965 * 0.999);
+  EXPECT_LT(imaginary_limit("SPH_IMAG2_16"), 15.0);  // no 16-stage method passes s - 1
+  EXPECT_GE(real_limit("SPH_IMAG2_16"), 0.2);
+  EXPECT_GE(
+      stability_radius(stability_polynomial(erk_table("SPH_IMAG2_16")), std::atan2(1.0, -0.02)),
+      13.9965 * std::hypot(1.0, 0.02) * 0.999);
 }
 
 TEST(ErkTables, EveryTableReachesItsOrderOnASmoothProblem) {

@@ -227,7 +227,8 @@ INSTANTIATE_TEST_SUITE_P(
                       TableCase{"ARK548L2SA_ERK_8_4_5", 5}, TableCase{"VERNER_8_5_6", 6},
                       TableCase{"FEHLBERG_13_7_8", 8, 2}, TableCase{"KNOTH_WOLKE_3_3", 3},
                       TableCase{"RDPK3Sp35", 3}, TableCase{"RDPK3SpFSAL35", 3},
-                      TableCase{"RDPK3Sp49", 4}, TableCase{"RDPK3SpFSAL49", 4}),
+                      TableCase{"RDPK3Sp49", 4}, TableCase{"RDPK3SpFSAL49", 4},
+                      TableCase{"SPH_IMAG2_16", 2}),
     [](const auto& info) { return std::string(info.param.name); });
 
 TEST(Integrators, Sundials311WorkaroundRestoresTheOrder) {

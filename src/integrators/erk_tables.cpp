@@ -119,6 +119,45 @@ const OwnTable kOwnTables[] = {
        0.2952227015964592, 0.0}}},
 };
 
+// crownsph's own second-order tables for spectra next to the imaginary axis
+// (docs/integrators.md, "Tables made for SPH"), designed by scripts/design_imaginary_table.py
+// (its defaults): |R(z)| <= 1 on [-iY, iY] with Y = 13.9965 (0.8748 per stage;
+// 15 is the bound for 16 stages), on the rays y(-0.02 + i) and on [-0.2, 0]. The nested form
+// Y_1 = y, Y_i = y + a_i h f(Y_(i-1)), y_(n+1) = y + h f(Y_s) realises R; its order is 2 for any f.
+// The embedded solution y + h f(Y_(s-1)) is first order. a_2..a_s:
+struct NestedTable {
+  const char* name;
+  std::vector<double> a;
+};
+const NestedTable kNestedTables[] = {
+    {"SPH_IMAG2_16",
+     {0.05314927124826605, 0.021557620581846713, 0.06205374689123856, 0.04538412248728265,
+      0.07370395705020476, 0.07315071012715715, 0.08983397884725844, 0.10776054219845867,
+      0.1139763894948162, 0.15509171402589972, 0.15455979493066116, 0.2297395547079184,
+      0.23763754837648018, 0.38228100140898946, 0.5}},
+};
+
+ErkTable from_nested(const NestedTable& n) {
+  ErkTable t;
+  t.name = n.name;
+  t.source = "crownsph (scripts/design_imaginary_table.py)";
+  t.stages = static_cast<int>(n.a.size()) + 1;
+  t.order = 2;
+  t.embedded_order = 1;
+  const int s = t.stages;
+  t.A.assign(static_cast<std::size_t>(s * s), 0.0);
+  t.b.assign(static_cast<std::size_t>(s), 0.0);
+  t.c.assign(static_cast<std::size_t>(s), 0.0);
+  t.d = t.b;
+  for (int i = 1; i < s; ++i) {
+    t.A[static_cast<std::size_t>(i * s + i - 1)] = n.a[static_cast<std::size_t>(i - 1)];
+    t.c[static_cast<std::size_t>(i)] = n.a[static_cast<std::size_t>(i - 1)];
+  }
+  t.b[static_cast<std::size_t>(s - 1)] = 1.0;
+  t.d[static_cast<std::size_t>(s - 2)] = 1.0;
+  return t;
+}
+
 std::string strip_prefix(const std::string& name) {
   return name.rfind("ARKODE_", 0) == 0 ? name.substr(7) : name;
 }
@@ -165,6 +204,7 @@ bool ErkTable::fsal() const {
 std::vector<std::string> erk_table_names() {
   std::vector<std::string> names(std::begin(kArkodeTables), std::end(kArkodeTables));
   for (const auto& o : kOwnTables) names.emplace_back(o.name);
+  for (const auto& n : kNestedTables) names.emplace_back(n.name);
   return names;
 }
 
@@ -172,6 +212,8 @@ ErkTable erk_table(const std::string& given) {
   const std::string name = strip_prefix(given);
   for (const auto& o : kOwnTables)
     if (name == o.name) return from_own(o);
+  for (const auto& n : kNestedTables)
+    if (name == n.name) return from_nested(n);
   if (std::find(std::begin(kArkodeTables), std::end(kArkodeTables), name) !=
       std::end(kArkodeTables)) {
     const ButcherTable B(ARKodeButcherTable_LoadERKByName(("ARKODE_" + name).c_str()));
