@@ -59,14 +59,15 @@ void sort_by_magnitude(std::vector<std::complex<double>>& ev) {
 }  // namespace
 
 Spectrum jacobian_spectrum(const Rhs& f, const std::vector<double>& y,
-                           const std::vector<double>& scale, int nev, int ncv) {
+                           const std::vector<double>& scale, int nev, int ncv, bool most_damped) {
   const auto n = static_cast<int>(y.size());
   if (!(nev >= 1 && ncv > nev + 1 && ncv <= n))
     throw std::invalid_argument("jacobian_spectrum: need 1 <= nev < ncv - 1 <= n - 1");
   JacobianProduct op(f, y, scale);
   Spectra::GenEigsSolver<JacobianProduct> eigs(op, nev, ncv);
   eigs.init();
-  eigs.compute(Spectra::SortRule::LargestMagn, 1000, 1e-8);
+  eigs.compute(most_damped ? Spectra::SortRule::SmallestReal : Spectra::SortRule::LargestMagn, 1000,
+               1e-8);
   Spectrum s;
   s.converged = eigs.info() == Spectra::CompInfo::Successful;
   const Eigen::VectorXcd ev = eigs.eigenvalues();
@@ -126,8 +127,8 @@ double largest_stable_step(const std::vector<double>& gamma,
     for (const auto& l : m) worst = std::max(worst, std::abs(stability_function(gamma, dt * l)));
     return (horizon / dt) * std::log(worst) <= log_g;
   };
-  const int n = 20000;
-  const double d = 10.0 / rmax / n;
+  const int n = 40000;
+  const double d = 40.0 / rmax / n;
   for (int k = 1; k <= n; ++k) {
     if (ok(k * d)) continue;
     double lo = (k - 1) * d, hi = k * d;

@@ -36,7 +36,7 @@ usage:
   crownsph info SCENE.toml [--set KEY=VALUE ...] [--json]
   crownsph diff RUN_A RUN_B [--time T]
   crownsph spectrum RUN_DIR [--time T] [--set KEY=VALUE ...] [--nev N] [--out FILE]
-                    [--horizon T_H [--growth G]]
+                    [--horizon T_H [--growth G]] [--dense]
   crownsph --help | --version
 
 run    advances the scene and writes DIR/particles.h5, particles.xdmf, diagnostics.csv,
@@ -49,7 +49,8 @@ spectrum  the N (24) eigenvalues of largest magnitude of the Jacobian df/dy at a
        [s], default the last), by Arnoldi, and the largest stable Courant number dt c/h that pc's
        and every ERK table's stability function predicts for them; writes
        RUN_DIR/spectrum_tT.json (--set: switch terms off, e.g. --set physics.viscosity=false);
-       --horizon: also the largest C at which no mode grows by more than G (1e4) in T_H [s]
+       --horizon: also the largest C at which no mode grows by more than G (1e4) in T_H [s];
+       --dense: every eigenvalue, from the dense Jacobian (a few thousand unknowns at most)
 --resume  continues DIR's run from its last complete frame (bit-identical for pc); a scene
        given with it must match the run's (--force to override)
 Ctrl-C / TERM  finishes the step, writes a frame, exits 130 / 143; a second one exits at once

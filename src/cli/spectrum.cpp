@@ -27,6 +27,7 @@ struct SpectrumArgs {
   double time = -1;  // < 0: the last frame
   int nev = 24;
   double horizon = 0, growth = 1e4;  // horizon > 0: also the finite-horizon prediction
+  bool dense = false;                // every eigenvalue, from the dense Jacobian (small runs)
   std::vector<std::string> sets;
 };
 
@@ -52,6 +53,8 @@ SpectrumArgs parse(int argc, char** argv) {
     } else if (s == "--growth") {
       a.growth = number_after(k, argc, argv, s);
       if (!(a.growth > 1)) throw std::invalid_argument("--growth needs a factor > 1");
+    } else if (s == "--dense") {
+      a.dense = true;
     } else if (s == "--nev") {
       a.nev = static_cast<int>(number_after(k, argc, argv, s));
       if (a.nev < 1) throw std::invalid_argument("--nev needs a count >= 1");
@@ -125,8 +128,22 @@ int cmd_spectrum(int argc, char** argv) {
   const double t = frame.time;
   const Rhs f = [&](const double* s, double* d) { pb.rhs(t, s, d); };
   const int nev = std::min<int>(a.nev, static_cast<int>(y.size()) - 2);
-  const Spectrum sp = jacobian_spectrum(f, y, pb.scale, nev,
-                                        std::min<int>(3 * nev + 1, static_cast<int>(y.size())));
+  Spectrum sp;
+  if (a.dense) {
+    sp = dense_jacobian_spectrum(f, y, pb.scale);
+  } else {
+    // Both ends of the hull: the largest magnitudes (acoustic) and the most damped.
+    const int ncv = std::min<int>(3 * nev + 1, static_cast<int>(y.size()));
+    sp = jacobian_spectrum(f, y, pb.scale, nev, ncv);
+    const Spectrum damped = jacobian_spectrum(f, y, pb.scale, nev, ncv, true);
+    for (const auto& l : damped.eigenvalues) {
+      bool known = false;
+      for (const auto& m : sp.eigenvalues) known = known || std::abs(l - m) <= 1e-9 * std::abs(m);
+      if (!known) sp.eigenvalues.push_back(l);
+    }
+    sp.evaluations += damped.evaluations;
+    sp.converged = sp.converged && damped.converged;
+  }
   pb.rhs(t, y.data(), yd.data());  // the CFL bound at this state
   const double c = scene.fluid.c, h = layout.h, dt_cfl = pb.stable_dt() / pb.cfl;
   const auto pred = predictions(sp.eigenvalues, c, h, a);
@@ -159,6 +176,9 @@ int cmd_spectrum(int argc, char** argv) {
 
   std::printf("frame      t = %.6g s, %zu unknowns, %ld evaluations of f%s\n", t, y.size(),
               sp.evaluations, sp.converged ? "" : " (NOT converged)");
+  double re_min = 0;
+  for (const auto& l : sp.eigenvalues) re_min = std::min(re_min, l.real());
+  std::printf("most damped: Re lambda h/c = %.4g\n", re_min * h / c);
   std::printf("largest |lambda| h/c = %.4g (lambda = %.4g %+.4gi 1/s)\n",
               std::abs(sp.eigenvalues.front()) * h / c, sp.eigenvalues.front().real(),
               sp.eigenvalues.front().imag());

@@ -21,8 +21,11 @@ struct Spectrum {
 // vectors. `scale`: each component's typical size (OdeProblem::scale); the products are taken
 // in the scaled variables y/scale (a similarity: the eigenvalues are unchanged), with a relative
 // perturbation of 1e-6.
+// most_damped: the nev eigenvalues of smallest (most negative) real part instead, the other end
+// of the spectrum's hull, where a method's region must reach along the real axis.
 Spectrum jacobian_spectrum(const Rhs& f, const std::vector<double>& y,
-                           const std::vector<double>& scale, int nev, int ncv);
+                           const std::vector<double>& scale, int nev, int ncv,
+                           bool most_damped = false);
 
 // Every eigenvalue of df/dy at y, from the dense Jacobian (one central difference per column):
 // for small systems and to check the Arnoldi estimate.
@@ -36,8 +39,8 @@ Spectrum dense_jacobian_spectrum(const Rhs& f, const std::vector<double>& y,
 double largest_stable_step(const std::vector<double>& gamma,
                            const std::vector<std::complex<double>>& eigenvalues);
 
-// The same over a finite horizon: the largest dt (found by scanning upward from 0 in 20000 steps
-// up to 10/max|lambda|, then bisecting) below which no mode grows by more than `growth` in
+// The same over a finite horizon: the largest dt (found by scanning upward from 0 in 40000 steps
+// up to 40/max|lambda|, then bisecting) below which no mode grows by more than `growth` in
 // `horizon` seconds, i.e. (horizon/dt) ln|R(dt lambda)| <= ln(growth) for every lambda. A run
 // that fails only when a mode has grown from its start amplitude to the solution's size obeys
 // this rather than |R| <= 1 (docs/integrators.md, "Stability predicted").
