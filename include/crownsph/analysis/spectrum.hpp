@@ -40,9 +40,9 @@ double largest_stable_step(const std::vector<double>& gamma,
                            const std::vector<std::complex<double>>& eigenvalues);
 
 // The same over a finite horizon: the largest dt (found by scanning upward from 0 in 40000 steps
-// up to 40/max|lambda|, then bisecting) below which no mode grows by more than `growth` in
-// `horizon` seconds, i.e. (horizon/dt) ln|R(dt lambda)| <= ln(growth) for every lambda. A run
-// that fails only when a mode has grown from its start amplitude to the solution's size obeys
+// up to min(40/max|lambda|, horizon), then bisecting) below which no mode grows by more than
+// `growth` in `horizon` seconds, i.e. (horizon/dt) ln|R(dt lambda)| <= ln(growth) for every lambda.
+// A run that fails only when a mode has grown from its start amplitude to the solution's size obeys
 // this rather than |R| <= 1 (docs/integrators.md, "Stability predicted").
 double largest_stable_step(const std::vector<double>& gamma,
                            const std::vector<std::complex<double>>& eigenvalues, double horizon,
