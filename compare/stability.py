@@ -4,7 +4,8 @@
 Runs the coarse impact with MLS off to 0.5 ms (the scene and horizon of the bisection in
 integrator_study.py), asks `crownsph spectrum` for the Jacobian's extreme eigenvalues at 0,
 0.1, 0.25 and 0.5 ms (at 0.1 ms also with the artificial viscosity, the viscous stress and
-surface tension switched off in turn), and charts the largest stable Courant number each method's
+surface tension switched off in turn; also the elliptical drop, the dam break and the impact at
+1 ms, predicted strictly), and charts the largest stable Courant number each method's
 stability function predicts, over the run, against the one the bisection measured
 (docs/figures/integrator_study.json, and integrator_stability_tables.json from
 `integrator_study.py --stability-tables`). All numbers come from crownsph; this script runs it and
@@ -33,6 +34,11 @@ TERMS_OFF = {"no artificial viscosity": ["physics.alpha_pi=0"],
 MEASURED_NAMES = {"pc": "pc", "HEUN_EULER_2_1_2": "Heun-Euler 2", "BOGACKI_SHAMPINE_4_2_3": "Bogacki-Shampine 3",
                   "ZONNEVELD_5_3_4": "Zonneveld 4", "CASH_KARP_6_4_5": "Cash-Karp 5",
                   "DORMAND_PRINCE_7_4_5": "Dormand-Prince 5", "VERNER_8_5_6": "Verner 6"}
+# The other scenes' spectra (strict predictions; their step limits are not bisected here):
+# {label: (scene, overrides, time of the spectrum [s])}.
+OTHER_SCENES = {"elliptical drop, d0 = 0.05, 3.8 ms": ("elliptical_drop", ["resolution.d0=0.05"], 3.8e-3),
+                "dam break, a/40, MLS off, 0.2 s": ("dam_break", ["resolution.d0=0.025", "physics.mls=false"], 0.2),
+                "impact, 1 ms": ("paper_case2_coarse", ["physics.mls=false"], 1e-3)}
 DRAWN = ["pc", "BOGACKI_SHAMPINE_4_2_3", "ZONNEVELD_5_3_4", "CASH_KARP_6_4_5", "DORMAND_PRINCE_7_4_5",
          "RDPK3SpFSAL49"]
 
@@ -100,6 +106,20 @@ def main():
                                    "max_real_h_over_c": float(scaled(spectra[1e-4]).real.max()),
                                    "min_real_h_over_c": float(scaled(spectra[1e-4]).real.min())}
 
+    result["other_scenes"] = {}
+    for label, (scene, sets, t) in OTHER_SCENES.items():
+        key = scene + "_" + f"{t:g}"
+        out = os.path.join(root, key)
+        common.run(scene, out, sets + [f"output.end_time={t:g}", f"output.interval={t:g}"], threads=1, force=a.force)
+        sp = spectrum(out, t, [], os.path.join(root, f"spectrum_{key}.json"), a.force)
+        z = scaled(sp)
+        result["other_scenes"][label] = {
+            "spectral_radius_h_over_c": float(np.abs(z).max()), "min_real_h_over_c": float(z.real.min()),
+            "largest": [float(z[0].real), float(z[0].imag)],
+            "predicted_strict": {m: sp["predicted"][m]["courant_max"] for m in ("pc", "BOGACKI_SHAMPINE_4_2_3",
+                                                                                 "ZONNEVELD_5_3_4", "DORMAND_PRINCE_7_4_5",
+                                                                                 "SPH_IMAG2_16")}}
+
     figs = common.figures_dir()
     fig, ax = plt.subplots(figsize=(7.5, 6))
     colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
@@ -140,6 +160,12 @@ def main():
         ratio = f"{e['horizon_over_measured']:.3f}" if "measured" in e else "–"
         lines.append(f"| {m} | {e['evaluations_per_step']} | {e['predicted_strict']:.2f} | {e['predicted_horizon']:.2f} | "
                      f"{meas} | {ratio} | {e['predicted_horizon'] / e['evaluations_per_step']:.2f} |")
+    lines += ["", "| scene | spectral radius h/c | most damped Re h/c | largest eigenvalue h/c | pc | Bogacki–Shampine 3 | Zonneveld 4 | Dormand–Prince 5 | SPH_IMAG2_16 |",
+              "|---|---|---|---|---|---|---|---|---|"]
+    for label, e in result["other_scenes"].items():
+        p = e["predicted_strict"]
+        lines.append(f"| {label} | {e['spectral_radius_h_over_c']:.3f} | {e['min_real_h_over_c']:.3f} | "
+                     f"{e['largest'][0]:.3f} {e['largest'][1]:+.3f}i | " + " | ".join(f"{p[m]:.2f}" for m in p) + " |")
     with open(os.path.join(figs, "stability_predicted.md"), "w") as f:
         f.write("\n".join(lines) + "\n")
     print("\n".join(lines))
