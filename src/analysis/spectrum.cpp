@@ -127,18 +127,8 @@ double largest_stable_step(const std::vector<double>& gamma,
     for (const auto& l : m) worst = std::max(worst, std::abs(stability_function(gamma, dt * l)));
     return (horizon / dt) * std::log(worst) <= log_g;
   };
-  const int n = 40000;  // up to 40/|lambda|max, and not past the horizon: at least one step
-  const double d = std::min(40.0 / rmax, horizon) / n;
-  for (int k = 1; k <= n; ++k) {
-    if (ok(k * d)) continue;
-    double lo = (k - 1) * d, hi = k * d;
-    for (int it = 0; it < 60; ++it) {
-      const double mid = 0.5 * (lo + hi);
-      (ok(mid) ? lo : hi) = mid;
-    }
-    return lo;
-  }
-  return n * d;
+  // Up to 40/|lambda|max, and not past the horizon: at least one step.
+  return last_good_before_failure(ok, std::min(40.0 / rmax, horizon), 40000);
 }
 
 }  // namespace crownsph

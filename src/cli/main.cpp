@@ -433,22 +433,21 @@ int main(int argc, char** argv) {
   }
   Args a;
   try {
-    if (argc >= 2 && std::strcmp(argv[1], "diff") == 0) {
+    // The commands that read runs: bad input exits 2, a run folder that cannot be read 4, and a
+    // usage error (std::invalid_argument) falls through to the usage below.
+    using Tool = int (*)(int, char**);
+    const Tool tool = argc < 2                                ? nullptr
+                      : std::strcmp(argv[1], "diff") == 0     ? cmd_diff
+                      : std::strcmp(argv[1], "spectrum") == 0 ? cmd_spectrum
+                                                              : nullptr;
+    if (tool) {
       try {
-        return cmd_diff(argc, argv);
-      } catch (const SystemError& e) {
-        std::fprintf(stderr, "error: %s\n", e.what());
-        return 4;
-      }
-    }
-    if (argc >= 2 && std::strcmp(argv[1], "spectrum") == 0) {
-      try {
-        return cmd_spectrum(argc, argv);
+        return tool(argc, argv);
       } catch (const InputError& e) {
         std::fprintf(stderr, "error: %s\n", e.what());
         return 2;
       } catch (const std::invalid_argument&) {
-        throw;  // usage
+        throw;
       } catch (const std::exception& e) {
         std::fprintf(stderr, "error: %s\n", e.what());
         return 4;

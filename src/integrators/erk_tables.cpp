@@ -261,24 +261,26 @@ std::complex<double> stability_function(const std::vector<double>& gamma, std::c
   return r;
 }
 
-double stability_radius(const std::vector<double>& gamma, double theta, double r_max) {
-  const std::complex<double> dir = std::polar(1.0, theta);
-  if (dir.real() > 1e-12) throw std::invalid_argument("stability_radius: a right-half-plane ray");
-  const auto stable = [&](double r) {
-    return std::abs(stability_function(gamma, r * dir)) <= 1 + 1e-12;
-  };
-  const int n = 20000;
-  const double dr = r_max / n;
+double last_good_before_failure(const std::function<bool(double)>& ok, double upper, int n) {
+  const double d = upper / n;
   for (int k = 1; k <= n; ++k) {
-    if (stable(k * dr)) continue;
-    double lo = (k - 1) * dr, hi = k * dr;
+    if (ok(k * d)) continue;
+    double lo = (k - 1) * d, hi = k * d;
     for (int it = 0; it < 60; ++it) {
       const double mid = 0.5 * (lo + hi);
-      (stable(mid) ? lo : hi) = mid;
+      (ok(mid) ? lo : hi) = mid;
     }
     return lo;
   }
-  return r_max;
+  return upper;
+}
+
+double stability_radius(const std::vector<double>& gamma, double theta, double r_max) {
+  const std::complex<double> dir = std::polar(1.0, theta);
+  if (dir.real() > 1e-12) throw std::invalid_argument("stability_radius: a right-half-plane ray");
+  return last_good_before_failure(
+      [&](double r) { return std::abs(stability_function(gamma, r * dir)) <= 1 + 1e-12; }, r_max,
+      20000);
 }
 
 ButcherTable make_butcher_table(const ErkTable& t) {

@@ -8,6 +8,7 @@
 // clang-format on
 
 #include <complex>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -45,6 +46,12 @@ std::complex<double> stability_function(const std::vector<double>& gamma, std::c
 // then bisected. A right-half-plane eigenvalue grows whatever the step; callers put it on the
 // imaginary axis (docs/integrators.md, "Stability predicted").
 double stability_radius(const std::vector<double>& gamma, double theta, double r_max = 40.0);
+
+// The largest x in [0, upper] such that ok holds at every point of a scan of n steps up to x:
+// the first failing step of the scan, refined by bisection to rounding. Returns upper if the
+// scan never fails. (Stability boundaries: a region need not be star-shaped, so a bisection
+// from the start alone could jump over a gap.)
+double last_good_before_failure(const std::function<bool(double)>& ok, double upper, int n);
 
 struct ButcherTableDeleter {
   void operator()(ARKodeButcherTableMem* B) const { ARKodeButcherTable_Free(B); }
