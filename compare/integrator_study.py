@@ -346,16 +346,24 @@ def headline_1ms(st):
     print("wrote docs/figures/integrator_headline_1ms.json")
 
 
-def stability_of_tables(st, tables):
-    """The section-2 bisection (impact, MLS off, 4 bisections) for the given tables only; merged
-    into docs/figures/integrator_stability_tables.json, which compare/stability.py reads."""
-    impact = Scene("impact", "paper_case2_coarse", 5e-4, [])
-    ref = st.run(impact, "mls_off_reference_DP5_1e-10", MODELS["MLS off"][1] + erk("DORMAND_PRINCE_7_4_5", 1e-10))
+STABILITY_SCENES = {"impact": ("paper_case2_coarse", 5e-4, []),
+                    "ellipse": ("elliptical_drop", 0.0076, ["resolution.d0=0.05"])}
+
+
+def stability_of_tables(st, tables, key="impact"):
+    """The section-2 bisection (MLS off, 4 bisections) for the given methods only ("pc" or table
+    names), on the impact or the elliptical drop; merged into
+    docs/figures/integrator_stability_tables[_ellipse].json, which compare/stability.py reads."""
+    scene, end, sets = STABILITY_SCENES[key]
+    sc = Scene(key, scene, end, sets)
+    ref = st.run(sc, "mls_off_reference_DP5_1e-10", MODELS["MLS off"][1] + erk("DORMAND_PRINCE_7_4_5", 1e-10))
     _, ref_out = ref.result()
-    methods = [(t, ['integrator.method="arkode-erk"', f'integrator.table="{t}"']) for t in tables]
-    path = os.path.join(common.figures_dir(), "integrator_stability_tables.json")
+    methods = [(t, [] if t == "pc" else ['integrator.method="arkode-erk"', f'integrator.table="{t}"'])
+               for t in tables]
+    suffix = "" if key == "impact" else "_" + key
+    path = os.path.join(common.figures_dir(), f"integrator_stability_tables{suffix}.json")
     res = json.load(open(path)) if os.path.exists(path) else {}
-    res.update(stability(st, impact, ref_out, methods, 4))
+    res.update(stability(st, sc, ref_out, methods, 4))
     with open(path, "w") as f:
         json.dump(res, f, indent=1)
     for t in tables:
@@ -408,14 +416,15 @@ def main():
     ap.add_argument("--work-precision-tables", metavar="T1,T2",
                     help="only work-precision rows of these tables on the impact (MLS off, delta-SPH)")
     ap.add_argument("--stability-tables", metavar="T1,T2",
-                    help="only the stability bisection on the impact for these tables")
+                    help="only the stability bisection for these methods (pc or tables)")
+    ap.add_argument("--stability-scene", choices=sorted(STABILITY_SCENES), default="impact")
     a = ap.parse_args()
     st = Study(a.force, a.jobs)
     if a.work_precision_tables:
         tables_work_precision(st, a.work_precision_tables.split(","))
         return
     if a.stability_tables:
-        stability_of_tables(st, a.stability_tables.split(","))
+        stability_of_tables(st, a.stability_tables.split(","), a.stability_scene)
         return
     if a.headline:
         headline_1ms(st)

@@ -43,9 +43,9 @@ DRAWN = ["pc", "BOGACKI_SHAMPINE_4_2_3", "ZONNEVELD_5_3_4", "CASH_KARP_6_4_5", "
          "RDPK3SpFSAL49"]
 
 
-def spectrum(run_dir, t, sets, out, force):
+def spectrum(run_dir, t, sets, out, force, horizon=HORIZON):
     if force or not os.path.exists(out):
-        cmd = [common.BINARY, "spectrum", run_dir, "--time", f"{t:g}", "--horizon", f"{HORIZON:g}",
+        cmd = [common.BINARY, "spectrum", run_dir, "--time", f"{t:g}", "--horizon", f"{horizon:g}",
                "--growth", f"{GROWTH:g}", "--out", out]
         for s in sets:
             cmd += ["--set", s]
@@ -68,6 +68,36 @@ def region(ax, gamma, label, color):
     ax.plot([], [], color=color, lw=1, label=label)
 
 
+def compared(spectra, measured):
+    """{method: predictions (the smallest over the frames) and the bisection's C_max}."""
+    out = {}
+    for m in next(iter(spectra.values()))["predicted"]:
+        strict = min(sp["predicted"][m]["courant_max"] for sp in spectra.values())
+        horizon = min(sp["predicted"][m]["courant_max_horizon"] for sp in spectra.values())
+        e = {"predicted_strict": strict, "predicted_horizon": horizon,
+             "evaluations_per_step": next(iter(spectra.values()))["predicted"][m]["evaluations_per_step"]}
+        if m in measured:
+            mm = measured[m]
+            e.update({"measured": mm["C_max"], "measured_unstable": mm.get("C_unstable"),
+                      "horizon_over_measured": horizon / mm["C_max"], "strict_over_measured": strict / mm["C_max"]})
+        out[m] = e
+    return out
+
+
+def ellipse(root, force):
+    """The elliptical drop (d0 = 0.05, MLS off) to 7.6 ms, the horizon of its bisection
+    (integrator_study.py --stability-scene ellipse): spectra at 0, 3.8 and 7.6 ms."""
+    T = 7.6e-3
+    out = os.path.join(root, "ellipse")
+    common.run("elliptical_drop", out, ["resolution.d0=0.05", "physics.mls=false", f"output.end_time={T:g}",
+                                        "output.times=[3.8e-3, 7.6e-3]"], threads=1, force=force)
+    spectra = {t: spectrum(out, t, [], os.path.join(root, f"spectrum_ellipse_t{t:g}.json"), force, T)
+               for t in (0.0, 3.8e-3, T)}
+    path = os.path.join(common.figures_dir(), "integrator_stability_tables_ellipse.json")
+    measured = json.load(open(path)) if os.path.exists(path) else {}
+    return {"horizon [s]": T, "methods": {m: e for m, e in compared(spectra, measured).items() if "measured" in e}}
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--force", action="store_true")
@@ -87,17 +117,8 @@ def main():
         measured.update(json.load(open(extra)))
 
     methods = list(spectra[TIMES[0]]["predicted"])
-    result = {"horizon [s]": HORIZON, "growth": GROWTH, "times [s]": TIMES, "methods": {}}
-    for m in methods:
-        strict = min(spectra[t]["predicted"][m]["courant_max"] for t in TIMES)
-        horizon = min(spectra[t]["predicted"][m]["courant_max_horizon"] for t in TIMES)
-        e = {"predicted_strict": strict, "predicted_horizon": horizon,
-             "evaluations_per_step": spectra[TIMES[0]]["predicted"][m]["evaluations_per_step"]}
-        if m in measured:
-            mm = measured[m]
-            e.update({"measured": mm["C_max"], "measured_unstable": mm.get("C_unstable"),
-                      "horizon_over_measured": horizon / mm["C_max"], "strict_over_measured": strict / mm["C_max"]})
-        result["methods"][m] = e
+    result = {"horizon [s]": HORIZON, "growth": GROWTH, "times [s]": TIMES,
+              "methods": compared(spectra, measured)}
     result["spectral_radius_h_over_c"] = {f"{t:g}": float(np.abs(scaled(spectra[t])).max()) for t in TIMES}
     result["terms_off_at_1e-4"] = {k: {"spectral_radius_h_over_c": float(np.abs(scaled(v)).max()),
                                        "max_real_h_over_c": float(scaled(v).real.max()),
@@ -106,6 +127,7 @@ def main():
                                    "max_real_h_over_c": float(scaled(spectra[1e-4]).real.max()),
                                    "min_real_h_over_c": float(scaled(spectra[1e-4]).real.min())}
 
+    result["ellipse"] = ellipse(root, a.force)
     result["other_scenes"] = {}
     for label, (scene, sets, t) in OTHER_SCENES.items():
         key = scene + "_" + f"{t:g}"
@@ -166,6 +188,12 @@ def main():
         p = e["predicted_strict"]
         lines.append(f"| {label} | {e['spectral_radius_h_over_c']:.3f} | {e['min_real_h_over_c']:.3f} | "
                      f"{e['largest'][0]:.3f} {e['largest'][1]:+.3f}i | " + " | ".join(f"{p[m]:.2f}" for m in p) + " |")
+    lines += ["", "Elliptical drop (d0 = 0.05, MLS off, to 7.6 ms; growth <= 1e4 over 7.6 ms):", "",
+              "| method | predicted, \\|R\\| ≤ 1 | predicted, finite horizon | measured | horizon / measured | measured per evaluation |",
+              "|---|---|---|---|---|---|"]
+    for m, e in result["ellipse"]["methods"].items():
+        lines.append(f"| {m} | {e['predicted_strict']:.2f} | {e['predicted_horizon']:.2f} | {e['measured']:.2f} | "
+                     f"{e['horizon_over_measured']:.3f} | {e['measured'] / e['evaluations_per_step']:.3f} |")
     with open(os.path.join(figs, "stability_predicted.md"), "w") as f:
         f.write("\n".join(lines) + "\n")
     print("\n".join(lines))
