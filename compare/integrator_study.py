@@ -347,7 +347,8 @@ def headline_1ms(st):
 
 
 STABILITY_SCENES = {"impact": ("paper_case2_coarse", 5e-4, []),
-                    "ellipse": ("elliptical_drop", 0.0076, ["resolution.d0=0.05"])}
+                    "ellipse": ("elliptical_drop", 0.0076, ["resolution.d0=0.05"]),
+                    "dam_break": ("dam_break", 0.2, ["resolution.d0=0.025"])}
 
 
 def stability_of_tables(st, tables, key="impact"):

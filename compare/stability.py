@@ -84,18 +84,25 @@ def compared(spectra, measured):
     return out
 
 
-def ellipse(root, force):
-    """The elliptical drop (d0 = 0.05, MLS off) to 7.6 ms, the horizon of its bisection
-    (integrator_study.py --stability-scene ellipse): spectra at 0, 3.8 and 7.6 ms."""
-    T = 7.6e-3
-    out = os.path.join(root, "ellipse")
-    common.run("elliptical_drop", out, ["resolution.d0=0.05", "physics.mls=false", f"output.end_time={T:g}",
-                                        "output.times=[3.8e-3, 7.6e-3]"], threads=1, force=force)
-    spectra = {t: spectrum(out, t, [], os.path.join(root, f"spectrum_ellipse_t{t:g}.json"), force, T)
-               for t in (0.0, 3.8e-3, T)}
-    path = os.path.join(common.figures_dir(), "integrator_stability_tables_ellipse.json")
+# The other bisected scenes (integrator_study.py --stability-scene KEY): {key: (label, scene,
+# overrides, horizon [s])}, each with spectra at its start, middle and end.
+BISECTED = {"ellipse": ("Elliptical drop (d0 = 0.05, MLS off, to 7.6 ms)", "elliptical_drop",
+                        ["resolution.d0=0.05"], 7.6e-3),
+            "dam_break": ("Dam break (a/40, MLS off, to 0.2 s)", "dam_break", ["resolution.d0=0.025"], 0.2)}
+
+
+def bisected_scene(root, key, force):
+    """Predictions over the scene's horizon (growth <= GROWTH over it) against its bisection."""
+    label, scene, sets, T = BISECTED[key]
+    out = os.path.join(root, key)
+    common.run(scene, out, sets + ["physics.mls=false", f"output.end_time={T:g}", f"output.times=[{T / 2:g}, {T:g}]"],
+               threads=1, force=force)
+    spectra = {t: spectrum(out, t, [], os.path.join(root, f"spectrum_{key}_t{t:g}.json"), force, T)
+               for t in (0.0, T / 2, T)}
+    path = os.path.join(common.figures_dir(), f"integrator_stability_tables_{key}.json")
     measured = json.load(open(path)) if os.path.exists(path) else {}
-    return {"horizon [s]": T, "methods": {m: e for m, e in compared(spectra, measured).items() if "measured" in e}}
+    return {"label": label, "horizon [s]": T,
+            "methods": {m: e for m, e in compared(spectra, measured).items() if "measured" in e}}
 
 
 def main():
@@ -127,7 +134,7 @@ def main():
                                    "max_real_h_over_c": float(scaled(spectra[1e-4]).real.max()),
                                    "min_real_h_over_c": float(scaled(spectra[1e-4]).real.min())}
 
-    result["ellipse"] = ellipse(root, a.force)
+    result["bisected"] = {k: bisected_scene(root, k, a.force) for k in BISECTED}
     result["other_scenes"] = {}
     for label, (scene, sets, t) in OTHER_SCENES.items():
         key = scene + "_" + f"{t:g}"
@@ -188,12 +195,13 @@ def main():
         p = e["predicted_strict"]
         lines.append(f"| {label} | {e['spectral_radius_h_over_c']:.3f} | {e['min_real_h_over_c']:.3f} | "
                      f"{e['largest'][0]:.3f} {e['largest'][1]:+.3f}i | " + " | ".join(f"{p[m]:.2f}" for m in p) + " |")
-    lines += ["", "Elliptical drop (d0 = 0.05, MLS off, to 7.6 ms; growth <= 1e4 over 7.6 ms):", "",
-              "| method | predicted, \\|R\\| ≤ 1 | predicted, finite horizon | measured | horizon / measured | measured per evaluation |",
-              "|---|---|---|---|---|---|"]
-    for m, e in result["ellipse"]["methods"].items():
-        lines.append(f"| {m} | {e['predicted_strict']:.2f} | {e['predicted_horizon']:.2f} | {e['measured']:.2f} | "
-                     f"{e['horizon_over_measured']:.3f} | {e['measured'] / e['evaluations_per_step']:.3f} |")
+    for b in result["bisected"].values():
+        lines += ["", f"{b['label']}; growth <= {GROWTH:g} over {b['horizon [s]']:g} s:", "",
+                  "| method | predicted, \\|R\\| ≤ 1 | predicted, finite horizon | measured | horizon / measured | measured per evaluation |",
+                  "|---|---|---|---|---|---|"]
+        for m, e in b["methods"].items():
+            lines.append(f"| {m} | {e['predicted_strict']:.2f} | {e['predicted_horizon']:.2f} | {e['measured']:.2f} | "
+                         f"{e['horizon_over_measured']:.3f} | {e['measured'] / e['evaluations_per_step']:.3f} |")
     with open(os.path.join(figs, "stability_predicted.md"), "w") as f:
         f.write("\n".join(lines) + "\n")
     print("\n".join(lines))
