@@ -353,12 +353,16 @@ STABILITY_SCENES = {"impact": ("paper_case2_coarse", 5e-4, []),
                     "dam_break": ("dam_break", 0.2, ["resolution.d0=0.025"])}
 
 
+def stability_scene(key):
+    scene, end, sets = STABILITY_SCENES[key]
+    return Scene(key, scene, end, sets)
+
+
 def stability_of_tables(st, tables, key="impact"):
     """The section-2 bisection (MLS off, 4 bisections) for the given methods only ("pc" or table
     names), on the impact or the elliptical drop; merged into
     docs/figures/integrator_stability_tables[_ellipse].json, which compare/stability.py reads."""
-    scene, end, sets = STABILITY_SCENES[key]
-    sc = Scene(key, scene, end, sets)
+    sc = stability_scene(key)
     ref = st.run(sc, "mls_off_reference_DP5_1e-10", MODELS["MLS off"][1] + erk("DORMAND_PRINCE_7_4_5", 1e-10))
     _, ref_out = ref.result()
     methods = [(t, [] if t == "pc" else ['integrator.method="arkode-erk"', f'integrator.table="{t}"'])
@@ -378,7 +382,7 @@ def tables_work_precision(st, tables, tols=(1e-3, 1e-5, 1e-7)):
     to 0.5 ms, MLS off and delta-SPH, beside Bogacki-Shampine 3 and pc at the scenes' CFL 0.3;
     errors against each model's DP5 reference at rtol 1e-10. Writes
     docs/figures/integrator_tables_work_precision.{json,md}."""
-    impact = Scene("impact", "paper_case2_coarse", 5e-4, [])
+    impact = stability_scene("impact")
     out = {}
     for model in ("MLS off", "delta-SPH (fourtakas)"):
         tag, m = MODELS[model]
@@ -435,7 +439,7 @@ def main():
     tols = [1e-3, 1e-5, 1e-7, 1e-9] if a.quick else [1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9]
     pc_divs = [1, 2, 4] if a.quick else [1, 2, 4, 8, 16]
     ellipse = Scene("ellipse", "elliptical_drop", 0.0076, [f"resolution.d0={0.1 if a.quick else 0.05}"])
-    impact = Scene("impact", "paper_case2_coarse", 5e-4, [])
+    impact = stability_scene("impact")
     wp, heads = {}, {}
     for sc in (ellipse, impact):
         for model in (["MLS off"] if a.quick and sc is ellipse else list(MODELS)):

@@ -148,21 +148,20 @@ struct TableCase {
   int n = 8;      // coarse step count: the pair (n, 2n) must sit between the asymptotic regime and
                   // the reference's error floor (~1e-13 d0)
   int n_mls = 0;  // the same with MLS at fixed times, where it differs (0: n)
+  double bound = 0;  // the observed order must exceed this (0: within 0.3 of the design order)
 };
 
 class ErkOrder : public ::testing::TestWithParam<TableCase> {};
 
-// Within 0.3 of the design order. Fehlberg 7(8) reaches the reference's 1e-13 floor after 8
-// steps, so it is measured at 2 and 4 steps, still short of its asymptote: 7.2, bound 7. The
-// RDPK3Sp 4(3) methods, which reach order 3.91 on a smooth problem
+// Within 0.3 of the design order, unless a case names its bound. Fehlberg 7(8) reaches the
+// reference's 1e-13 floor after 8 steps, so it is measured at 2 and 4 steps, still short of its
+// asymptote: 7.2, bound 7. The RDPK3Sp 4(3) methods, which reach order 3.91 on a smooth problem
 // (ErkTables.EveryTableReachesItsOrderOnASmoothProblem), read 3.77 on the drop at (8, 16) steps,
 // 3.68 with MLS at fixed times, and less with finer steps (3.57 at (32, 64)): the cubic spline
 // is only twice differentiable at its breakpoints, and these methods' error constants, tuned
 // for stability, make that show earlier than in the other fourth-order tables. Bound 3.6.
 double order_bound(const TableCase& tc) {
-  if (tc.order == 8) return 7.0;
-  if (std::string(tc.name).rfind("RDPK3Sp", 0) == 0 && tc.order == 4) return 3.6;
-  return tc.order - 0.3;
+  return tc.bound > 0 ? tc.bound : tc.order - 0.3;
 }
 
 namespace {
@@ -225,10 +224,10 @@ INSTANTIATE_TEST_SUITE_P(
                       TableCase{"ARK437L2SA_ERK_7_3_4", 4}, TableCase{"CASH_KARP_6_4_5", 5},
                       TableCase{"FEHLBERG_6_4_5", 5}, TableCase{"DORMAND_PRINCE_7_4_5", 5},
                       TableCase{"ARK548L2SA_ERK_8_4_5", 5}, TableCase{"VERNER_8_5_6", 6},
-                      TableCase{"FEHLBERG_13_7_8", 8, 2}, TableCase{"KNOTH_WOLKE_3_3", 3},
+                      TableCase{"FEHLBERG_13_7_8", 8, 2, 0, 7.0}, TableCase{"KNOTH_WOLKE_3_3", 3},
                       TableCase{"RDPK3Sp35", 3}, TableCase{"RDPK3SpFSAL35", 3},
-                      TableCase{"RDPK3Sp49", 4}, TableCase{"RDPK3SpFSAL49", 4},
-                      TableCase{"SPH_IMAG2_16", 2}),
+                      TableCase{"RDPK3Sp49", 4, 8, 0, 3.6},
+                      TableCase{"RDPK3SpFSAL49", 4, 8, 0, 3.6}, TableCase{"SPH_IMAG2_16", 2}),
     [](const auto& info) { return std::string(info.param.name); });
 
 TEST(Integrators, Sundials311WorkaroundRestoresTheOrder) {

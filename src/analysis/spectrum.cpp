@@ -52,6 +52,12 @@ class JacobianProduct {
   mutable long evaluations_ = 0;
 };
 
+// A right-half-plane eigenvalue grows at any step: it counts by its imaginary part alone
+// (header).
+std::complex<double> counted(std::complex<double> l) {
+  return l.real() > 0 ? std::complex<double>(0, l.imag()) : l;
+}
+
 void sort_by_magnitude(std::vector<std::complex<double>>& ev) {
   std::sort(ev.begin(), ev.end(), [](auto a, auto b) { return std::abs(a) > std::abs(b); });
 }
@@ -102,8 +108,7 @@ double largest_stable_step(const std::vector<double>& gamma,
                            const std::vector<std::complex<double>>& eigenvalues) {
   double dt = std::numeric_limits<double>::infinity();
   for (const auto& l : eigenvalues) {
-    // A right-half-plane eigenvalue counts as its imaginary part alone (header).
-    const std::complex<double> m = l.real() > 0 ? std::complex<double>(0, l.imag()) : l;
+    const std::complex<double> m = counted(l);
     if (std::abs(m) == 0) continue;
     const double theta = m.real() == 0 ? std::copysign(kPi / 2, m.imag()) : std::arg(m);
     dt = std::min(dt, stability_radius(gamma, theta) / std::abs(m));
@@ -114,10 +119,10 @@ double largest_stable_step(const std::vector<double>& gamma,
 double largest_stable_step(const std::vector<double>& gamma,
                            const std::vector<std::complex<double>>& eigenvalues, double horizon,
                            double growth) {
-  std::vector<std::complex<double>> m;  // right-half-plane ones by their imaginary part (header)
+  std::vector<std::complex<double>> m;
   double rmax = 0;
   for (const auto& l : eigenvalues) {
-    m.push_back(l.real() > 0 ? std::complex<double>(0, l.imag()) : l);
+    m.push_back(counted(l));
     rmax = std::max(rmax, std::abs(m.back()));
   }
   if (rmax == 0) return std::numeric_limits<double>::infinity();

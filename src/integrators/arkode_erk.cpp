@@ -35,9 +35,12 @@ int controller_id(const std::string& c) {
 
 }  // namespace
 
-bool erk_table_needs_fresh_evaluation(const std::string& name) {
-  const ErkTable t = erk_table(name);
+bool erk_table_needs_fresh_evaluation(const ErkTable& t) {
   return t.c[t.stages - 1] == 1.0 && !t.fsal();
+}
+
+bool erk_table_needs_fresh_evaluation(const std::string& name) {
+  return erk_table_needs_fresh_evaluation(erk_table(name));
 }
 
 ArkodeErk::ArkodeErk(OdeProblem problem, const double* y0, double t0, const ErkOptions& options)
@@ -45,9 +48,10 @@ ArkodeErk::ArkodeErk(OdeProblem problem, const double* y0, double t0, const ErkO
       opt_(options),
       y_(pb_.size, ctx_),
       atol_(pb_.size, ctx_),
-      table_(make_butcher_table(erk_table(opt_.table))),
       t_(t0),
       t_last_step_(t0) {
+  const ErkTable spec = erk_table(opt_.table);
+  table_ = make_butcher_table(spec);
   std::copy(y0, y0 + pb_.size, y_.data());
   mem_ = ERKStepCreate(rhs_tramp, t0, y_.get(), ctx_.get());
   if (!mem_) throw SystemError("ERKStepCreate failed");
@@ -77,7 +81,7 @@ ArkodeErk::ArkodeErk(OdeProblem problem, const double* y0, double t0, const ErkO
   // The post-processing function runs the step hooks and, being set, also makes ARKODE 6.4.1
   // evaluate f afresh after each step, which the affected tables need (header). In reset mode
   // it is set only where the table needs it: the hooks then run after each ARK_ONE_STEP call.
-  fresh_evaluation_ = erk_table_needs_fresh_evaluation(opt_.table) && opt_.sundials_311_workaround;
+  fresh_evaluation_ = erk_table_needs_fresh_evaluation(spec) && opt_.sundials_311_workaround;
   if (!opt_.reset_mode || fresh_evaluation_)
     check(ERKStepSetPostprocessStepFn(mem_, post_tramp), "ERKStepSetPostprocessStepFn");
 }

@@ -24,6 +24,7 @@ struct ErkOptions {
 // True for tables whose last node is 1 but whose last stage is not the solution (not truly
 // first-same-as-last): ARKODE 6.4.1 reuses that stage as f(y_{n+1}) (LLNL/sundials#311)
 // unless a post-processing function is set.
+bool erk_table_needs_fresh_evaluation(const ErkTable& t);
 bool erk_table_needs_fresh_evaluation(const std::string& name);
 
 class ArkodeErk final : public Integrator {
