@@ -48,14 +48,16 @@ if(CROWNSPH_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-# The version string and git commit go into every summary.json.
-execute_process(COMMAND git rev-parse --short HEAD
-  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE CROWNSPH_GIT_COMMIT
-  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT CROWNSPH_GIT_COMMIT)
-  set(CROWNSPH_GIT_COMMIT "unknown")
-endif()
-configure_file(src/version.hpp.in ${CMAKE_BINARY_DIR}/generated/crownsph/version.hpp @ONLY)
+# The version string and git commit go into every summary.json. The commit is read at every
+# build, not at configure time, so that a binary never names a commit it was not built from
+# (compare/sweep.py keys its cache on it); the header is rewritten only when it changes.
+add_custom_target(crownsph_version ALL
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DVERSION=${PROJECT_VERSION}
+          -DIN=${CMAKE_SOURCE_DIR}/src/version.hpp.in
+          -DOUT=${CMAKE_BINARY_DIR}/generated/crownsph/version.hpp
+          -P ${CMAKE_SOURCE_DIR}/cmake/version.cmake
+  BYPRODUCTS ${CMAKE_BINARY_DIR}/generated/crownsph/version.hpp
+  COMMENT "crownsph version and commit")
 
 # Every file in src/terms/ is a term or a pass of the model (term.hpp): a new term is its file and
 # one line in src/terms/registry.def, nothing here.
@@ -87,6 +89,7 @@ add_library(crownsph_lib
   src/run/simulation.cpp
 )
 set_target_properties(crownsph_lib PROPERTIES OUTPUT_NAME crownsph)
+add_dependencies(crownsph_lib crownsph_version)
 # GCC 12 sees a "maybe uninitialized" AVX-512 register inside Eigen's dense eigensolver
 # (avx512fintrin.h, -march=native): a false positive in a system header's code instantiated here.
 set_source_files_properties(src/analysis/spectrum.cpp PROPERTIES COMPILE_OPTIONS

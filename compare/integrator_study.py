@@ -3,9 +3,12 @@
 histories and the effect of MLS re-initialisation, on the elliptical drop (smooth, analytic)
 and the paper's case 2 at coarse resolution over the impact (0 to 0.5 ms).
 
-usage: /usr/bin/python3 compare/integrator_study.py [--quick] [--force] [--jobs 2] [--headline]
+usage: /usr/bin/python3 compare/integrator_study.py [--quick] [--force] [--headline]
+                        [--scheduler tcp://HOST:PORT | --workers N]
   --quick   fewer points and a coarser ellipse (under 10 minutes on 2 cores)
-  --force   recompute runs that are cached (runs are cached by scene and parameters)
+  --force   recompute runs that are cached (runs are cached by content: compare/sweep.py)
+  --scheduler, --workers  where the runs go: a Dask scheduler, or a LocalCluster of N workers
+            (default: one per core); every run is on one thread (docs/running.md)
   --headline  only the headline, on the impact to 1 ms (the --quick grid, both full models):
             docs/figures/integrator_headline_1ms.json
 
@@ -27,6 +30,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 import common  # noqa: E402
+import sweep  # noqa: E402
 from crownsph_io import Run  # noqa: E402
 
 RUNS = os.path.join(common.ROOT, "runs", "integrator_study")
@@ -55,19 +59,23 @@ class Scene:
 
 
 class Study:
-    def __init__(self, force, jobs):
-        # One thread per run (the wall-time charts compare methods on 1 thread), and no more
-        # runs at once than cores: concurrent runs never oversubscribe the machine.
-        if jobs > common.usable_cores():
-            print(f"--jobs {jobs} on {common.usable_cores()} cores: running {common.usable_cores()} at a time")
-            jobs = common.usable_cores()
-        self.force, self.jobs, self.pool = force, jobs, cf.ThreadPoolExecutor(max_workers=jobs)
-        self.frames = {}
+    """The study's runs, through the sweep engine, each on one thread (the wall-time charts
+    compare methods on 1 thread), and the final frames read from them."""
+
+    def __init__(self, eng):
+        self.eng, self.frames = eng, {}
+
+    def submit(self, sc, label, sets):
+        """Schedules (or finds cached) one run; returns (future of its summary, out dir)."""
+        out = sc.dir(label)
+        return self.eng.submit(f"{sc.key}/{label}", sweep.Run(sc.scene, tuple(sc.sets + list(sets)), out)), out
 
     def run(self, sc, label, sets):
-        """Starts (or finds cached) one run; returns a future of (summary, out dir)."""
-        out = sc.dir(label)
-        return self.pool.submit(lambda: (common.run(sc.scene, out, sc.sets + sets, threads=1, force=self.force), out))
+        """As submit(); returns a future of (summary, out dir)."""
+        fut, out = self.submit(sc, label, sets)
+        later = cf.Future()
+        fut.add_done_callback(lambda f: later.set_result((f.result(), out)))
+        return later
 
     def final(self, out):
         if out not in self.frames:
@@ -162,9 +170,7 @@ def stability(st, sc, ref_out, methods, iterations):
 
     def stable(name, sets, C):
         C = float(f"{C:.4g}")
-        out = sc.dir(f"stab_{name}_C{C:g}")
-        s = common.run(sc.scene, out, sc.sets + ["physics.mls=false", f"integrator.dt={C * sc.h / c}"] + sets,
-                       threads=1, force=st.force)
+        s, out = st.run(sc, f"stab_{name}_C{C:g}", ["physics.mls=false", f"integrator.dt={C * sc.h / c}"] + sets).result()
         ok = s["status"] == "finished" and st.error(out, ref_out)[0] < STABILITY_ERROR_BOUND
         return ok, s["rhs_evals"] / max(s["steps"], 1)
 
@@ -195,8 +201,8 @@ def stability(st, sc, ref_out, methods, iterations):
                 hi = mid
         return {"C_max": lo, "C_unstable": hi, "evals_per_step": evals}
 
-    # Each bisection is sequential; `jobs` of them run side by side.
-    with cf.ThreadPoolExecutor(max_workers=st.jobs) as pool:
+    # Each bisection is sequential: one thread here drives each, the engine places their runs.
+    with cf.ThreadPoolExecutor(max_workers=len(methods)) as pool:
         futs = {name: pool.submit(bisect, name, sets) for name, sets in methods}
         for name, f in futs.items():
             res[name] = f.result()
@@ -416,8 +422,7 @@ def tables_work_precision(st, tables, tols=(1e-3, 1e-5, 1e-7)):
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--quick", action="store_true")
-    ap.add_argument("--force", action="store_true")
-    ap.add_argument("--jobs", type=int, default=2)
+    sweep.add_arguments(ap)
     ap.add_argument("--headline", action="store_true",
                     help="only the headline, on the impact to 1 ms: integrator_headline_1ms.json")
     ap.add_argument("--work-precision-tables", metavar="T1,T2",
@@ -426,7 +431,14 @@ def main():
                     help="only the stability bisection for these methods (pc or tables)")
     ap.add_argument("--stability-scene", choices=sorted(STABILITY_SCENES), default="impact")
     a = ap.parse_args()
-    st = Study(a.force, a.jobs)
+    with sweep.Engine.from_args(a) as eng:
+        study(a, Study(eng))
+        failures = eng.failures
+    if failures:
+        print(f"{len(failures)} runs failed (recorded in the study's JSON)")
+
+
+def study(a, st):
     if a.work_precision_tables:
         tables_work_precision(st, a.work_precision_tables.split(","))
         return
@@ -480,8 +492,8 @@ def main():
 
     with open(os.path.join(figs, "integrator_study.json"), "w") as f:
         json.dump({"quick": a.quick, "work_precision": wp, "headline": heads, "stability": stab,
-                   "step_history": hist_summary,
-                   "mls": mls, "stability_error_bound_d0": STABILITY_ERROR_BOUND}, f, indent=1, default=str)
+                   "step_history": hist_summary, "mls": mls, "stability_error_bound_d0": STABILITY_ERROR_BOUND,
+                   "failed_runs": st.eng.failures}, f, indent=1, default=str)
     print("wrote docs/figures/integrators_{work_precision,stability,step_history,mls}.png and integrator_study.json")
 
 

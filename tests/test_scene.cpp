@@ -337,3 +337,18 @@ TEST(Scene, DensityDiffusionInput) {
   EXPECT_TRUE(s.term_on("density_diffusion"));
   EXPECT_FALSE(load_scene_text(phys, "t.toml").term_on("density_diffusion"));  // "none"
 }
+
+// The cache of compare/sweep.py is keyed on this form: it must not see comments, layout, key
+// order or the spelling of a number, and must see every value.
+TEST(Scene, CanonicalFormIsTheContentOnly) {
+  const std::string a = "# a comment\n[fluid]\nrho0 = 1000.0\nc = 50.0\n[drop]\ndiameter = 0.01\n";
+  const std::string b =
+      "[drop]\ndiameter = 1e-2   # the same number\n[fluid]\nc = 50.0\nrho0 = 1e3\n";
+  EXPECT_EQ(canonical_scene(a), canonical_scene(b));
+  EXPECT_EQ(canonical_scene(a), "drop.diameter = 0.01\nfluid.c = 50.0\nfluid.rho0 = 1000.0\n");
+  EXPECT_NE(canonical_scene(a),
+            canonical_scene("[fluid]\nrho0 = 1000.0\nc = 50.5\n[drop]\ndiameter = 0.01\n"));
+  // An override lands in the merged text that the canonical form is taken of.
+  const Scene s = load_scene_text(kBase, "base", {"fluid.c=60"});
+  EXPECT_NE(canonical_scene(s.source).find("fluid.c = 60"), std::string::npos);
+}

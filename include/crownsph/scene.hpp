@@ -151,6 +151,10 @@ struct Scene {
 Scene load_scene(const std::string& path, const std::vector<std::string>& overrides = {});
 // The dotted keys whose values differ between two scene texts (TOML), e.g. for --resume.
 std::vector<std::string> scene_differences(const std::string& a, const std::string& b);
+// A scene text's canonical form: one `dotted.key = value` line per leaf, keys sorted, values as
+// toml11 formats them. Comments, layout, key order and the spelling of numbers drop out, so two
+// texts of the same scene give the same string (compare/sweep.py keys its cache on it).
+std::string canonical_scene(const std::string& text);
 
 Scene load_scene_text(const std::string& text, const std::string& name,
                       const std::vector<std::string>& overrides = {});

@@ -33,7 +33,7 @@ const char* kUsage = R"(crownsph - SPH drop impact on a liquid film
 usage:
   crownsph run SCENE.toml [--out DIR] [--set KEY=VALUE ...] [--overwrite] [--fixed-threads]
   crownsph run --resume DIR [SCENE.toml] [--set KEY=VALUE ...] [--force] [--fixed-threads]
-  crownsph info SCENE.toml [--set KEY=VALUE ...] [--json]
+  crownsph info SCENE.toml [--set KEY=VALUE ...] [--json | --canonical]
   crownsph diff RUN_A RUN_B [--time T]
   crownsph spectrum RUN_DIR [--time T] [--set KEY=VALUE ...] [--nev N] [--out FILE]
                     [--horizon T_H [--growth G]] [--dense]
@@ -42,7 +42,8 @@ usage:
 run    advances the scene and writes DIR/particles.h5, particles.xdmf, diagnostics.csv,
        summary.json (DIR defaults to runs/<scene name>)
 info   prints particle counts, derived parameters, the step size and a cost estimate
-       (--json: the same as one JSON object, SI units, for scripts)
+       (--json: the same as one JSON object, SI units, for scripts; --canonical: the scene
+       with its overrides as sorted `key = value` lines, what compare/ keys its cache on)
 diff   RMS and maximum differences of the fluid state between two runs of the same particles
        at time T [s] (default: the last frames), positions / d0, velocities / U, densities / rho0
 spectrum  the N (24) eigenvalues of largest magnitude of the Jacobian df/dy at a frame (time T
@@ -66,7 +67,7 @@ Exit status: 0 finished, 1 usage,
 struct Args {
   std::string command, scene, out, resume;
   std::vector<std::string> sets;
-  bool overwrite = false, force = false, fixed_threads = false, json = false;
+  bool overwrite = false, force = false, fixed_threads = false, json = false, canonical = false;
 };
 
 Args parse_args(int argc, char** argv) {
@@ -95,6 +96,8 @@ Args parse_args(int argc, char** argv) {
       a.fixed_threads = true;
     else if (s == "--json")
       a.json = true;
+    else if (s == "--canonical")
+      a.canonical = true;
     else if (!s.empty() && s[0] == '-')
       throw std::invalid_argument("unknown option " + s);
     else if (a.scene.empty())
@@ -104,6 +107,8 @@ Args parse_args(int argc, char** argv) {
   }
   if (a.scene.empty() && a.resume.empty())
     throw std::invalid_argument(a.command + " needs a scene file");
+  if (a.json && a.canonical)
+    throw std::invalid_argument("info takes --json or --canonical, not both");
   if (!a.resume.empty() && (!a.out.empty() || a.overwrite))
     throw std::invalid_argument(
         "--resume DIR continues in DIR: it takes neither --out nor --overwrite");
@@ -251,6 +256,10 @@ void print_info_json(const Scene& s, const Layout& L, const RightHandSide::Bound
 
 int cmd_info(const Args& a) {
   const Scene s = load_scene(a.scene, a.sets);
+  if (a.canonical) {  // validated above: a bad scene exits 2 like any other command
+    std::fputs(canonical_scene(s.source).c_str(), stdout);
+    return 0;
+  }
   Simulation sim(s);
   if (!a.json) print_scene(s, sim.layout());
   const std::size_t nf = sim.layout().fluid.size();

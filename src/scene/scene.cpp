@@ -803,6 +803,15 @@ std::vector<std::string> scene_differences(const std::string& a, const std::stri
   return keys;
 }
 
+std::string canonical_scene(const std::string& text) {
+  std::istringstream in(text);
+  std::map<std::string, std::string> leaves;
+  flatten(toml::parse(in, "scene"), "", leaves);
+  std::string out;
+  for (const auto& [k, v] : leaves) out += k + " = " + v + "\n";
+  return out;
+}
+
 Scene load_scene(const std::string& path, const std::vector<std::string>& overrides) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, 0, "(file)", "cannot open the scene file");
