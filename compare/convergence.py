@@ -8,10 +8,11 @@ the fitted constant c of x = c (t - t0)^(1/2) over 0.5-3 ms with its bootstrap u
 spatial order, and a Richardson-extrapolated c with an error bar (Roache's grid convergence
 index).
 
-usage: /usr/bin/python3 compare/convergence.py [--quick] [--force] [--jobs 2]
+usage: /usr/bin/python3 compare/convergence.py [--quick] [--force] [--scheduler tcp://H:P | --workers N]
   --quick   D/20, D/30, D/40 (a few minutes on 2 cores)
-  --force   recompute runs that are cached (runs are cached by scene and parameters)
-  --jobs    runs side by side, one thread each (default: the usable cores)
+  --force   recompute runs that are cached (runs are cached by content: compare/sweep.py)
+  --scheduler, --workers  where the runs go, one thread each (default: a LocalCluster of one
+            worker per core; docs/running.md)
 
 Runs go to runs/convergence/ (each with its crownsph log beside it as RUN.log; progress is
 printed every 30 s), the chart to docs/figures/convergence[_quick].png, the numbers to
@@ -30,6 +31,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 import common  # noqa: E402
+import sweep  # noqa: E402
 from crownsph_io import diagnostics  # noqa: E402
 from paper import D  # noqa: E402
 from reproduce import CASE2_TIMES, fit_with_uncertainty, output_times  # noqa: E402
@@ -66,12 +68,11 @@ def run_dir(n, rtol):
     return os.path.join(RUNS, f"D{n}_rtol{rtol:g}")
 
 
-def run_all(resolutions, jobs, force):
-    """Runs every (resolution, tolerance), `jobs` at a time on one thread each, with progress;
+def run_all(resolutions, eng):
+    """Runs every (resolution, tolerance) through the engine, one thread each, with progress;
     returns {(n, rtol): summary}."""
     todo = [(n, r) for n in resolutions for r in rtols(n)]
-    runs = common.run_side_by_side({f"D/{n} rtol {r:g}": (SCENE, run_sets(n, r), run_dir(n, r)) for n, r in todo},
-                                   jobs, force)
+    runs = eng.map({f"D/{n} rtol {r:g}": sweep.Run(SCENE, tuple(run_sets(n, r)), run_dir(n, r)) for n, r in todo})
     return {(n, r): runs[f"D/{n} rtol {r:g}"] for n, r in todo}
 
 
@@ -206,12 +207,16 @@ def table(resolutions, runs, res):
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--quick", action="store_true")
-    ap.add_argument("--force", action="store_true")
-    ap.add_argument("--jobs", type=int, default=common.usable_cores())
+    sweep.add_arguments(ap)
     a = ap.parse_args()
     resolutions = (20, 30, 40) if a.quick else (20, 40, 60, 80)
     start = time.time()
-    run_all(resolutions, max(1, a.jobs), a.force)
+    with sweep.Engine.from_args(a) as eng:
+        run_all(resolutions, eng)
+    if eng.failures:
+        with open(os.path.join(common.figures_dir(), "convergence_failures.json"), "w") as f:
+            json.dump(eng.failures, f, indent=1)
+        raise SystemExit(f"{len(eng.failures)} runs failed: docs/figures/convergence_failures.json")
     runs, res = study(resolutions)
     tag = "convergence_quick" if a.quick else "convergence"
     figs = common.figures_dir()
@@ -227,4 +232,4 @@ def main():
 
 
 if __name__ == "__main__":
-    main()
+    sweep.run_study(main)

@@ -12,6 +12,7 @@ import statistics
 import numpy as np
 
 import common
+import sweep
 from crownsph_io import Run
 
 CONFIGS = [
@@ -31,12 +32,19 @@ def main():
     ap.add_argument("--end", type=float, default=1e-3)
     ap.add_argument("--repeats", type=int, default=3)
     a = ap.parse_args()
+    # One worker: the runs are timed, so they run one at a time.
+    with sweep.Engine(workers=1, progress=False) as eng:
+        measure(a, eng)
+
+
+def measure(a, eng):
     base = [f"output.end_time={a.end}", f"output.interval={a.end}"]
     runs = os.path.join(common.ROOT, "runs", "integrator_cost")
     refs = {}
     for mls in ("true", "false"):
         ref_dir = os.path.join(runs, "reference" if mls == "true" else "reference_mls_off")
-        common.run(a.scene, ref_dir, base + ["integrator.method=pc", "integrator.dt=1e-8", f"physics.mls={mls}"])
+        eng.run(ref_dir, sweep.Run(a.scene, tuple(base + ["integrator.method=pc", "integrator.dt=1e-8",
+                                                          f"physics.mls={mls}"]), ref_dir, threads=common.usable_cores()))
         refs[mls] = Run(os.path.join(ref_dir, "particles.h5")).frame()
     d0 = float(Run(os.path.join(ref_dir, "particles.h5")).attrs["d0 [m]"])
     fl = refs["true"]["kind"] == 0
@@ -48,7 +56,7 @@ def main():
         walls, s = [], None
         for k in range(a.repeats):
             out = os.path.join(runs, name.replace(" ", "_").replace(",", "") + f"_{k}")
-            s = common.run(a.scene, out, base + sets)  # one folder per repeat: each runs once
+            s = eng.run(out, sweep.Run(a.scene, tuple(base + sets), out, threads=common.usable_cores()))  # each runs once
             walls.append(s["wall_time_s"])
         f = Run(os.path.join(out, "particles.h5")).frame()
         ref = refs["false" if "physics.mls=false" in sets else "true"]
@@ -60,4 +68,4 @@ def main():
 
 
 if __name__ == "__main__":
-    main()
+    sweep.run_study(main)

@@ -498,4 +498,4 @@ def study(a, st):
 
 
 if __name__ == "__main__":
-    main()
+    sweep.run_study(main)

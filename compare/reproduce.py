@@ -4,9 +4,12 @@ and the droplet counts, runs the sensitivity study of case 2 and writes the numb
 docs/reproduction.md.
 
 usage: /usr/bin/python3 compare/reproduce.py [--quick] [--force] [--skip-sensitivity]
+                        [--scheduler tcp://HOST:PORT | --workers N]
   --quick   the coarse scenes (D/20 for case 2, H/4 for case 1) and a smaller sensitivity study:
             a few minutes on 2 cores
-  --force   recompute runs that are cached (runs are cached by scene and parameters)
+  --force   recompute runs that are cached (runs are cached by content: compare/sweep.py)
+  --scheduler, --workers  where the runs go (default: a LocalCluster of one worker per core);
+            both cases run at once, each on up to all cores (docs/running.md)
   --variants  only case 2 at D/40 and D/60 with MLS every 20 steps, MLS at fixed times and
             delta-SPH (the last shared with compare/convergence.py): repro_variants.png and
             reproduction_variants.{json,md}
@@ -26,6 +29,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 import common  # noqa: E402
+import sweep  # noqa: E402
 from crownsph_io import Run, diagnostics, mirrored  # noqa: E402
 from paper import D, FIG1A, FIG1B, FIG2, half_width_law  # noqa: E402
 from drawing import MM, draw  # noqa: E402
@@ -184,7 +188,7 @@ def droplet_figure(diags, path):
     common.save_figure(fig, path)
 
 
-def sensitivity(out_root, quick, force, production):
+def sensitivity(eng, out_root, quick, production):
     """Case 2: resolution, alpha_Pi and c/U; each entry the half-width fit from 0.5 ms. The
     variations of alpha_Pi and c/U are made at the middle resolution. `production`: the
     case-2 run at D/60, reused as the finest resolution (full study only)."""
@@ -194,13 +198,20 @@ def sensitivity(out_root, quick, force, production):
     variants = [(f"d0 = D/{round(D / d0)}", [f"resolution.d0={d0}"]) for d0 in d0s]
     variants += [(f"alpha_Pi = {a}, D/{round(D / d0s[1])}", mid + [f"physics.alpha_pi={a}"]) for a in (0.01, 1.0)]
     variants += [(f"c = 10 U, D/{round(D / d0s[1])}", mid + ["fluid.c_over_U=10"])]
-    res = {}
+    res, runs = {}, {}
     for name, sets in variants:
-        if not quick and name == "d0 = D/60":
-            out, s = production, json.load(open(os.path.join(production, "summary.json")))
-        else:
+        if quick or name != "d0 = D/60":
             out = os.path.join(out_root, "sensitivity", name.replace(" ", "").replace("/", "_").replace("=", "_").replace(",", "_"))
-            s = common.run(base, out, sets + ["output.interval=2.5e-4"], force=force, quiet=False)
+            runs[name] = sweep.Run(base, tuple(sets + ["output.interval=2.5e-4"]), out)
+    done = eng.map(runs)
+    for name, sets in variants:
+        if name in runs:
+            out, s = runs[name].out, done[name]
+        else:
+            out, s = production, json.load(open(os.path.join(production, "summary.json")))
+        if s["status"] == "failed":
+            res[name] = {"status": "failed", "exit_code": s["exit_code"], "message": s["message"]}
+            continue
         entry = {"status": s["status"], "wall_time_s": s["wall_time_s"], "particles": s["particles"]["fluid"],
                  "message": s["message"], "run": os.path.relpath(out, common.ROOT)}
         d = diagnostics(out)
@@ -267,13 +278,13 @@ def tables_markdown(result):
     return "\n".join(lines) + "\n"
 
 
-def variants(force, jobs, resolutions=(40, 60)):
+def variants(eng, resolutions=(40, 60)):
     """Case 2 at D/40 and D/60 with MLS every 20 steps, MLS at fixed times and delta-SPH
-    (docs/reproduction.md, "What the full model changes"): runs them, `jobs` at a time on one
+    (docs/reproduction.md, "What the full model changes"): runs them through the engine on one
     thread each, and returns {"D/n": {label: numbers}} with the half-width fit, the pressure
     peak, the closest approach to the bottom wall, the density deviation and the droplets."""
     plan = [(n, label, spec) for n in resolutions for label, spec in model_variants(n).items()]
-    common.run_side_by_side({f"D/{n} {label}": spec for n, label, spec in plan}, jobs, force)
+    eng.map({f"D/{n} {label}": sweep.Run(scene, tuple(sets), out) for n, label, (scene, sets, out) in plan})
     res = {}
     for n, label, (_, _, out) in plan:
         s, run, d = json.load(open(os.path.join(out, "summary.json"))), Run(out), diagnostics(out)
@@ -338,15 +349,19 @@ def bottom_clearance(run, d0):
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--quick", action="store_true")
-    ap.add_argument("--force", action="store_true")
+    sweep.add_arguments(ap)
     ap.add_argument("--skip-sensitivity", action="store_true")
     ap.add_argument("--variants", action="store_true",
                     help="only the three density models at D/40 and D/60 (docs/reproduction.md)")
-    ap.add_argument("--jobs", type=int, default=common.usable_cores(), help="runs side by side (--variants)")
     ap.add_argument("--resolutions", default="40,60", help="--variants at d0 = D/n for these n (default 40,60)")
     a = ap.parse_args()
+    with sweep.Engine.from_args(a) as eng:
+        reproduce(a, eng)
+
+
+def reproduce(a, eng):
     if a.variants:
-        res = variants(a.force, max(1, a.jobs), tuple(int(n) for n in a.resolutions.split(",")))
+        res = variants(eng, tuple(int(n) for n in a.resolutions.split(",")))
         figs = common.figures_dir()
         variant_figure(res, os.path.join(figs, "repro_variants.png"))
         with open(os.path.join(figs, "reproduction_variants.json"), "w") as f:
@@ -361,11 +376,14 @@ def main():
     cases = {"case 1": ("paper_case1_coarse" if a.quick else "paper_case1", []),
              "case 2": ("paper_case2_coarse" if a.quick else "paper_case2",
                         [output_times(CASE2_TIMES)] if a.quick else [])}
-    runs, summaries, diags, fits = {}, {}, {}, {}
+    runs, diags, fits = {}, {}, {}
+    # Both cases at once, each on up to every core (crownsph shares them while both run).
+    summaries = eng.map({case: sweep.Run(scene, tuple(sets), os.path.join(out_root, scene), common.usable_cores())
+                         for case, (scene, sets) in cases.items()})
+    if eng.failures:
+        raise SystemExit(f"reproduce: {', '.join(f['name'] for f in eng.failures)} failed: see the messages above")
     for case, (scene, sets) in cases.items():
         out = os.path.join(out_root, scene)
-        print(f"{case}: {scene} -> {os.path.relpath(out, common.ROOT)}", flush=True)
-        summaries[case] = common.run(scene, out, sets, force=a.force, quiet=False)
         runs[case] = Run(out)
         fits[case], diags[case] = crown_fits(out, 0.5e-3)
     film = {c: summaries[c]["derived"]["film_thickness [m]"] for c in cases}
@@ -394,7 +412,8 @@ def main():
                         "water_hammer_Pa": float(runs[case].attrs["rho0 [kg/m^3]"] * runs[case].attrs["c [m/s]"] * U),
                         "stagnation_Pa": float(0.5 * runs[case].attrs["rho0 [kg/m^3]"] * U * U)}
     if not a.skip_sensitivity:
-        result["sensitivity"] = sensitivity(out_root, a.quick, a.force, os.path.join(out_root, "paper_case2"))
+        result["sensitivity"] = sensitivity(eng, out_root, a.quick, os.path.join(out_root, "paper_case2"))
+    result["failed_runs"] = eng.failures
     with open(os.path.join(figs, ("reproduction_quick" if a.quick else "reproduction") + ".json"), "w") as f:
         json.dump(result, f, indent=1)
     table = os.path.join(figs, ("reproduction_quick" if a.quick else "reproduction") + "_tables.md")
@@ -405,4 +424,4 @@ def main():
 
 
 if __name__ == "__main__":
-    main()
+    sweep.run_study(main)

@@ -22,6 +22,7 @@ import sys
 import numpy as np
 
 import common
+import sweep
 from common import plt
 
 TIMES = [0.0, 1e-4, 2.5e-4, 5e-4]  # [s]
@@ -44,7 +45,10 @@ DRAWN = ["pc", "BOGACKI_SHAMPINE_4_2_3", "ZONNEVELD_5_3_4", "CASH_KARP_6_4_5", "
 
 
 def spectrum(run_dir, t, sets, out, force, horizon=HORIZON):
-    if force or not os.path.exists(out):
+    """`crownsph spectrum` of a run's frame, reused while it is newer than the run itself (a run
+    the sweep engine redid, for a changed binary or scene, gets its spectra again)."""
+    made = os.path.join(run_dir, "summary.json")
+    if force or not os.path.exists(out) or os.path.getmtime(out) < os.path.getmtime(made):
         cmd = [common.BINARY, "spectrum", run_dir, "--time", f"{t:g}", "--horizon", f"{horizon:g}",
                "--growth", f"{GROWTH:g}", "--out", out]
         for s in sets:
@@ -91,12 +95,12 @@ BISECTED = {"ellipse": ("Elliptical drop (d0 = 0.05, MLS off, to 7.6 ms)", "elli
             "dam_break": ("Dam break (a/40, MLS off, to 0.2 s)", "dam_break", ["resolution.d0=0.025"], 0.2)}
 
 
-def bisected_scene(root, key, force):
+def bisected_scene(eng, root, key, force):
     """Predictions over the scene's horizon (growth <= GROWTH over it) against its bisection."""
     label, scene, sets, T = BISECTED[key]
     out = os.path.join(root, key)
-    common.run(scene, out, sets + ["physics.mls=false", f"output.end_time={T:g}", f"output.times=[{T / 2:g}, {T:g}]"],
-               threads=1, force=force)
+    eng.run(key, sweep.Run(scene, tuple(sets + ["physics.mls=false", f"output.end_time={T:g}",
+                                                f"output.times=[{T / 2:g}, {T:g}]"]), out))
     spectra = {t: spectrum(out, t, [], os.path.join(root, f"spectrum_{key}_t{t:g}.json"), force, T)
                for t in (0.0, T / 2, T)}
     path = os.path.join(common.figures_dir(), f"integrator_stability_tables_{key}.json")
@@ -107,13 +111,18 @@ def bisected_scene(root, key, force):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--force", action="store_true")
+    sweep.add_arguments(ap)
     a = ap.parse_args()
+    with sweep.Engine.from_args(a) as eng:
+        study(a, eng)
+
+
+def study(a, eng):
     root = os.path.join(common.ROOT, "runs", "stability")
     run_dir = os.path.join(root, "impact")
     os.makedirs(root, exist_ok=True)
-    common.run("paper_case2_coarse", run_dir, ["physics.mls=false", f"output.end_time={HORIZON:g}",
-                                               "output.times=[1e-4, 2.5e-4, 5e-4]"], threads=1, force=a.force)
+    eng.run("impact", sweep.Run("paper_case2_coarse", ("physics.mls=false", f"output.end_time={HORIZON:g}",
+                                                      "output.times=[1e-4, 2.5e-4, 5e-4]"), run_dir))
     spectra = {t: spectrum(run_dir, t, [], os.path.join(root, f"spectrum_t{t:g}.json"), a.force) for t in TIMES}
     off = {k: spectrum(run_dir, 1e-4, s, os.path.join(root, f"spectrum_t0.0001_{k.replace(' ', '_')}.json"), a.force)
            for k, s in TERMS_OFF.items()}
@@ -134,12 +143,12 @@ def main():
                                    "max_real_h_over_c": float(scaled(spectra[1e-4]).real.max()),
                                    "min_real_h_over_c": float(scaled(spectra[1e-4]).real.min())}
 
-    result["bisected"] = {k: bisected_scene(root, k, a.force) for k in BISECTED}
+    result["bisected"] = {k: bisected_scene(eng, root, k, a.force) for k in BISECTED}
     result["other_scenes"] = {}
     for label, (scene, sets, t) in OTHER_SCENES.items():
         key = scene + "_" + f"{t:g}"
         out = os.path.join(root, key)
-        common.run(scene, out, sets + [f"output.end_time={t:g}", f"output.interval={t:g}"], threads=1, force=a.force)
+        eng.run(key, sweep.Run(scene, tuple(sets + [f"output.end_time={t:g}", f"output.interval={t:g}"]), out))
         sp = spectrum(out, t, [], os.path.join(root, f"spectrum_{key}.json"), a.force)
         z = scaled(sp)
         result["other_scenes"][label] = {
@@ -208,4 +217,4 @@ def main():
 
 
 if __name__ == "__main__":
-    main()
+    sweep.run_study(main)

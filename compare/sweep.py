@@ -186,9 +186,11 @@ def _log_tail(path, lines=12):
 
 
 def execute(run, key, binary, stop_name=None, force=False):
-    """Runs one Run to its end (on a worker, or here): resumes a folder of the same key that a
+    """Runs one Run (or its fields as a dict, as a task gets it) to its end (on a worker, or here): resumes a folder of the same key that a
     stopped or killed run left, else runs afresh. Returns its summary with 'cache' = 'hit',
     'resumed' or 'run', or a record with status 'failed' / 'interrupted' and the exit code."""
+    if isinstance(run, dict):
+        run = Run(**run)
     os.makedirs(run.out, exist_ok=True)
     log_path = run.out + ".log"
     with open(run.out + ".lock", "w") as lock:
@@ -220,6 +222,16 @@ def failure(status, exit_code, message):
 
 # --------------------------------------------------------------------------- the engine
 
+class _IgnoreCtrlC:
+    """A Dask worker plugin: the local workers ignore SIGINT (set in the worker's main thread,
+    where its event loop runs; workers a nanny restarts get it too)."""
+    name = "crownsph-ignore-ctrl-c"
+
+    def setup(self, worker):
+        if threading.current_thread() is threading.main_thread():
+            signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
 class Engine:
     """A Dask client with the studies' conventions: cache by content, progress, failures recorded,
     Ctrl-C that leaves everything resumable. Use as a context manager."""
@@ -228,6 +240,7 @@ class Engine:
         self.scheduler, self.workers, self.force, self.binary = scheduler, workers, force, binary
         self.show_progress = progress
         self.failures, self._tracked, self._lock = [], {}, threading.Lock()
+        self._counts = {"submitted": 0, "done": 0, "cached": 0}
         self.client = self.cluster = None
 
     @classmethod
@@ -258,14 +271,17 @@ class Engine:
             self.cluster = distributed.LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
                                                     dashboard_address=":0", silence_logs=logging.ERROR)
             self.client = distributed.Client(self.cluster)
+            # The workers share the terminal's process group: Ctrl-C must stop the runs through
+            # the stop event (one INT each, a frame written), not kill the workers under them.
+            self.client.register_worker_plugin(_IgnoreCtrlC())
         self.stop = distributed.Event(f"crownsph-stop-{uuid.uuid4().hex}", client=self.client)
         self._print_once()
 
     def __exit__(self, kind, exc, tb):
-        if kind is KeyboardInterrupt and self.client is not None:
-            self._interrupt()
         self._done.set()
         self._monitor.join()
+        if kind is KeyboardInterrupt and self.client is not None:
+            self._interrupt()
         if self.client is not None:
             self.client.close()
         if self.cluster is not None:
@@ -294,11 +310,14 @@ class Engine:
             return self._finished(name, run, dict(_summary(run.out), cache="hit"))
         with self._lock:
             self._connect()
-        fut = self.client.submit(execute, run, key, self.binary, self.stop.name, self.force,
+        # The Run as plain data: Dask pickles arguments by reference, and remote workers have no
+        # compare/ to import it from (the function itself travels by value).
+        fut = self.client.submit(execute, dataclasses.asdict(run), key, self.binary, self.stop.name, self.force,
                                  key=f"crownsph-{key[:16]}-{hashlib.sha1(run.out.encode()).hexdigest()[:8]}")
         result = cf.Future()
         with self._lock:
-            self._tracked[name] = (run, fut, time.time())
+            self._tracked[name] = (run, result, time.time())
+            self._counts["submitted"] += 1
         fut.add_done_callback(lambda f: self._settle(name, run, f, result))
         return result
 
@@ -312,6 +331,8 @@ class Engine:
         return {name: f.result() for name, f in futs.items()}
 
     def _finished(self, name, run, summary):
+        with self._lock:
+            self._counts["submitted"] += 1
         f = cf.Future()
         self._record(name, run, summary)
         f.set_result(summary)
@@ -321,13 +342,17 @@ class Engine:
         try:
             summary = dask_future.result()
         except Exception as e:  # the task itself failed (a worker lost it too often, ...)
-            summary = failure("failed", None, f"{type(e).__name__}: {e}")
+            stopped = self.stop.is_set() if self.client is not None else False
+            summary = failure("interrupted" if stopped else "failed", None, f"{type(e).__name__}: {e}")
         with self._lock:
             self._tracked.pop(name, None)
         self._record(name, run, summary)
         result.set_result(summary)
 
     def _record(self, name, run, s):
+        with self._lock:
+            self._counts["done"] += 1
+            self._counts["cached"] += s.get("cache") == "hit"
         if s["status"] == "failed":
             self.failures.append({"name": name, "scene": run.scene, "sets": list(run.sets), "out": run.out,
                                   "exit_code": s["exit_code"], "message": s["message"]})
@@ -340,10 +365,19 @@ class Engine:
 
     # ---- progress and interruption
 
+    def bar(self, width=30):
+        """The sweep's progress as a line: a bar of the runs done, how many came from the cache,
+        failed, and are still to go."""
+        with self._lock:
+            c, failed = dict(self._counts), len(self.failures)
+        filled = int(width * c["done"] / max(c["submitted"], 1))
+        return (f"sweep [{'#' * filled}{'.' * (width - filled)}] {c['done']} of {c['submitted']} runs done "
+                f"({c['cached']} cached, {failed} failed)")
+
     def _report(self):
-        """Every 30 s (5 s on a terminal): the sweep's count and each started run's latest
-        progress line (read from its log, which the shared file system makes visible here)."""
-        period = 5 if sys.stdout.isatty() else 30
+        """Every 30 s (10 s on a terminal): the bar and each started run's latest progress line
+        (read from its log, which the shared file system makes visible here)."""
+        period = 10 if sys.stdout.isatty() else 30
         while not self._done.wait(period):
             with self._lock:
                 tracked = dict(self._tracked)
@@ -354,7 +388,7 @@ class Engine:
                 p = latest_progress(run.out + ".log", since)
                 if p:
                     lines.append(f"  {name}: {p}")
-            print(f"sweep: {len(tracked)} runs to go, {len(lines)} under way", flush=True)
+            print(f"{self.bar()}, {len(lines)} under way", flush=True)
             for ln in lines:
                 print(ln, flush=True)
 
@@ -364,13 +398,17 @@ class Engine:
         self.stop.set()
         with self._lock:
             futs = [f for _, f, _ in self._tracked.values()]
-        import distributed
-
-        try:
-            distributed.wait(futs, timeout=120)
-        except Exception:
-            pass
+        cf.wait(futs, timeout=120)  # each settles when its run has exited and its summary is here
         print("sweep: finished runs are cached; run the same command again to resume the others", flush=True)
+
+
+def run_study(main):
+    """Runs a study's main(): Ctrl-C ends it with exit status 130 and the engine's note, without
+    a traceback."""
+    try:
+        main()
+    except KeyboardInterrupt:
+        sys.exit(130)
 
 
 def latest_progress(log, since=0.0):

@@ -19,18 +19,26 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 import common
+import sweep
 from crownsph_io import Run
 
 RUNS = os.path.join(common.ROOT, "runs", "validation")
 
 
-def hydrostatic(quick):
+def series(eng, scene, variants):
+    """{label: (folder name, overrides)} -> {label: (summary, run folder)}, all run at once."""
+    runs = {label: sweep.Run(scene, tuple(sets), os.path.join(RUNS, name)) for label, (name, sets) in variants.items()}
+    res = eng.map({f"{scene} {label}": r for label, r in runs.items()})
+    return {label: (res[f"{scene} {label}"], r.out) for label, r in runs.items()}
+
+
+def hydrostatic(eng, quick):
     d0s = [0.01] if quick else [0.01, 0.005]
     out = {}
     fig, ax = plt.subplots(figsize=(5, 4))
+    done = series(eng, "hydrostatic_tank", {d0: (f"hydrostatic_{d0}", [f"resolution.d0={d0}"]) for d0 in d0s})
     for d0 in d0s:
-        path = os.path.join(RUNS, f"hydrostatic_{d0}")
-        s = common.run("hydrostatic_tank", path, [f"resolution.d0={d0}"])
+        s, path = done[d0]
         r = Run(os.path.join(path, "particles.h5"))
         f = r.frame()
         fl = f["kind"] == 0
@@ -54,14 +62,14 @@ EXP = np.array([(0.41, 1.11), (0.84, 1.22), (1.19, 1.44), (1.43, 1.67), (1.63, 1
                 (2.20, 2.56), (2.32, 2.78), (2.51, 3.00), (2.65, 3.22), (2.83, 3.44), (2.98, 3.67)])
 
 
-def dam_break(quick):
+def dam_break(eng, quick):
     d0s = [0.05, 0.025] if quick else [0.05, 0.025, 0.0125]
     out = {}
     fig, ax = plt.subplots(figsize=(5, 4))
     ax.plot(EXP[:, 0], EXP[:, 1], "ks", label="Martin & Moyce (1952)")
+    done = series(eng, "dam_break", {d0: (f"dam_{d0}", [f"resolution.d0={d0}"]) for d0 in d0s})
     for d0 in d0s:
-        path = os.path.join(RUNS, f"dam_{d0}")
-        s = common.run("dam_break", path, [f"resolution.d0={d0}"])
+        s, path = done[d0]
         r = Run(os.path.join(path, "particles.h5"))
         T = r.times * np.sqrt(2 * 9.81)
         Z = np.array([r.frame(i)["x"][r.frame(i)["kind"] == 0].max() for i in range(len(r.times))])
@@ -101,13 +109,14 @@ def ellipse_ode(times):
     return np.array(res)
 
 
-def elliptical(quick):
+def elliptical(eng, quick):
     d0s = [0.1, 0.05] if quick else [0.1, 0.05, 0.025]
     out = {}
     fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(9, 3.8))
+    done = series(eng, "elliptical_drop",
+                  {d0: (f"ellipse_{d0}", [f"resolution.d0={d0}", "output.interval=0.0001"]) for d0 in d0s})
     for d0 in d0s:
-        path = os.path.join(RUNS, f"ellipse_{d0}")
-        s = common.run("elliptical_drop", path, [f"resolution.d0={d0}", "output.interval=0.0001"])
+        s, path = done[d0]
         r = Run(os.path.join(path, "particles.h5"))
         ode = ellipse_ode(r.times)
         m0 = np.mean(r.frame(0)["y"] ** 2)
@@ -139,7 +148,7 @@ def elliptical(quick):
     return out
 
 
-def square(quick):
+def square(eng, quick):
     """Laplace pressure: cases/square_drop.toml at L/20, L/40, L/80 (the test runs L/20), and the
     stress form of MODEL.md as written at L/40 for comparison. Reports the time mean of the
     inside pressure (r < R/2 about the centroid) over two windows, and the rms speed there."""
@@ -154,9 +163,10 @@ def square(quick):
                                                    "physics.curvature_smoothing=0", "physics.normal_threshold=0.01"]))
     out = {}
     fig, axs = plt.subplots(1, 2, figsize=(10, 4))
+    done = series(eng, "square_drop", {label: ("square_" + re.sub(r"[^A-Za-z0-9]+", "_", label).strip("_"), sets)
+                                       for label, sets in variants})
     for label, sets in variants:
-        path = os.path.join(RUNS, "square_" + re.sub(r"[^A-Za-z0-9]+", "_", label).strip("_"))
-        s = common.run("square_drop", path, sets)
+        s, path = done[label]
         r = Run(os.path.join(path, "particles.h5"))
         p_in, rms = [], []
         for i in range(len(r.times)):
@@ -215,7 +225,7 @@ def couette_exact(y, t, U0=2.5e-5):
     return v
 
 
-def channel(scene, exact, scale, scale_name, quick):
+def channel(eng, scene, exact, scale, scale_name, quick):
     """A viscous channel flow at L/d0 = 10, 20, 40 (20 in the suite): the error of u against the
     exact start-up at every output time, largest and RMS over the fluid, in units of `scale`;
     for Poiseuille also the paper's stress form (9). One figure: profiles and errors."""
@@ -226,9 +236,10 @@ def channel(scene, exact, scale, scale_name, quick):
                      for n in ([20] if quick else [20, 40])]
     out = {}
     fig, axs = plt.subplots(1, 2, figsize=(10, 4))
+    done = series(eng, scene, {label: (scene + "_" + re.sub(r"[^A-Za-z0-9]+", "_", label).strip("_"), sets)
+                               for label, sets in variants})
     for label, sets in variants:
-        path = os.path.join(RUNS, scene + "_" + re.sub(r"[^A-Za-z0-9]+", "_", label).strip("_"))
-        s = common.run(scene, path, sets)
+        s, path = done[label]
         r = Run(os.path.join(path, "particles.h5"))
         rows = []
         for i in range(1, len(r.times)):
@@ -255,15 +266,15 @@ def channel(scene, exact, scale, scale_name, quick):
     return out
 
 
-def poiseuille(quick):
-    return channel("poiseuille", poiseuille_exact, 2e-4 * L_CHANNEL ** 2 / (8 * NU), "v0", quick)
+def poiseuille(eng, quick):
+    return channel(eng, "poiseuille", poiseuille_exact, 2e-4 * L_CHANNEL ** 2 / (8 * NU), "v0", quick)
 
 
-def couette(quick):
-    return channel("couette", couette_exact, 2.5e-5, "U0", quick)
+def couette(eng, quick):
+    return channel(eng, "couette", couette_exact, 2.5e-5, "U0", quick)
 
 
-def taylor_green(quick):
+def taylor_green(eng, quick):
     """The Taylor-Green vortex at 50 x 50 and 100 x 100 to 1 s: the kinetic energy against
     exp(-16 pi^2 nu t / L^2) (from diagnostics.csv), and the decay rate fitted over [0, T] for
     several T."""
@@ -271,9 +282,9 @@ def taylor_green(quick):
     nu, out = 0.01, {}
     rate = 16 * np.pi ** 2 * nu
     fig, ax = plt.subplots(figsize=(5.5, 4))
+    done = series(eng, "taylor_green", {n: (f"taylor_green_{n}", [f"resolution.d0={1.0 / n}"]) for n in ns})
     for n in ns:
-        path = os.path.join(RUNS, f"taylor_green_{n}")
-        s = common.run("taylor_green", path, [f"resolution.d0={1.0 / n}"])
+        s, path = done[n]
         d = Run(path).diagnostics()
         t, ke = d["t [s]"], d["kinetic_energy [J/m]"]
         fits = {}
@@ -296,7 +307,7 @@ def taylor_green(quick):
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--quick", action="store_true")
-    ap.add_argument("--force", action="store_true", help="(ignored: the cache notices scene and binary changes)")
+    sweep.add_arguments(ap)
     scenes = {"hydrostatic_tank": hydrostatic, "dam_break": dam_break, "elliptical_drop": elliptical,
               "square_drop": square, "poiseuille": poiseuille, "couette": couette,
               "taylor_green": taylor_green}
@@ -305,8 +316,11 @@ def main():
     os.makedirs(RUNS, exist_ok=True)
     path = os.path.join(common.figures_dir(), "validation.json")
     res = json.load(open(path)) if a.only and os.path.exists(path) else {}
-    for name in a.only or scenes:
-        res[name] = scenes[name](a.quick)
+    with sweep.Engine.from_args(a) as eng:
+        for name in a.only or scenes:
+            res[name] = scenes[name](eng, a.quick)
+        if eng.failures:
+            res["failed_runs"] = eng.failures
     txt = json.dumps(res, indent=1, default=str)
     print(txt)
     with open(path, "w") as f:
@@ -314,4 +328,4 @@ def main():
 
 
 if __name__ == "__main__":
-    main()
+    sweep.run_study(main)

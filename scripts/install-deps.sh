@@ -10,6 +10,7 @@ PACKAGES=(
   libsundials-dev libeigen3-dev libspectra-dev libhdf5-dev libtoml11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   python3-numpy python3-matplotlib python3-h5py
+  python3-distributed python3-pytest
 )
 if [ "${1:-}" = "--full" ]; then
   PACKAGES+=(clang libclang-rt-14-dev libomp-dev)

@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # The README's second command: install what is missing, build with warnings as errors, run the
-# whole GoogleTest suite through ctest.
+# whole GoogleTest suite through ctest, then the sweep engine's tests (pytest, tests/python/).
 #
-#   ./scripts/test.sh          the quick suite (~1 min after the build)
+#   ./scripts/test.sh          the quick suite and the sweep tests (~2 min after the build)
 #   ./scripts/test.sh --full   what CI runs (.ci/run): the quick suite, then the suite again
 #                              built with AddressSanitizer and UndefinedBehaviorSanitizer, then
 #                              60 s of fuzzing the scene reader from its corpus (~15 min)
@@ -26,6 +26,8 @@ suite() {
 
 ./scripts/build.sh -DCROWNSPH_WERROR=ON
 suite build
+# The sweep engine of compare/ (Dask): once, against the release binary in build/.
+/usr/bin/python3 -m pytest -q -p no:cacheprovider tests/python | tee -a "$log"
 [ "$full" = 1 ] || exit 0
 
 echo "== the suite under AddressSanitizer and UndefinedBehaviorSanitizer (build-asan/)"
@@ -40,7 +42,9 @@ suite build-asan
 echo "== fuzzing the scene reader for 60 s (build-fuzz/)"
 ./scripts/fuzz.sh 60
 
-# One closing line for the whole run: the tests of both suites, and the fuzzer as one more.
+# One closing line for the whole run: the tests of both suites, the sweep tests, and the fuzzer
+# as one more.
 passed=$(grep -oE '[0-9]+% tests passed, [0-9]+ tests failed out of [0-9]+' "$log" |
   awk '{t += $NF; f += $4} END {print t - f}')
-echo "full: $((passed + 1)) passed, 0 failed"
+swept=$(grep -oE '^[0-9]+ passed' "$log" | awk '{t += $1} END {print t + 0}')
+echo "full: $((passed + swept + 1)) passed, 0 failed"
