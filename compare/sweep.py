@@ -25,7 +25,6 @@ and exits 130); finished runs stay cached and the next call of the study resumes
 ones with `crownsph run --resume`. A worker that dies takes its run with it (the run gets TERM,
 writes a frame, exits 143); Dask reruns the task elsewhere, which resumes the folder."""
 import concurrent.futures as cf
-import ctypes
 import dataclasses
 import fcntl
 import hashlib
@@ -135,13 +134,6 @@ def folder_state(out, key):
 
 # ------------------------------------------------------------------ one run, on a worker
 
-def _die_with_parent():
-    """In the child: TERM when the worker that started it dies, so that a killed worker leaves
-    no run writing into a folder that another worker is about to resume (Linux prctl)."""
-    libc = ctypes.CDLL("libc.so.6", use_errno=True)
-    libc.prctl(1, signal.SIGTERM)  # PR_SET_PDEATHSIG
-
-
 def _stop_event(name):
     """The sweep's stop flag, a Dask Event, when this runs inside a worker; else None."""
     try:
@@ -154,16 +146,19 @@ def _stop_event(name):
 
 
 def _launch(run, binary, resume, log, lock_fd):
+    # TERM when the worker that started it dies (setpriv, util-linux: Linux's parent-death
+    # signal), so that a killed worker leaves no run writing into a folder another worker is
+    # about to resume; it writes a frame and exits 143.
+    cmd = ["setpriv", "--pdeathsig", "TERM", binary, "run"]
     if resume:
-        cmd = [binary, "run", "--resume", run.out]
+        cmd += ["--resume", run.out]
     else:
-        cmd = [binary, "run", run.scene_path(), "--out", run.out, "--overwrite"]
-        cmd += [x for s in run.sets for x in ("--set", s)]
+        cmd += [run.scene_path(), "--out", run.out, "--overwrite"] + [x for s in run.sets for x in ("--set", s)]
     env = dict(os.environ, OMP_NUM_THREADS=str(max(1, run.threads)))
     # Its own session: the terminal's Ctrl-C reaches it only through the stop event, once.
     # The lock's descriptor is inherited: the folder stays locked while the run lives.
     return subprocess.Popen(cmd, env=env, stdout=log, stderr=subprocess.STDOUT, start_new_session=True,
-                            preexec_fn=_die_with_parent, pass_fds=(lock_fd,))
+                            pass_fds=(lock_fd,))
 
 
 def _wait(proc, stop):
@@ -186,9 +181,10 @@ def _log_tail(path, lines=12):
 
 
 def execute(run, key, binary, stop_name=None, force=False):
-    """Runs one Run (or its fields as a dict, as a task gets it) to its end (on a worker, or here): resumes a folder of the same key that a
-    stopped or killed run left, else runs afresh. Returns its summary with 'cache' = 'hit',
-    'resumed' or 'run', or a record with status 'failed' / 'interrupted' and the exit code."""
+    """Runs one Run (or its fields as a dict, as a task gets them) to its end, on a worker or
+    here: resumes a folder of the same key that a stopped or killed run left (afresh if that
+    resume fails), else runs afresh. Returns its summary with 'cache' = 'hit', 'resumed' or
+    'run', or a record with status 'failed' / 'interrupted' and the exit code."""
     if isinstance(run, dict):
         run = Run(**run)
     os.makedirs(run.out, exist_ok=True)
@@ -204,8 +200,14 @@ def execute(run, key, binary, stop_name=None, force=False):
                     os.remove(os.path.join(run.out, f))
             with open(os.path.join(run.out, "cache_key"), "w") as f:
                 f.write(key)
+        stop = _stop_event(stop_name)
         with open(log_path, "a" if state == "resumable" else "w") as log:
-            rc = _wait(_launch(run, binary, state == "resumable", log, lock.fileno()), _stop_event(stop_name))
+            rc = _wait(_launch(run, binary, state == "resumable", log, lock.fileno()), stop)
+            if state == "resumable" and rc in (1, 2, 4):  # an unreadable last frame, say
+                log.write(f"sweep: the resume exited {rc}; running afresh\n")
+                log.flush()
+                state = None
+                rc = _wait(_launch(run, binary, False, log, lock.fileno()), stop)
     s = _summary(run.out)
     if rc in (0, 3) and s is not None:
         return dict(s, cache="resumed" if state == "resumable" else "run")
@@ -237,6 +239,8 @@ class Engine:
     Ctrl-C that leaves everything resumable. Use as a context manager."""
 
     def __init__(self, scheduler=None, workers=None, force=False, binary=BINARY, progress=True):
+        if not os.access(binary, os.X_OK):
+            raise SystemExit(f"{binary}: no crownsph binary there (build it: scripts/build.sh)")
         self.scheduler, self.workers, self.force, self.binary = scheduler, workers, force, binary
         self.show_progress = progress
         self.failures, self._tracked, self._lock = [], {}, threading.Lock()
