@@ -224,6 +224,14 @@ def failure(status, exit_code, message):
 
 # --------------------------------------------------------------------------- the engine
 
+# Dask's own bookkeeping, idle, took 11 % of a core here (client, scheduler, two workers): its
+# statistical profiler samples every thread each 10 ms and its event loops check their health
+# each 20 ms. A task here only waits for a crownsph process, so neither tells anything; both
+# are slowed (LocalCluster workers inherit this; remote workers keep their own settings).
+QUIET_DASK = {"distributed.worker.profile.enabled": False, "distributed.admin.tick.interval": "1s",
+              "distributed.admin.system-monitor.interval": "2s"}
+
+
 class _IgnoreCtrlC:
     """A Dask worker plugin: the local workers ignore SIGINT (set in the worker's main thread,
     where its event loop runs; workers a nanny restarts get it too)."""
@@ -263,10 +271,12 @@ class Engine:
         if self.client is not None:
             return
         import cloudpickle
+        import dask
         import distributed
 
         # Workers get this module by value: they need Dask and the shared file system, not compare/.
         cloudpickle.register_pickle_by_value(sys.modules[__name__])
+        dask.config.set(QUIET_DASK)
         logging.getLogger("distributed").setLevel(logging.ERROR)
         if self.scheduler:
             self.client = distributed.Client(self.scheduler)
