@@ -9,6 +9,9 @@ usage: /usr/bin/python3 compare/integrator_study.py [--quick] [--force] [--headl
   --force   recompute runs that are cached (runs are cached by content: compare/sweep.py)
   --scheduler, --workers  where the runs go: a Dask scheduler, or a LocalCluster of N workers
             (default: one per core); every run is on one thread (docs/running.md)
+  --production SPEC ...  only case 2 at D/60 with the full model (delta-SPH), each SPEC
+            (TABLE:C=5 at a fixed Courant number, TABLE:rtol=1e-5, cvode:rtol=1e-5) against pc at
+            CFL 0.3 and CVODE at rtol 1e-7: docs/figures/integrator_production.{json,md}
   --tables  only rewrite docs/figures/integrator_study.md (the tables) from the json
   --headline  only the headline, on the impact to 1 ms (the --quick grid, both full models):
             docs/figures/integrator_headline_1ms.json
@@ -23,6 +26,7 @@ import json
 import math
 import os
 import re
+import subprocess
 
 import matplotlib
 
@@ -420,6 +424,87 @@ def tables_work_precision(st, tables, tols=(1e-3, 1e-5, 1e-7)):
     print("\n".join(lines))
 
 
+PRODUCTION_TIMES = (5e-4, 1e-3, 2e-3, 3e-3, 5e-3, 7e-3)  # [s] where the runs are compared
+
+
+def position_error(run, ref, t):
+    """`crownsph diff RUN REF --time T`: the RMS fluid-position difference [d0], or None where
+    a run has no frame at T (it stopped before)."""
+    res = subprocess.run([common.BINARY, "diff", run, ref, "--time", f"{t:g}"], stdout=subprocess.PIPE,
+                         stderr=subprocess.STDOUT, text=True)
+    m = re.search(r"^position\s+(\S+)", res.stdout, re.M)
+    times = re.search(r"^frames\s+t = (\S+) s and (\S+) s", res.stdout, re.M)
+    if res.returncode != 0 or not m or not times:
+        return None
+    # diff takes each run's nearest frame: a run that stopped before T has none at T
+    ta, tb = float(times.group(1)), float(times.group(2))
+    return float(m.group(1)) if abs(ta - t) <= 1e-9 and abs(tb - t) <= 1e-9 else None
+
+
+def production_sets(spec, h, c):
+    """'TABLE:C=5' (a fixed step at Courant number 5), 'TABLE:rtol=1e-5' (error control alone)
+    or 'cvode:rtol=1e-5' -> (label, overrides)."""
+    table, kv = spec.split(":")
+    key, value = kv.split("=")
+    if table == "cvode":
+        return f"CVODE Adams, rtol {value}", ['integrator.method="cvode-adams"', f"integrator.rtol={value}"]
+    erk = ['integrator.method="arkode-erk"', f'integrator.table="{table}"']
+    if key == "C":
+        return f"{table}, C = {value}", erk + [f"integrator.dt={float(value) * h / c:.6g}"]
+    return f"{table}, rtol {value}", erk + [f"integrator.rtol={value}", "integrator.stability_limit=false"]
+
+
+def production(st, specs, scene="paper_case2"):
+    """Issue 19's production goal: case 2 at D/60 with the full model as an ODE (delta-SPH,
+    MLS off) to 7 ms, each configuration of `specs` (production_sets) against pc at the scene's
+    CFL 0.3; errors against CVODE Adams at rtol 1e-7 at PRODUCTION_TIMES and in the half-width
+    law. Writes docs/figures/integrator_production[_SCENE].{json,md}."""
+    import reproduce  # noqa: E402 (the half-width fit of the paper's figures)
+
+    sc = Scene("production" if scene == "paper_case2" else "production_" + scene, scene, 7e-3,
+               ["physics.mls=false", "physics.density_diffusion=fourtakas"])
+    sc.sets = [x for x in sc.sets if not x.startswith("output.")]  # the scene's own frames
+    c = common.info(sc.scene, sc.sets)["c [m/s]"]
+    runs = {"reference: CVODE Adams, rtol 1e-7": ['integrator.method="cvode-adams"', "integrator.rtol=1e-7"],
+            "pc, CFL 0.3": []}
+    runs.update(production_sets(spec, sc.h, c) for spec in specs)
+    futs = {name: st.submit(sc, re.sub(r"[^A-Za-z0-9.=-]+", "_", name), sets) for name, sets in runs.items()}
+    out = {name: (f.result(), d) for name, (f, d) in futs.items()}
+    ref = out["reference: CVODE Adams, rtol 1e-7"][1]
+    rows = {}
+    for name, (s, d) in out.items():
+        row = {"status": s["status"], "message": s["message"], "steps": s["steps"], "rhs_evals": s["rhs_evals"],
+               "wall_s": s["wall_time_s"], "threads": s.get("threads"), "run": os.path.relpath(d, common.ROOT)}
+        if s["status"] in ("finished", "unstable"):
+            row["rms_position_d0"] = {f"{t * 1e3:g} ms": position_error(d, ref, t) for t in PRODUCTION_TIMES}
+            t = reproduce.diagnostics(d)["t [s]"]
+            if (t >= 0.5e-3).sum() >= 4:  # a run that stopped at impact has nothing to fit
+                row["half_width_c"] = reproduce.crown_fits(d, 0.5e-3)[0]["half_width"]
+        rows[name] = row
+    pc = rows["pc, CFL 0.3"]
+    for r in rows.values():
+        r["speed_up_over_pc"] = {"wall": pc["wall_s"] / r["wall_s"] if r["wall_s"] else None,
+                                 "evaluations": pc["rhs_evals"] / r["rhs_evals"] if r["rhs_evals"] else None}
+    figs = common.figures_dir()
+    tag = "integrator_production" + ("" if scene == "paper_case2" else "_" + scene)
+    with open(os.path.join(figs, tag + ".json"), "w") as f:
+        json.dump(rows, f, indent=1, default=str)
+    lines = [f"Generated by `compare/integrator_study.py --production {' '.join(specs)}`: "
+             f"case 2 ({scene}), delta-SPH (fourtakas), MLS off, to 7 ms, 1 thread each.", "",
+             "| run | status | evaluations | wall [s] | speed-up over pc (evaluations, wall) | RMS position error [d0] at "
+             + ", ".join(f"{t * 1e3:g}" for t in PRODUCTION_TIMES) + " ms | half-width c |", "|---|---|---|---|---|---|---|"]
+    for name, r in rows.items():
+        e = r.get("rms_position_d0", {})
+        hw = r.get("half_width_c")
+        lines.append(f"| {name} | {r['status']} | {r['rhs_evals']} | {r['wall_s']:.0f} | "
+                     f"{fmt(r['speed_up_over_pc']['evaluations'], 3)}, {fmt(r['speed_up_over_pc']['wall'], 3)} | "
+                     + ", ".join(fmt(v) for v in e.values()) + " | "
+                     + (f"{hw['c']:.5f} ± {hw['c_std']:.5f}" if hw else "–") + " |")
+    with open(os.path.join(figs, tag + ".md"), "w") as f:
+        f.write("\n".join(lines) + "\n")
+    print("\n".join(lines))
+
+
 def fmt(x, digits=2):
     """A number for the tables: 1.2e-05 style, '–' for None or infinity."""
     if x is None or (isinstance(x, float) and not math.isfinite(x)):
@@ -497,6 +582,10 @@ def main():
     ap.add_argument("--stability-tables", metavar="T1,T2",
                     help="only the stability bisection for these methods (pc or tables)")
     ap.add_argument("--stability-scene", choices=sorted(STABILITY_SCENES), default="impact")
+    ap.add_argument("--production", metavar="SPEC", nargs="+",
+                    help="only case 2 at D/60 with the full model: each SPEC (TABLE:C=5, TABLE:rtol=1e-5, "
+                         "cvode:rtol=1e-5) against pc at CFL 0.3 and CVODE at rtol 1e-7")
+    ap.add_argument("--production-scene", default="paper_case2", help="(paper_case2_coarse to try it quickly)")
     ap.add_argument("--tables", action="store_true",
                     help="only rewrite docs/figures/integrator_study.md from integrator_study.json")
     a = ap.parse_args()
@@ -511,6 +600,9 @@ def main():
 
 
 def study(a, st):
+    if a.production:
+        production(st, a.production, a.production_scene)
+        return
     if a.work_precision_tables:
         tables_work_precision(st, a.work_precision_tables.split(","))
         return
