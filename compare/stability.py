@@ -11,7 +11,10 @@ stability function predicts, over the run, against the one the bisection measure
 `integrator_study.py --stability-tables`). All numbers come from crownsph; this script runs it and
 draws. Writes docs/figures/stability_{spectra,predicted}.png, stability_predicted.{json,md}.
 
-  /usr/bin/python3 compare/stability.py [--force]
+  /usr/bin/python3 compare/stability.py [--force] [--scheduler tcp://HOST:PORT | --workers N]
+
+Its runs go through the sweep engine (compare/sweep.py, docs/running.md); a spectrum is
+recomputed when its run is newer than it.
 """
 import argparse
 import json

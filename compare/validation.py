@@ -3,7 +3,10 @@
 docs/figures/ and prints the measured errors (also written to docs/figures/validation.json).
 
 usage: /usr/bin/python3 compare/validation.py [--quick] [--force] [--only SCENE ...]
+                        [--scheduler tcp://HOST:PORT | --workers N]
   --quick   coarser resolutions only (a few minutes); default: the resolutions in the docs
+  --force   rerun what the cache holds (runs are cached by content: compare/sweep.py)
+  --scheduler, --workers  where the runs go (default: a LocalCluster of one worker per core)
   --only    these scenes only (hydrostatic_tank dam_break elliptical_drop square_drop poiseuille
             couette taylor_green); their entries in validation.json are replaced, the others kept
 """
