@@ -53,10 +53,11 @@ STABILITY_ERROR_BOUND = 1.0  # [d0] RMS position error beyond which a finished r
 
 class Scene:
     def __init__(self, key, scene, end, sets):
+        """`end` [s]: one frame there; None keeps the scene's own end and frames."""
         self.key, self.scene, self.end = key, scene, end
-        self.sets = sets + [f"output.end_time={end}", f"output.interval={end}"]
+        self.sets = sets + ([] if end is None else [f"output.end_time={end}", f"output.interval={end}"])
         info = common.info(scene, self.sets)
-        self.h = info["h [m]"]
+        self.h, self.c = info["h [m]"], info["c [m/s]"]
         self.dt_bound = info["dt [s]"]  # pc's bound at C = 0.3
 
     def dir(self, label):
@@ -461,13 +462,11 @@ def production(st, specs, scene="paper_case2"):
     law. Writes docs/figures/integrator_production[_SCENE].{json,md}."""
     import reproduce  # noqa: E402 (the half-width fit of the paper's figures)
 
-    sc = Scene("production" if scene == "paper_case2" else "production_" + scene, scene, 7e-3,
+    sc = Scene("production" if scene == "paper_case2" else "production_" + scene, scene, None,
                ["physics.mls=false", "physics.density_diffusion=fourtakas"])
-    sc.sets = [x for x in sc.sets if not x.startswith("output.")]  # the scene's own frames
-    c = common.info(sc.scene, sc.sets)["c [m/s]"]
     runs = {"reference: CVODE Adams, rtol 1e-7": ['integrator.method="cvode-adams"', "integrator.rtol=1e-7"],
             "pc, CFL 0.3": []}
-    runs.update(production_sets(spec, sc.h, c) for spec in specs)
+    runs.update(production_sets(spec, sc.h, sc.c) for spec in specs)
     futs = {name: st.submit(sc, re.sub(r"[^A-Za-z0-9.=-]+", "_", name), sets) for name, sets in runs.items()}
     out = {name: (f.result(), d) for name, (f, d) in futs.items()}
     ref = out["reference: CVODE Adams, rtol 1e-7"][1]
