@@ -8,7 +8,7 @@ usage: /usr/bin/python3 compare/validation.py [--quick] [--force] [--only SCENE 
   --force   rerun what the cache holds (runs are cached by content: compare/sweep.py)
   --scheduler, --workers  where the runs go (default: a LocalCluster of one worker per core)
   --only    these scenes only (hydrostatic_tank dam_break elliptical_drop square_drop poiseuille
-            couette taylor_green); their entries in validation.json are replaced, the others kept
+            couette taylor_green taylor_culick); their entries in validation.json are replaced, the others kept
 """
 import argparse
 import json
@@ -307,13 +307,87 @@ def taylor_green(eng, quick):
     return out
 
 
+# Taylor-Culick (cases/taylor_culick.toml): water, sigma = 0.0728 N/m, d0 = 50 um.
+SIGMA_TC, RHO_TC, D0_TC = 0.0728, 1000.0, 5e-5
+
+
+def sheet_block(rows):
+    """The --set of a sheet `rows` lattice rows thick (6 mm of half-length, centred on y = 0)."""
+    e = rows * D0_TC
+    return f"block=[{{corner=[0.0, {-e / 2:.6g}], size=[6.0e-3, {e:.6g}], hydrostatic=false}}]"
+
+
+def rim_tip(x, d0):
+    """The end of the sheet: the largest x before the first gap wider than 1.5 d0 along x, going
+    out from the symmetry plane (what lies beyond it has left the sheet)."""
+    xs = np.sort(x)
+    gap = np.nonzero(np.diff(xs) > 1.5 * d0)[0]
+    return xs[gap[0]] if len(gap) else xs[-1]
+
+
+def isolated(x, y, reach):
+    """How many particles have no other particle within `reach`."""
+    d2 = (x[:, None] - x[None, :]) ** 2 + (y[:, None] - y[None, :]) ** 2
+    np.fill_diagonal(d2, np.inf)
+    return int((d2.min(axis=1) > reach ** 2).sum())
+
+
+def taylor_culick(eng, quick):
+    """The rim of a free sheet retracting under surface tension, against the Taylor-Culick speed
+    sqrt(2 sigma / (rho e)), at e = 4, 6, 10 d0, for the stress form (7) as written, with the flat
+    and the per-interface surface delta, and the square drop's csf settings. Two measures: the
+    tension the flat sheet carries (the half-sheet's x-momentum falls at that rate: the only
+    force on it is the pull of the other half across the symmetry plane), and the rim speed
+    fitted over the second half of the run."""
+    T = 1.5e-3 if quick else 3e-3
+    forms = {"(7) as written": ["physics.surface_delta=none"],
+             "(7), flat delta": ["physics.surface_delta=flat"],
+             "(7), interface delta": ["physics.surface_delta=interface"],
+             "csf (square drop's)": ["physics.surface_form=csf", "physics.surface_delta=flat",
+                                     "physics.normal_threshold=0.03", "physics.curvature_smoothing=6"]}
+    thick = [6] if quick else [4, 6, 10]
+    variants = {(f, e): (f"tc_{re.sub(r'[^A-Za-z0-9]+', '_', f).strip('_')}_e{e}",
+                         [sheet_block(e), f"output.end_time={T}"] + sets)
+                for f, sets in forms.items() for e in thick if e == 6 or f != "csf (square drop's)"}
+    done = series(eng, "taylor_culick", variants)
+    out = {}
+    fig, axs = plt.subplots(1, 2, figsize=(11, 4))
+    for (f, e), (s, path) in done.items():
+        V = np.sqrt(2 * SIGMA_TC / (RHO_TC * e * D0_TC))
+        r, d = Run(os.path.join(path, "particles.h5")), Run(path).diagnostics()
+        m = d["mass [kg/m]"][0] / (d["n_fluid"][0] * (2 if r.symmetric else 1))  # whole-domain mass
+        t = np.asarray(r.times)
+        frames = [r.frame(i) for i in range(len(t))]
+        tip = np.array([rim_tip(fr["x"], D0_TC) for fr in frames])
+        px = np.array([m * fr["u"].sum() for fr in frames])
+        late = t >= T / 2 - 1e-9
+        res = {"status": s["status"], "message": s["message"], "t_end [s]": float(t[-1]), "V_TC [m/s]": float(V),
+               "tension / (2 sigma)": float(-np.polyfit(t, px, 1)[0] / (2 * SIGMA_TC)),
+               "rim speed / V_TC": float(-np.polyfit(t[late], tip[late], 1)[0] / V) if late.sum() > 2 else None,
+               "isolated particles at the end (none within 2h)": isolated(frames[-1]["x"], frames[-1]["y"], 3 * D0_TC)}
+        out[f"{f}, e = {e} d0"] = res
+        if e == 6:
+            axs[0].plot(t * 1e3, (tip[0] - tip) * 1e3, label=f)
+        axs[1].plot([e], [res["rim speed / V_TC"] or np.nan], "o", color=f"C{list(forms).index(f)}",
+                    label=f if e == thick[0] else None)
+    tt = np.linspace(0, T, 50)
+    axs[0].plot(tt * 1e3, np.sqrt(2 * SIGMA_TC / (RHO_TC * 6 * D0_TC)) * tt * 1e3, "k--", label="Taylor-Culick")
+    common.finish_axes(axs[0], "t [ms]", "rim travel [mm]", "Taylor-Culick, e = 6 d0", 7)
+    axs[1].axhspan(0.9, 1.1, color="0.9")
+    axs[1].axhline(1.0, color="k", ls="--")
+    common.finish_axes(axs[1], "sheet thickness e [d0]", "rim speed / sqrt(2 sigma / (rho e))",
+                       f"rim speed over {T / 2 * 1e3:g}-{T * 1e3:g} ms", 7)
+    common.save_figure(fig, os.path.join(common.figures_dir(), "validation_taylor_culick.png"), dpi=120)
+    return out
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--quick", action="store_true")
     sweep.add_arguments(ap)
     scenes = {"hydrostatic_tank": hydrostatic, "dam_break": dam_break, "elliptical_drop": elliptical,
               "square_drop": square, "poiseuille": poiseuille, "couette": couette,
-              "taylor_green": taylor_green}
+              "taylor_green": taylor_green, "taylor_culick": taylor_culick}
     ap.add_argument("--only", nargs="+", choices=sorted(scenes))
     a = ap.parse_args()
     os.makedirs(RUNS, exist_ok=True)

@@ -126,6 +126,82 @@ TEST(Rhs, ConservesMomentumWithEveryTermOn) {
   EXPECT_LT(std::abs(py) / scale, 1e-13);
 }
 
+TEST(Rhs, InterfaceDeltaConservesMomentum) {
+  // The per-interface surface delta changes only the stress phi_i of (7): the pair forces of (8)
+  // stay antisymmetric, so sum_i m_i du_i/dt vanishes to rounding as above.
+  const Scene s = load_scene_text(kFreeDrop, "drop.toml", {"physics.surface_delta=interface"});
+  const Layout L = make_layout(s);
+  RightHandSide f(s, L);
+  const std::size_t n = L.fluid.size();
+  const auto y = disordered_state(L, 2);
+  std::vector<double> yd(5 * n);
+  f.evaluate(0, y.data(), yd.data());
+  double px = 0, py = 0, scale = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    px += yd[2 * n + i];
+    py += yd[3 * n + i];
+    scale += std::hypot(yd[2 * n + i], yd[3 * n + i]);
+  }
+  EXPECT_GT(scale, 0);
+  EXPECT_LT(std::abs(px) / scale, 1e-13);
+  EXPECT_LT(std::abs(py) / scale, 1e-13);
+}
+
+// A free flat sheet `rows` lattice rows thick and 3 mm long, half of it beside a symmetry plane.
+// The only force on the half-sheet is the other half's pull across the plane: its x-momentum
+// changes at minus the sheet's tension, 2 sigma if each face carries sigma.
+static double half_sheet_tension(int rows, const std::string& delta) {
+  const double d0 = 5e-5, e = rows * d0;
+  const std::string text = R"([fluid]
+rho0 = 1000.0
+mu = 1.0e-3
+sigma = 0.0728
+c = 30.0
+[[block]]
+corner = [0.0, )" + std::to_string(-e / 2) +
+                           R"(]
+size = [3.0e-3, )" + std::to_string(e) +
+                           R"(]
+hydrostatic = false
+[domain]
+symmetry_plane = true
+x_min = 0.0
+x_max = 5.0e-3
+y_min = -1.0e-3
+y_max = 1.0e-3
+[resolution]
+d0 = 5.0e-5
+[physics]
+gravity = false
+surface_delta = ")" + delta +
+                           R"("
+[output]
+end_time = 1e-3
+)";
+  const Scene s = load_scene_text(text, "sheet.toml");
+  const Layout L = make_layout(s);
+  RightHandSide f(s, L);
+  const std::size_t n = L.fluid.size();
+  std::vector<double> y(5 * n), yd(5 * n);
+  pack_initial_state(L.fluid, y.data());
+  f.evaluate(0, y.data(), yd.data());
+  double px = 0;
+  for (std::size_t i = 0; i < n; ++i) px += L.fluid.mass * yd[2 * n + i];
+  return -px / (2 * 0.0728);
+}
+
+TEST(Rhs, InterfaceDeltaSheetCarriesTwiceSigma) {
+  // The interface delta is calibrated so that a flat surface of a deep liquid transmits sigma
+  // through the discrete momentum equation (8). A sheet 10 rows thick (6.7 h) has two such faces
+  // whose bands do not overlap: 2 sigma to the calibration's rounding (1 %). At 6 rows (4 h) the
+  // faces' colour fields overlap slightly; measured 0.990 (2 % allowed). Thinner sheets carry
+  // less (0.745 at 4 rows, docs/validation.md section 9), and the model as written carries
+  // about a fifth, which is why it is not the default of this scene.
+  EXPECT_NEAR(half_sheet_tension(10, "interface"), 1.0, 0.01);
+  EXPECT_NEAR(half_sheet_tension(6, "interface"), 1.0, 0.02);
+  EXPECT_LT(half_sheet_tension(6, "none"), 0.25);
+}
+
 TEST(Rhs, SwitchedOffTermsDoNotRun) {
   const std::vector<std::string> off{"physics.surface_tension=false", "physics.viscosity=false"};
   for (bool on : {true, false}) {

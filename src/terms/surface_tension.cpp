@@ -12,13 +12,11 @@
 
 namespace crownsph {
 
-// The integral of |n| across a flat free surface of the square lattice (in units where the
-// colour jumps by 1), over the rows where |n| exceeds the threshold zeta = normal_threshold / h:
-// the fraction of the unit jump that the smoothed colour of a free surface captures. About 0.23
-// at h/d0 = 1.5 (a two-phase interface would give 1).
-double flat_surface_band_integral(double h_over_d0, double normal_threshold) {
-  // Lattice d0 = 1, rows y = 0, -1, -2, ... (top row y = 0), columns |x| <= 12: deep and wide
-  // enough that the central column sees a full support below the band. Same sums as the passes.
+// |n| of the central column's particle in each row of a flat free surface of the square lattice
+// (d0 = 1; rows y = 0, -1, -2, ..., top row first), 0 where |n| <= zeta = normal_threshold / h:
+// the surface band of the stress and csf forms. Deep and wide enough that the rows below the band
+// see a full support. Same sums as the passes.
+std::vector<double> flat_surface_band(double h_over_d0, double normal_threshold) {
   const CubicSpline k(h_over_d0);
   const int w = 12, depth = static_cast<int>(4 * h_over_d0) + 8;
   auto colour = [&](double x, double y) {
@@ -28,7 +26,7 @@ double flat_surface_band_integral(double h_over_d0, double normal_threshold) {
     return a;
   };
   const double zeta = normal_threshold / h_over_d0;  // in units of 1/d0
-  double integral = 0;
+  std::vector<double> band;
   for (int j = 0; j >= -depth + static_cast<int>(2 * h_over_d0) + 2; --j) {
     const double ai = colour(0, j);
     double ny = 0;
@@ -37,9 +35,52 @@ double flat_surface_band_integral(double h_over_d0, double normal_threshold) {
         const double r = std::hypot(0.0 - i, j - jj);
         ny += (colour(i, jj) - ai) * k.f(r) * (j - jj);
       }
-    if (std::abs(ny) > zeta) integral += std::abs(ny);  // times d0 = 1
+    band.push_back(std::abs(ny) > zeta ? std::abs(ny) : 0.0);
   }
+  return band;
+}
+
+// The integral of |n| across the band (times d0 = 1): the fraction of the unit jump that the
+// smoothed colour of a free surface captures. About 0.23 at h/d0 = 1.5 (a two-phase interface
+// would give 1).
+double flat_surface_band_integral(double h_over_d0, double normal_threshold) {
+  double integral = 0;
+  for (double n : flat_surface_band(h_over_d0, normal_threshold)) integral += n;
   return integral;
+}
+
+// surface_delta = "interface": delta_i = C |n_i| / J_i with J_i = sum_j V_j |n_j| W_ij over the
+// neighbours facing the same way (n^_i . n^_j > 0), so that the surface's weight does not depend
+// on the magnitude of |n| there (a sheet thinner than the kernel's support has a smaller colour
+// jump on each face). C [1/d0] is set on the flat lattice surface: not so that delta integrates to
+// 1 across it, but so that the tension the discrete momentum equation (8) transmits across a cut
+// normal to the surface, sum over pairs astride it of V_i V_j (phi_i + phi_j) . grad W_ij, is
+// sigma (the kernel's truncation at the surface passes 0.87 of the integral of delta on).
+double interface_delta_constant(double h_over_d0, double normal_threshold) {
+  const CubicSpline k(h_over_d0);
+  const std::vector<double> band = flat_surface_band(h_over_d0, normal_threshold);
+  const int rows = static_cast<int>(band.size()), w = static_cast<int>(std::ceil(2 * h_over_d0));
+  std::vector<double> delta(band.size(), 0.0);  // C = 1
+  for (int row = 0; row < rows; ++row) {
+    if (band[row] == 0.0) continue;
+    double J = 0;
+    for (int b = -w; b <= w; ++b)
+      for (int a = -w; a <= w; ++a) {
+        const int other = row + b;  // rows below the top one; none above it
+        if (other >= 0 && other < rows) J += band[other] * k.w(std::hypot(a, b));
+      }
+    delta[row] = band[row] / J;
+  }
+  // The cut between columns 0 and 1: i in columns >= 1, j in columns <= 0, phi_xx = delta.
+  double tension = 0;
+  for (int ri = 0; ri < rows; ++ri)
+    for (int rj = 0; rj < rows; ++rj)
+      for (int ci = 1; ci <= w; ++ci)
+        for (int cj = ci - w; cj <= 0; ++cj) {
+          const double dx = ci - cj, r = std::hypot(dx, ri - rj);
+          tension -= (delta[ri] + delta[rj]) * k.f(r) * dx;
+        }
+  return 1.0 / tension;
 }
 
 namespace {
@@ -47,7 +88,7 @@ namespace {
 struct Settings : TermSettings {
   bool on = true;
   bool csf = false;         // the curvature form instead of the stress form (7)
-  std::string delta;        // "none" | "flat" (docs/model.md)
+  std::string delta;        // "none" | "flat" | "interface" (docs/model.md)
   double threshold = 0.01;  // zeta h: a particle has a normal where |n| > zeta (MODEL.md: 0.01)
   int smoothing = 0;        // csf: Shepard passes over the curvature
 };
@@ -56,13 +97,18 @@ class SurfaceTension final : public Term {
  public:
   SurfaceTension(const Settings& s, const Scene& scene, ParticleArrays& P)
       : s_(s),
+        interface_(s.delta == "interface"),
+        stored_(s.csf || interface_),
         scale_(s.delta == "flat" ? 1.0 / flat_surface_band_integral(scene.h_over_d0, s.threshold)
                                  : 1.0),
+        delta_lattice_(interface_ ? interface_delta_constant(scene.h_over_d0, s.threshold) : 0.0),
         colour_(P.add_field("colour")) {
-    if (!s.csf) return;
+    if (!stored_) return;
     nx_ = P.add_field("normal_x");
     ny_ = P.add_field("normal_y");
     nmag_ = P.add_field("normal_magnitude");
+    if (interface_) delta_ = P.add_field("surface_delta");
+    if (!s.csf) return;
     kappa_ = P.add_field("curvature");
     kappa_prev_ = P.add_field("curvature_before_smoothing");
   }
@@ -73,10 +119,12 @@ class SurfaceTension final : public Term {
     colour(c);
     c.ghosts.refresh(c.P, {{&c.P.field(colour_), Parity::Even}});
     normals(c);
-    if (!s_.csf) return;  // the stress went into S, whose ghosts the right-hand side refreshes
+    if (!stored_) return;  // the stress went into S, whose ghosts the right-hand side refreshes
     c.ghosts.refresh(c.P, {{&c.P.field(nx_), Parity::Odd},
                            {&c.P.field(ny_), Parity::Even},
                            {&c.P.field(nmag_), Parity::Even}});
+    if (interface_) interface_delta(c);
+    if (!s_.csf) return add_stress(c);
     curvature(c);
     for (int k = 0; k < s_.smoothing; ++k) {
       c.ghosts.refresh(c.P, {{&c.P.field(kappa_), Parity::Even}});
@@ -91,12 +139,12 @@ class SurfaceTension final : public Term {
     const std::size_t nf = P.nf;
     const double* nx = P.field(nx_).data();
     const double* ny = P.field(ny_).data();
-    const double* nmag = P.field(nmag_).data();
+    const double* delta = P.field(interface_ ? delta_ : nmag_).data();
     const double* kappa = P.field(kappa_).data();
     const double sigma = c.mp.sigma;
 #pragma omp parallel for schedule(static)
     for (std::size_t i = 0; i < nf; ++i) {
-      const double k = sigma * kappa[i] * nmag[i] / P.rho[i];
+      const double k = sigma * kappa[i] * delta[i] / P.rho[i];
       ydot[2 * nf + i] += k * nx[i];
       ydot[3 * nf + i] += k * ny[i];
     }
@@ -125,16 +173,16 @@ class SurfaceTension final : public Term {
   }
 
   // Normals n_i = sum_j V_j (a^_j - a^_i) grad W_ij; then the surface stress phi_i (7) added to
-  // S, or (csf) the unit normal and the scaled |n|.
+  // S, or (csf, surface_delta = "interface") the unit normal and the scaled |n| stored.
   void normals(TermContext& c) const {
     ParticleArrays& P = c.P;
     const NeighbourList& nl = c.nl;
     const double* a = P.field(colour_).data();
     const double zeta = s_.threshold / c.mp.h, sigma = c.mp.sigma, scale = scale_;
-    const bool csf = s_.csf;
-    double* nxo = csf ? P.field(nx_).data() : nullptr;
-    double* nyo = csf ? P.field(ny_).data() : nullptr;
-    double* nmo = csf ? P.field(nmag_).data() : nullptr;
+    const bool stored = stored_;
+    double* nxo = stored ? P.field(nx_).data() : nullptr;
+    double* nyo = stored ? P.field(ny_).data() : nullptr;
+    double* nmo = stored ? P.field(nmag_).data() : nullptr;
 #pragma omp parallel for schedule(static)
     for (std::size_t i = 0; i < P.nf; ++i) {
       double nx = 0, ny = 0;
@@ -147,7 +195,7 @@ class SurfaceTension final : public Term {
       }
       const double n = std::hypot(nx, ny);
       const bool ok = n > zeta;
-      if (csf) {
+      if (stored) {
         nxo[i] = ok ? nx / n : 0.0;
         nyo[i] = ok ? ny / n : 0.0;
         nmo[i] = ok ? scale * n : 0.0;
@@ -157,6 +205,48 @@ class SurfaceTension final : public Term {
         P.sxy[i] += -k * ex * ey;
         P.syy[i] += k * (1.0 - ey * ey);
       }
+    }
+  }
+
+  // surface_delta = "interface": delta_i = C |n_i| / J_i (interface_delta_constant); needs the
+  // ghosts' normals.
+  void interface_delta(TermContext& c) const {
+    ParticleArrays& P = c.P;
+    const NeighbourList& nl = c.nl;
+    const double* nx = P.field(nx_).data();
+    const double* ny = P.field(ny_).data();
+    const double* nmag = P.field(nmag_).data();
+    double* delta = P.field(delta_).data();
+    const double C = delta_lattice_ / c.mp.d0;
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < P.nf; ++i) {
+      if (nmag[i] == 0.0) {
+        delta[i] = 0.0;
+        continue;
+      }
+      double J = 0;  // > 0: i itself faces its own way
+      for (std::uint32_t q = nl.first[i]; q < nl.last[i]; ++q) {
+        const std::uint32_t j = nl.j[q];
+        if (nx[i] * nx[j] + ny[i] * ny[j] > 0) J += P.vol[j] * nmag[j] * nl.w[q];
+      }
+      delta[i] = C * nmag[i] / J;
+    }
+  }
+
+  // The surface stress (7) phi_i = sigma delta_i (I - n^_i n^_i) from the stored normals, added to
+  // S.
+  void add_stress(TermContext& c) const {
+    ParticleArrays& P = c.P;
+    const double* nx = P.field(nx_).data();
+    const double* ny = P.field(ny_).data();
+    const double* delta = P.field(interface_ ? delta_ : nmag_).data();
+    const double sigma = c.mp.sigma;
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < P.nf; ++i) {
+      const double k = sigma * delta[i], ex = nx[i], ey = ny[i];
+      P.sxx[i] += k * (1.0 - ex * ex);
+      P.sxy[i] += -k * ex * ey;
+      P.syy[i] += k * (1.0 - ey * ey);
     }
   }
 
@@ -214,15 +304,20 @@ class SurfaceTension final : public Term {
   }
 
   Settings s_;
-  double scale_;  // multiplies |n|: 1, or 1 / (band integral) with surface_delta = "flat"
-  ParticleArrays::FieldId colour_, nx_ = 0, ny_ = 0, nmag_ = 0, kappa_ = 0, kappa_prev_ = 0;
+  bool interface_;  // surface_delta = "interface"
+  bool stored_;     // the normals are stored (csf or interface) rather than used at once
+  double scale_;
+  double delta_lattice_;  // interface: C of interface_delta_constant [1/d0]  // multiplies |n|: 1,
+                          // or 1 / (band integral) with surface_delta = "flat"
+  ParticleArrays::FieldId colour_, nx_ = 0, ny_ = 0, nmag_ = 0, delta_ = 0, kappa_ = 0,
+                                   kappa_prev_ = 0;
 };
 
 std::shared_ptr<const TermSettings> read(KeyReader& k) {
   auto s = std::make_shared<Settings>();
   s->on = k.boolean("surface_tension", true);
   s->csf = k.choice("surface_form", "stress", {"stress", "csf"}) == "csf";
-  s->delta = k.choice("surface_delta", "none", {"none", "flat"});
+  s->delta = k.choice("surface_delta", "none", {"none", "flat", "interface"});
   s->threshold = k.positive("normal_threshold", s->threshold);
   s->smoothing = k.integer("curvature_smoothing", 0);
   if (s->smoothing < 0) k.fail("curvature_smoothing", "must be >= 0");
