@@ -101,50 +101,44 @@ std::vector<double> disordered_state(const Layout& L, unsigned seed) {
   return y;
 }
 
+// |sum_i m_i du_i/dt| / sum_i m_i |du_i/dt| (x and y) of one evaluation at a disordered state of
+// the free drop with these overrides: 0 to rounding when every force is a pair force.
+std::pair<double, double> momentum_imbalance(const std::vector<std::string>& sets, unsigned seed) {
+  const Scene s = load_scene_text(kFreeDrop, "drop.toml", sets);
+  const Layout L = make_layout(s);
+  RightHandSide f(s, L);
+  EXPECT_TRUE(s.term_on("viscosity") && s.term_on("surface_tension") &&
+              s.term_on("artificial_viscosity"));
+  const std::size_t n = L.fluid.size();
+  const auto y = disordered_state(L, seed);
+  std::vector<double> yd(5 * n);
+  f.evaluate(0, y.data(), yd.data());
+  double px = 0, py = 0, scale = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    px += yd[2 * n + i];
+    py += yd[3 * n + i];
+    scale += std::hypot(yd[2 * n + i], yd[3 * n + i]);
+  }
+  EXPECT_GT(scale, 0);
+  return {std::abs(px) / scale, std::abs(py) / scale};
+}
+
 }  // namespace
 
 TEST(Rhs, ConservesMomentumWithEveryTermOn) {
   // Without walls and gravity each pairwise force is antisymmetric (grad_j W_ji = -grad_i W_ij),
   // so sum_i m_i du_i/dt vanishes to rounding: |sum m a| / sum m |a| ~ 1e-16 * sqrt(N).
-  const Scene s = load_scene_text(kFreeDrop, "drop.toml");
-  const Layout L = make_layout(s);
-  RightHandSide f(s, L);
-  ASSERT_TRUE(s.term_on("viscosity") && s.term_on("surface_tension") &&
-              s.term_on("artificial_viscosity"));
-  const std::size_t n = L.fluid.size();
-  const auto y = disordered_state(L, 1);
-  std::vector<double> yd(5 * n);
-  f.evaluate(0, y.data(), yd.data());
-  double px = 0, py = 0, scale = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    px += yd[2 * n + i];
-    py += yd[3 * n + i];
-    scale += std::hypot(yd[2 * n + i], yd[3 * n + i]);
-  }
-  EXPECT_GT(scale, 0);
-  EXPECT_LT(std::abs(px) / scale, 1e-13);
-  EXPECT_LT(std::abs(py) / scale, 1e-13);
+  const auto [x, y] = momentum_imbalance({}, 1);
+  EXPECT_LT(x, 1e-13);
+  EXPECT_LT(y, 1e-13);
 }
 
 TEST(Rhs, InterfaceDeltaConservesMomentum) {
   // The per-interface surface delta changes only the stress phi_i of (7): the pair forces of (8)
-  // stay antisymmetric, so sum_i m_i du_i/dt vanishes to rounding as above.
-  const Scene s = load_scene_text(kFreeDrop, "drop.toml", {"physics.surface_delta=interface"});
-  const Layout L = make_layout(s);
-  RightHandSide f(s, L);
-  const std::size_t n = L.fluid.size();
-  const auto y = disordered_state(L, 2);
-  std::vector<double> yd(5 * n);
-  f.evaluate(0, y.data(), yd.data());
-  double px = 0, py = 0, scale = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    px += yd[2 * n + i];
-    py += yd[3 * n + i];
-    scale += std::hypot(yd[2 * n + i], yd[3 * n + i]);
-  }
-  EXPECT_GT(scale, 0);
-  EXPECT_LT(std::abs(px) / scale, 1e-13);
-  EXPECT_LT(std::abs(py) / scale, 1e-13);
+  // stay antisymmetric.
+  const auto [x, y] = momentum_imbalance({"physics.surface_delta=interface"}, 2);
+  EXPECT_LT(x, 1e-13);
+  EXPECT_LT(y, 1e-13);
 }
 
 // A free flat sheet `rows` lattice rows thick and 3 mm long, half of it beside a symmetry plane.
