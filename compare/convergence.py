@@ -8,8 +8,10 @@ the fitted constant c of x = c (t - t0)^(1/2) over 0.5-3 ms with its bootstrap u
 spatial order, and a Richardson-extrapolated c with an error bar (Roache's grid convergence
 index).
 
-usage: /usr/bin/python3 compare/convergence.py [--quick] [--force] [--scheduler tcp://H:P | --workers N]
+usage: /usr/bin/python3 compare/convergence.py [--quick] [--report] [--force] [--scheduler tcp://H:P | --workers N]
   --quick   D/20, D/30, D/40 (a few minutes on 2 cores)
+  --report  run nothing: measure the run folders as they are, whichever binary made them (each
+            run's commit is in the JSON and the table); for runs made before a rebuild
   --force   recompute runs that are cached (runs are cached by content: compare/sweep.py)
   --scheduler, --workers  where the runs go, one thread each (default: a LocalCluster of one
             worker per core; docs/running.md)
@@ -38,18 +40,18 @@ from reproduce import CASE2_TIMES, fit_with_uncertainty, output_times  # noqa: E
 
 RUNS = os.path.join(common.ROOT, "runs", "convergence")
 SCENE = "paper_case2_coarse"  # its resolution is set per run; everything else is case 2's
-# The full model as an ODE: density diffusion continuous in the state instead of MLS.
-MODEL = ["physics.density_diffusion=fourtakas", "integrator.method=cvode-adams"]
+# The full model as an ODE: density diffusion continuous in the state instead of MLS, with
+# MODEL.md's walls (no tension fading, no repulsion: the walls these runs were made with, before
+# those became the defaults; a D/20 run with the defaults of 2026-12-17 and these two keys is
+# bit-identical to the one made then).
+MODEL = ["physics.density_diffusion=fourtakas", "integrator.method=cvode-adams",
+         "physics.wall_tension_cover=0", "physics.wall_repulsion=false"]
 RTOLS = (1e-6, 1e-7)  # the run, and its check one decade tighter
-# At D/80 the check is a decade looser instead (a tighter run costs twice the 1e-6 run, an hour
-# on one core): |q(1e-5) - q(1e-6)| estimates the error of the 1e-5 run, so it bounds the
-# 1e-6 run's from above wherever the error falls with the tolerance (it does at D/20-D/60).
-CHECK_RTOL = {80: 1e-5}
 
 
 def rtols(n):
     """The run's tolerance and its check's, at D/n."""
-    return RTOLS[0], CHECK_RTOL.get(n, RTOLS[1])
+    return RTOLS
 TIMES = (3e-3, 5e-3)  # [s] the half-widths reported
 # [s] The fit of c runs from 0.5 ms (as reproduce.py) to 3 ms, not 7: from then on the rim
 # sheds droplets, and the half-width, the farthest point of the attached sheet, jumps with
@@ -195,25 +197,34 @@ def table(resolutions, runs, res):
             rich = "–"
         ratios = ", ".join(f"{r['ratio']:.1e}" for r in e["errors"].values())
         lines.append("| " + " | ".join([label] + vals + [orders, rich, ratios]) + " |")
-    lines += ["", "| run | rtol | status | wall time [s] | steps | right-hand sides |", "|---|---|---|---|---|---|"]
+    lines += ["", "| run | rtol | status | wall time [s] | steps | right-hand sides | made at commit |",
+              "|---|---|---|---|---|---|---|"]
     for n in resolutions:
         for r in rtols(n):
             s = json.load(open(os.path.join(run_dir(n, r), "summary.json")))
             lines.append(f"| D/{n} ({s['particles']['fluid']} fluid particles) | {r:g} | {s['status']} | "
-                         f"{s['wall_time_s']:.0f} | {s['steps']} | {s['rhs_evals']} |")
+                         f"{s['wall_time_s']:.0f} | {s['steps']} | {s['rhs_evals']} | {s['git_commit']} |")
     return "\n".join(lines) + "\n"
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--quick", action="store_true")
+    ap.add_argument("--report", action="store_true")
     sweep.add_arguments(ap)
     a = ap.parse_args()
     resolutions = (20, 30, 40) if a.quick else (20, 40, 60, 80)
     start = time.time()
-    with sweep.Engine.from_args(a) as eng:
-        run_all(resolutions, eng)
-    if eng.failures:
+    if a.report:
+        for n in resolutions:
+            for r in rtols(n):
+                s = os.path.join(run_dir(n, r), "summary.json")
+                if not os.path.exists(s) or json.load(open(s))["status"] != "finished":
+                    raise SystemExit(f"--report: {run_dir(n, r)} is not a finished run")
+    else:
+        with sweep.Engine.from_args(a) as eng:
+            run_all(resolutions, eng)
+    if not a.report and eng.failures:
         with open(os.path.join(common.figures_dir(), "convergence_failures.json"), "w") as f:
             json.dump(eng.failures, f, indent=1)
         raise SystemExit(f"{len(eng.failures)} runs failed: docs/figures/convergence_failures.json")
