@@ -311,9 +311,8 @@ def taylor_green(eng, quick):
 SIGMA_TC, RHO_TC, D0_TC = 0.0728, 1000.0, 5e-5
 
 
-def sheet_block(rows):
-    """The --set of a sheet `rows` lattice rows thick (6 mm of half-length, centred on y = 0)."""
-    e = rows * D0_TC
+def sheet_block(e):
+    """The --set of a sheet e [m] thick (6 mm of half-length, centred on y = 0)."""
     return f"block=[{{corner=[0.0, {-e / 2:.6g}], size=[6.0e-3, {e:.6g}], hydrostatic=false}}]"
 
 
@@ -338,7 +337,8 @@ def taylor_culick(eng, quick):
     and the per-interface surface delta, and the square drop's csf settings. Two measures: the
     tension the flat sheet carries (the half-sheet's x-momentum falls at that rate: the only
     force on it is the pull of the other half across the symmetry plane), and the rim speed
-    fitted over the second half of the run."""
+    fitted over the second half of the run. The interface delta at e = 300 um also at d0 = 25 um
+    (12 rows): the resolution study."""
     T = 1.5e-3 if quick else 3e-3
     forms = {"(7) as written": ["physics.surface_delta=none"],
              "(7), flat delta": ["physics.surface_delta=flat"],
@@ -346,30 +346,37 @@ def taylor_culick(eng, quick):
              "csf (square drop's)": ["physics.surface_form=csf", "physics.surface_delta=flat",
                                      "physics.normal_threshold=0.03", "physics.curvature_smoothing=6"]}
     thick = [6] if quick else [4, 6, 10]
-    variants = {(f, e): (f"tc_{re.sub(r'[^A-Za-z0-9]+', '_', f).strip('_')}_e{e}",
-                         [sheet_block(e), f"output.end_time={T}"] + sets)
+    variants = {(f, e, D0_TC): (f"tc_{re.sub(r'[^A-Za-z0-9]+', '_', f).strip('_')}_e{e}",
+                                [sheet_block(e * D0_TC), f"output.end_time={T}"] + sets)
                 for f, sets in forms.items() for e in thick if e == 6 or f != "csf (square drop's)"}
+    if not quick:  # the same 300 um sheet at half the spacing
+        variants[("(7), interface delta", 12, D0_TC / 2)] = (
+            "tc_7_interface_delta_e12_d0_25um",
+            [sheet_block(6 * D0_TC), f"output.end_time={T}", f"resolution.d0={D0_TC / 2}"] + forms["(7), interface delta"])
     done = series(eng, "taylor_culick", variants)
     out = {}
     fig, axs = plt.subplots(1, 2, figsize=(11, 4))
-    for (f, e), (s, path) in done.items():
-        V = np.sqrt(2 * SIGMA_TC / (RHO_TC * e * D0_TC))
+    for (f, e, d0), (s, path) in done.items():
+        V = np.sqrt(2 * SIGMA_TC / (RHO_TC * e * d0))
         r, d = Run(os.path.join(path, "particles.h5")), Run(path).diagnostics()
         m = d["mass [kg/m]"][0] / (d["n_fluid"][0] * (2 if r.symmetric else 1))  # whole-domain mass
         t = np.asarray(r.times)
         frames = [r.frame(i) for i in range(len(t))]
-        tip = np.array([rim_tip(fr["x"], D0_TC) for fr in frames])
+        tip = np.array([rim_tip(fr["x"], d0) for fr in frames])
         px = np.array([m * fr["u"].sum() for fr in frames])
         late = t >= T / 2 - 1e-9
         res = {"status": s["status"], "message": s["message"], "t_end [s]": float(t[-1]), "V_TC [m/s]": float(V),
                "tension / (2 sigma)": float(-np.polyfit(t, px, 1)[0] / (2 * SIGMA_TC)),
                "rim speed / V_TC": float(-np.polyfit(t[late], tip[late], 1)[0] / V) if late.sum() > 2 else None,
-               "isolated particles at the end (none within 2h)": isolated(frames[-1]["x"], frames[-1]["y"], 3 * D0_TC)}
-        out[f"{f}, e = {e} d0"] = res
-        if e == 6:
-            axs[0].plot(t * 1e3, (tip[0] - tip) * 1e3, label=f)
-        axs[1].plot([e], [res["rim speed / V_TC"] or np.nan], "o", color=f"C{list(forms).index(f)}",
-                    label=f if e == thick[0] else None)
+               "isolated particles at the end (none within 2h)": isolated(frames[-1]["x"], frames[-1]["y"], 3 * d0)}
+        fine = d0 < D0_TC
+        out[f"{f}, e = {e} d0" + (f", d0 = {d0 * 1e6:g} um" if fine else "")] = res
+        if e * d0 == 6 * D0_TC:
+            axs[0].plot(t * 1e3, (tip[0] - tip) * 1e3, ls=":" if fine else "-", color=f"C{list(forms).index(f)}",
+                        label=f + (f", d0 = {d0 * 1e6:g} um" if fine else ""))
+        if not fine:
+            axs[1].plot([e], [res["rim speed / V_TC"] or np.nan], "o", color=f"C{list(forms).index(f)}",
+                        label=f if e == thick[0] else None)
     tt = np.linspace(0, T, 50)
     axs[0].plot(tt * 1e3, np.sqrt(2 * SIGMA_TC / (RHO_TC * 6 * D0_TC)) * tt * 1e3, "k--", label="Taylor-Culick")
     common.finish_axes(axs[0], "t [ms]", "rim travel [mm]", "Taylor-Culick, e = 6 d0", 7)
