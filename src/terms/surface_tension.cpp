@@ -1,8 +1,9 @@
 // Surface tension (MODEL.md (7), Morris 2000): smoothed colour, normals, and either the surface
 // stress phi = sigma |n| (I - n^ n^) in the momentum equation (8) ("stress", the model as
 // written) or Morris' curvature force sigma kappa n ("csf").
-// Keys: physics.surface_tension (on/off), surface_form, surface_delta, normal_threshold,
-// curvature_smoothing. Step bound: capillary (MODEL.md section 4).
+// Keys: physics.surface_tension (on/off), surface_form, surface_delta ("none", "flat" or the
+// per-interface "interface"), normal_threshold, curvature_smoothing. Step bound: capillary
+// (MODEL.md section 4).
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -304,11 +305,10 @@ class SurfaceTension final : public Term {
   }
 
   Settings s_;
-  bool interface_;  // surface_delta = "interface"
-  bool stored_;     // the normals are stored (csf or interface) rather than used at once
-  double scale_;
-  double delta_lattice_;  // interface: C of interface_delta_constant [1/d0]  // multiplies |n|: 1,
-                          // or 1 / (band integral) with surface_delta = "flat"
+  bool interface_;        // surface_delta = "interface"
+  bool stored_;           // the normals are stored (csf or interface) rather than used at once
+  double scale_;          // multiplies |n|: 1, or 1 / (band integral) with surface_delta = "flat"
+  double delta_lattice_;  // interface: C of interface_delta_constant [1/d0]
   ParticleArrays::FieldId colour_, nx_ = 0, ny_ = 0, nmag_ = 0, delta_ = 0, kappa_ = 0,
                                    kappa_prev_ = 0;
 };
