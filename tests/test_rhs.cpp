@@ -185,14 +185,15 @@ end_time = 1e-3
 }
 
 TEST(Rhs, InterfaceDeltaSheetCarriesTwiceSigma) {
-  // The interface delta is calibrated so that a flat surface of a deep liquid transmits sigma
+  // The interface delta integrates to the same constant across every face, whatever the sheet's
+  // thickness, and that constant is set so that a flat surface of a deep liquid transmits sigma
   // through the discrete momentum equation (8). A sheet 10 rows thick (6.7 h) has two such faces
-  // whose bands do not overlap: 2 sigma to the calibration's rounding (1 %). At 6 rows (4 h) the
-  // faces' colour fields overlap slightly; measured 0.990 (2 % allowed). Thinner sheets carry
-  // less (0.745 at 4 rows, docs/validation.md section 9), and the model as written carries
-  // about a fifth, which is why it is not the default of this scene.
-  EXPECT_NEAR(half_sheet_tension(10, "interface"), 1.0, 0.01);
-  EXPECT_NEAR(half_sheet_tension(6, "interface"), 1.0, 0.02);
+  // whose bands do not overlap: 2 sigma to the calibration's rounding. Thinner sheets lose a
+  // little to the kernel's truncation of their narrower bands (measured: 0.998 at 6 rows, 0.939
+  // at 4, 0.837 at 3; docs/validation.md section 9). The model as written carries about a fifth.
+  EXPECT_NEAR(half_sheet_tension(10, "interface"), 1.0, 1e-3);
+  EXPECT_NEAR(half_sheet_tension(6, "interface"), 1.0, 0.01);
+  EXPECT_NEAR(half_sheet_tension(4, "interface"), 1.0, 0.1);
   EXPECT_LT(half_sheet_tension(6, "none"), 0.25);
 }
 
