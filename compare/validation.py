@@ -312,8 +312,8 @@ SIGMA_TC, RHO_TC, D0_TC = 0.0728, 1000.0, 5e-5
 
 
 def sheet_block(e):
-    """The --set of a sheet e [m] thick (6 mm of half-length, centred on y = 0)."""
-    return f"block=[{{corner=[0.0, {-e / 2:.6g}], size=[6.0e-3, {e:.6g}], hydrostatic=false}}]"
+    """The --set of a sheet e [m] thick (10 mm of half-length, centred on y = 0)."""
+    return f"block=[{{corner=[0.0, {-e / 2:.6g}], size=[1.0e-2, {e:.6g}], hydrostatic=false}}]"
 
 
 def rim_tip(x, d0):
@@ -322,6 +322,27 @@ def rim_tip(x, d0):
     xs = np.sort(x)
     gap = np.nonzero(np.diff(xs) > 1.5 * d0)[0]
     return xs[gap[0]] if len(gap) else xs[-1]
+
+
+def rim_centre(x, y, d0, e):
+    """The rim's centre: the end of the sheet minus the radius of a disc of the rim's area, the
+    rim being the liquid from the end inwards, in columns 2 d0 wide, that is thicker than 1.5 e
+    (the end itself may be thinner). The end of the sheet moves slower than the rim's centre by
+    the rim's growth dR/dt, about a tenth of Taylor-Culick's speed after 2 mm of travel."""
+    tip = rim_tip(x, d0)
+    on = x <= tip
+    x, y = x[on], y[on]
+    thick, lo = False, tip
+    for hi in np.arange(tip, 0.0, -2 * d0):
+        s = (x > hi - 2 * d0) & (x <= hi)
+        if not s.any():
+            break
+        if y[s].max() - y[s].min() >= 1.5 * e:
+            thick = True
+        elif thick:
+            break
+        lo = hi - 2 * d0
+    return tip - np.sqrt((x > lo).sum() * d0 * d0 / np.pi)
 
 
 def isolated(x, y, reach):
@@ -336,10 +357,10 @@ def taylor_culick(eng, quick):
     sqrt(2 sigma / (rho e)), at e = 4, 6, 10 d0, for the stress form (7) as written, with the flat
     and the per-interface surface delta, and the square drop's csf settings. Two measures: the
     tension the flat sheet carries (the half-sheet's x-momentum falls at that rate: the only
-    force on it is the pull of the other half across the symmetry plane), and the rim speed
-    fitted over the second half of the run. The interface delta at e = 300 um also at d0 = 25 um
+    force on it is the pull of the other half across the symmetry plane), and the speeds of the
+    rim's centre and of the sheet's end, fitted over the second half of the run. The interface delta at e = 300 um also at d0 = 25 um
     (12 rows): the resolution study."""
-    T = 1.5e-3 if quick else 3e-3
+    T = 3e-3 if quick else 6e-3
     forms = {"(7) as written": ["physics.surface_delta=none"],
              "(7), flat delta": ["physics.surface_delta=flat"],
              "(7), interface delta": ["physics.surface_delta=interface"],
@@ -363,27 +384,31 @@ def taylor_culick(eng, quick):
         t = np.asarray(r.times)
         frames = [r.frame(i) for i in range(len(t))]
         tip = np.array([rim_tip(fr["x"], d0) for fr in frames])
+        centre = np.array([rim_centre(fr["x"], fr["y"], d0, e * d0) for fr in frames])
         px = np.array([m * fr["u"].sum() for fr in frames])
         late = t >= T / 2 - 1e-9
         res = {"status": s["status"], "message": s["message"], "t_end [s]": float(t[-1]), "V_TC [m/s]": float(V),
                "tension / (2 sigma)": float(-np.polyfit(t, px, 1)[0] / (2 * SIGMA_TC)),
                "rim speed / V_TC": float(-np.polyfit(t[late], tip[late], 1)[0] / V) if late.sum() > 2 else None,
+               "rim centre speed / V_TC": float(-np.polyfit(t[late], centre[late], 1)[0] / V) if late.sum() > 2 else None,
                "isolated particles at the end (none within 2h)": isolated(frames[-1]["x"], frames[-1]["y"], 3 * d0)}
         fine = d0 < D0_TC
         out[f"{f}, e = {e} d0" + (f", d0 = {d0 * 1e6:g} um" if fine else "")] = res
+        colour = f"C{list(forms).index(f)}"
         if e * d0 == 6 * D0_TC:
-            axs[0].plot(t * 1e3, (tip[0] - tip) * 1e3, ls=":" if fine else "-", color=f"C{list(forms).index(f)}",
+            axs[0].plot(t * 1e3, (centre[0] - centre) * 1e3, ls=":" if fine else "-", color=colour,
                         label=f + (f", d0 = {d0 * 1e6:g} um" if fine else ""))
-        if not fine:
-            axs[1].plot([e], [res["rim speed / V_TC"] or np.nan], "o", color=f"C{list(forms).index(f)}",
+        if not fine:  # filled: the rim's centre; open: the end of the sheet
+            axs[1].plot([e], [res["rim centre speed / V_TC"] or np.nan], "o", color=colour,
                         label=f if e == thick[0] else None)
+            axs[1].plot([e], [res["rim speed / V_TC"] or np.nan], "o", mfc="none", color=colour)
     tt = np.linspace(0, T, 50)
     axs[0].plot(tt * 1e3, np.sqrt(2 * SIGMA_TC / (RHO_TC * 6 * D0_TC)) * tt * 1e3, "k--", label="Taylor-Culick")
-    common.finish_axes(axs[0], "t [ms]", "rim travel [mm]", "Taylor-Culick, e = 6 d0", 7)
+    common.finish_axes(axs[0], "t [ms]", "travel of the rim's centre [mm]", "Taylor-Culick, e = 300 um", 7)
     axs[1].axhspan(0.9, 1.1, color="0.9")
     axs[1].axhline(1.0, color="k", ls="--")
     common.finish_axes(axs[1], "sheet thickness e [d0]", "rim speed / sqrt(2 sigma / (rho e))",
-                       f"rim speed over {T / 2 * 1e3:g}-{T * 1e3:g} ms", 7)
+                       f"over {T / 2 * 1e3:g}-{T * 1e3:g} ms: rim centre (filled), sheet end (open)", 7)
     common.save_figure(fig, os.path.join(common.figures_dir(), "validation_taylor_culick.png"), dpi=120)
     return out
 

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <map>
+#include <numbers>
 #include <random>
 
 #include "crownsph/kernel.hpp"
@@ -195,6 +196,33 @@ TEST(Rhs, InterfaceDeltaSheetCarriesTwiceSigma) {
   EXPECT_NEAR(half_sheet_tension(6, "interface"), 1.0, 0.01);
   EXPECT_NEAR(half_sheet_tension(4, "interface"), 1.0, 0.1);
   EXPECT_LT(half_sheet_tension(6, "none"), 0.25);
+}
+
+TEST(Rhs, InterfaceDeltaPullsADiscInWithItsLaplaceForce) {
+  // A disc of liquid at rest (R = 2 mm = 10 d0, the free drop above): the surface stress pulls
+  // its rim inwards with sum_i m_i a_i . r^_i = -2 pi R sigma / R = -2 pi sigma (the curvature
+  // force sigma / R over the circumference). Measured at the first evaluation: 0.961 at
+  // R/d0 = 10, 0.973 at 20 (5 % allowed: the lattice disc is not a smooth circle); the model as
+  // written gives 0.21, what the colour gradient carries at a free surface (docs/model.md).
+  auto radial = [](const std::string& delta) {
+    const Scene s = load_scene_text(
+        kFreeDrop, "drop.toml",
+        {"physics.surface_delta=" + delta, "fluid.mu=0", "physics.artificial_viscosity=false"});
+    const Layout L = make_layout(s);
+    RightHandSide f(s, L);
+    const std::size_t n = L.fluid.size();
+    std::vector<double> y(5 * n), yd(5 * n);
+    pack_initial_state(L.fluid, y.data());
+    f.evaluate(0, y.data(), yd.data());
+    double fr = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double r = std::hypot(y[i], y[n + i]);
+      if (r > 0) fr += L.fluid.mass * (yd[2 * n + i] * y[i] + yd[3 * n + i] * y[n + i]) / r;
+    }
+    return -fr / (2 * std::numbers::pi * s.fluid.sigma);
+  };
+  EXPECT_NEAR(radial("interface"), 1.0, 0.05);
+  EXPECT_NEAR(radial("none"), 0.21, 0.02);
 }
 
 TEST(Rhs, SwitchedOffTermsDoNotRun) {
