@@ -89,6 +89,30 @@ TEST(Crown, AFrameOfABlownUpRunIsMeasured) {
   EXPECT_GE(m.droplets, 1u);
 }
 
+TEST(Crown, AWideFilmInsideItsDomainIsOneBody) {
+  // Paper case 1's film is 70 mm = 2667 d0 wide, more than the median-centred box that guards
+  // against blown-up frames allows (sqrt(64 n + 4096) link lengths, centred near the film's
+  // middle): the crown near the symmetry plane fell outside it, its particles joined no cluster,
+  // and the raised ones counted as droplets of one. Given the domain, the crown is measured,
+  // and a particle outside the domain still joins nothing.
+  Set s;
+  for (int j = 1; j <= 4; ++j)
+    for (int i = 0; i < 3000; ++i) s.add((i + 0.5) * d0, j * d0);
+  for (int j = 5; j <= 20; ++j)
+    for (int i = 20; i <= 22; ++i) s.add((i + 0.5) * d0, j * d0);
+  const CrownInput cut = s.input(d0, 4.5 * d0, true);
+  const auto wrong = measure_crown(cut);
+  EXPECT_FALSE(wrong.crown);       // the crown lay outside the box
+  EXPECT_GT(wrong.droplets, 40u);  // its 48 particles, each a droplet (with its twin)
+  s.add(1e150, 1e150);
+  CrownInput in = s.input(d0, 4.5 * d0, true);
+  in.x_lo = 0, in.x_hi = 3000 * d0, in.y_lo = 0, in.y_hi = 100 * d0;
+  const auto m = measure_crown(in);
+  EXPECT_TRUE(m.crown);
+  EXPECT_NEAR(m.half_width, 22.5 * d0, 1e-12);
+  EXPECT_EQ(m.droplets, 2u);  // the far particle only (away from the plane: it and its twin)
+}
+
 TEST(Crown, SymmetryPlaneMirrorsTheHalfDomain) {
   // The half x > 0 of the crown set on the (i + 1/2) d0 columns of a symmetry-plane run.
   Set s;

@@ -26,9 +26,11 @@ struct UnionFind {
   void unite(std::size_t a, std::size_t b) { parent[find(a)] = find(b); }
 };
 
-// The box of the clustering's cell list: around the finite positions, but at most
-// sqrt(64 n + 4096) cells a side, centred on the median particle. A frame written as a run blows
-// up can hold particles at 1e100 m; outside the box they join no cluster.
+// The box of the clustering's cell list: around the finite positions, within the domain when it
+// is given, else at most sqrt(64 n + 4096) cells a side, centred on the median particle. A frame
+// written as a run blows up can hold particles at 1e100 m; outside the box they join no cluster.
+// (The median-centred cap alone cut off the film of case 1, whose domain is 70 mm wide: 135
+// film particles then counted as droplets of one.)
 Box cluster_box(const CrownInput& in, double reach) {
   std::vector<double> xs, ys;
   for (std::size_t i = 0; i < in.n; ++i)
@@ -36,16 +38,17 @@ Box cluster_box(const CrownInput& in, double reach) {
       xs.push_back(in.x[i]), ys.push_back(in.y[i]);
   if (xs.empty()) return {0, 0, 0, 0};
   const double half = 0.5 * std::sqrt(64.0 * static_cast<double>(in.n) + 4096.0) * reach;
-  const auto side = [&](std::vector<double>& v, double& lo, double& hi) {
+  const auto side = [&](std::vector<double>& v, double d_lo, double d_hi, double& lo, double& hi) {
     std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
     const double mid = v[v.size() / 2];
     const auto [a, b] = std::minmax_element(v.begin(), v.end());
-    lo = std::max(*a, mid - half) - reach;
-    hi = std::min(*b, mid + half) + reach;
+    const bool domain = std::isfinite(d_lo) && std::isfinite(d_hi);
+    lo = std::max(*a, domain ? d_lo : mid - half) - reach;
+    hi = std::min(*b, domain ? d_hi : mid + half) + reach;
   };
   Box box{};
-  side(xs, box.x_min, box.x_max);
-  side(ys, box.y_min, box.y_max);
+  side(xs, in.x_lo, in.x_hi, box.x_min, box.x_max);
+  side(ys, in.y_lo, in.y_hi, box.y_min, box.y_max);
   return box;
 }
 

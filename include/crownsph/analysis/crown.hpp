@@ -31,6 +31,10 @@ struct CrownInput {
   double link = 1.5;    // particles closer than link d0 belong to one cluster
   double bottom =
       -INFINITY;  // the bottom wall: a column without liquid inside the crown is dry down to it
+  // The domain [m]: every particle of a run that has not stopped lies inside it; the clustering
+  // ignores what lies outside (a frame written as a run blows up). Without it (infinite), a box
+  // of at most sqrt(64 n + 4096) link lengths a side about the median particle.
+  double x_lo = -INFINITY, x_hi = INFINITY, y_lo = -INFINITY, y_hi = INFINITY;
 };
 
 CrownMetrics measure_crown(const CrownInput& in);
