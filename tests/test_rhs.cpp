@@ -142,6 +142,23 @@ TEST(Rhs, InterfaceDeltaConservesMomentum) {
   EXPECT_LT(y, 1e-13);
 }
 
+// A scene's initial state and f there (one evaluation).
+struct FirstEvaluation {
+  std::size_t n;  // fluid particles
+  double mass;    // of each [kg/m]
+  std::vector<double> y, ydot;
+};
+static FirstEvaluation first_evaluation(const Scene& s) {
+  const Layout L = make_layout(s);
+  RightHandSide f(s, L);
+  FirstEvaluation e{L.fluid.size(), L.fluid.mass, {}, {}};
+  e.y.resize(5 * e.n);
+  e.ydot.resize(5 * e.n);
+  pack_initial_state(L.fluid, e.y.data());
+  f.evaluate(0, e.y.data(), e.ydot.data());
+  return e;
+}
+
 // A free flat sheet `rows` lattice rows thick and 3 mm long, half of it beside a symmetry plane.
 // The only force on the half-sheet is the other half's pull across the plane: its x-momentum
 // changes at minus the sheet's tension, 2 sigma if each face carries sigma.
@@ -173,15 +190,9 @@ surface_delta = ")" + delta +
 [output]
 end_time = 1e-3
 )";
-  const Scene s = load_scene_text(text, "sheet.toml");
-  const Layout L = make_layout(s);
-  RightHandSide f(s, L);
-  const std::size_t n = L.fluid.size();
-  std::vector<double> y(5 * n), yd(5 * n);
-  pack_initial_state(L.fluid, y.data());
-  f.evaluate(0, y.data(), yd.data());
+  const FirstEvaluation f = first_evaluation(load_scene_text(text, "sheet.toml"));
   double px = 0;
-  for (std::size_t i = 0; i < n; ++i) px += L.fluid.mass * yd[2 * n + i];
+  for (std::size_t i = 0; i < f.n; ++i) px += f.mass * f.ydot[2 * f.n + i];
   return -px / (2 * 0.0728);
 }
 
@@ -205,21 +216,16 @@ TEST(Rhs, InterfaceDeltaPullsADiscInWithItsLaplaceForce) {
   // R/d0 = 10, 0.973 at 20 (5 % allowed: the lattice disc is not a smooth circle); the model as
   // written gives 0.21, what the colour gradient carries at a free surface (docs/model.md).
   auto radial = [](const std::string& delta) {
-    const Scene s = load_scene_text(
+    const FirstEvaluation e = first_evaluation(load_scene_text(
         kFreeDrop, "drop.toml",
-        {"physics.surface_delta=" + delta, "fluid.mu=0", "physics.artificial_viscosity=false"});
-    const Layout L = make_layout(s);
-    RightHandSide f(s, L);
-    const std::size_t n = L.fluid.size();
-    std::vector<double> y(5 * n), yd(5 * n);
-    pack_initial_state(L.fluid, y.data());
-    f.evaluate(0, y.data(), yd.data());
+        {"physics.surface_delta=" + delta, "fluid.mu=0", "physics.artificial_viscosity=false"}));
+    const std::size_t n = e.n;
     double fr = 0;
     for (std::size_t i = 0; i < n; ++i) {
-      const double r = std::hypot(y[i], y[n + i]);
-      if (r > 0) fr += L.fluid.mass * (yd[2 * n + i] * y[i] + yd[3 * n + i] * y[n + i]) / r;
+      const double r = std::hypot(e.y[i], e.y[n + i]);
+      if (r > 0) fr += e.mass * (e.ydot[2 * n + i] * e.y[i] + e.ydot[3 * n + i] * e.y[n + i]) / r;
     }
-    return -fr / (2 * std::numbers::pi * s.fluid.sigma);
+    return -fr / (2 * std::numbers::pi * 0.07);  // kFreeDrop's sigma
   };
   EXPECT_NEAR(radial("interface"), 1.0, 0.05);
   EXPECT_NEAR(radial("none"), 0.21, 0.02);
