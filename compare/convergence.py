@@ -215,6 +215,7 @@ def main():
     a = ap.parse_args()
     resolutions = (20, 30, 40) if a.quick else (20, 40, 60, 80)
     start = time.time()
+    failures = []
     if a.report:
         for n in resolutions:
             for r in rtols(n):
@@ -224,10 +225,11 @@ def main():
     else:
         with sweep.Engine.from_args(a) as eng:
             run_all(resolutions, eng)
-    if not a.report and eng.failures:
+        failures = eng.failures
+    if failures:
         with open(os.path.join(common.figures_dir(), "convergence_failures.json"), "w") as f:
-            json.dump(eng.failures, f, indent=1)
-        raise SystemExit(f"{len(eng.failures)} runs failed: docs/figures/convergence_failures.json")
+            json.dump(failures, f, indent=1)
+        raise SystemExit(f"{len(failures)} runs failed: docs/figures/convergence_failures.json")
     runs, res = study(resolutions)
     tag = "convergence_quick" if a.quick else "convergence"
     figs = common.figures_dir()

@@ -23,6 +23,16 @@ TEST(Kernel, IntegratesToOneInTwoDimensions) {
   EXPECT_NEAR(s * dr / 3, 1.0, 1e-10);
 }
 
+TEST(Kernel, LineKernelIntegratesToOne) {
+  // The midpoint rule over [-2h, 2h] with 4000 cells integrates the piecewise cubic to ~1e-7.
+  const CubicSpline k(0.3);
+  double sum = 0;
+  const int n = 4000;
+  const double dt = 4 * k.h() / n;
+  for (int i = 0; i < n; ++i) sum += k.w_line(-2 * k.h() + (i + 0.5) * dt) * dt;
+  EXPECT_NEAR(sum, 1.0, 1e-6);
+}
+
 TEST(Kernel, GradientMatchesFiniteDifference) {
   const CubicSpline k(1.0);
   for (double r : {0.1, 0.5, 0.99, 1.01, 1.5, 1.9}) {

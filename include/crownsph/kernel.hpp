@@ -28,6 +28,10 @@ class CubicSpline {
     return 0.0;
   }
 
+  // The same spline normalised on a line, for a signed distance t: its integral over t is 1
+  // (the surface delta of surface_tension.cpp weighs neighbours along a surface with it).
+  double w_line(double t) const { return w(std::abs(t)) * (7.0 * std::numbers::pi * h_ / 15.0); }
+
   // W(r) and F(r), the values of w() and f(), for n pairs at once, from r^2 < (2h)^2 passed in w
   // (overwritten with W). The constants are copied to locals (the arrays cannot alias them then)
   // and the loop has no data-dependent branch (both pieces are computed and one is selected: the q

@@ -50,24 +50,14 @@ double flat_surface_band_integral(double h_over_d0, double normal_threshold) {
   return integral;
 }
 
-// The cubic spline in one dimension (the same shape, normalised on the line): weighs neighbours by
-// their distance along a surface.
-double line_kernel(double t, double h) {
-  const double q = std::abs(t) / h;
-  if (q >= 2.0) return 0.0;
-  const double shape =
-      q < 1.0 ? 2.0 / 3.0 - q * q + 0.5 * q * q * q : (2 - q) * (2 - q) * (2 - q) / 6;
-  return shape / h;
-}
-
 // surface_delta = "interface": delta_i = C |n_i| / J_i, where J_i = sum_j V_j |n_j| w(t_ij) over
 // the neighbours whose normals face the same way (n^_i . n^_j > 0), t_ij being their distance
-// along the surface (normal to n^_i) and w the line kernel: J_i estimates the integral of |n|
-// across i's own face, whatever the magnitude or the width of its band (a sheet thinner than the
-// kernel's support has a smaller colour jump on each face, spread over fewer rows), so that
-// delta integrates to C across every face. C is set on the flat lattice surface so that
-// the tension the discrete momentum equation (8) transmits across a cut normal to it, the sum
-// over pairs astride the cut of V_i V_j (phi_i + phi_j) . grad W_ij, is sigma.
+// along the surface (normal to n^_i) and w the spline on the line (CubicSpline::w_line): J_i
+// estimates the integral of |n| across i's own face, whatever the magnitude or the width of its
+// band (a sheet thinner than the kernel's support has a smaller colour jump on each face, spread
+// over fewer rows), so that delta integrates to C across every face. C is set on the flat lattice
+// surface so that the tension the discrete momentum equation (8) transmits across a cut normal to
+// it, the sum over pairs astride the cut of V_i V_j (phi_i + phi_j) . grad W_ij, is sigma.
 double interface_delta_constant(double h_over_d0, double normal_threshold) {
   const CubicSpline k(h_over_d0);
   const std::vector<double> band = flat_surface_band(h_over_d0, normal_threshold);
@@ -80,7 +70,7 @@ double interface_delta_constant(double h_over_d0, double normal_threshold) {
       for (int a = -w; a <= w; ++a) {
         const int other = row + b;  // rows below the top one; none above it
         if (other >= 0 && other < rows && std::hypot(a, b) < k.support())
-          J += band[other] * line_kernel(a, h_over_d0);
+          J += band[other] * k.w_line(a);
       }
     delta[row] = band[row] / J;
   }
@@ -230,7 +220,8 @@ class SurfaceTension final : public Term {
     const double* ny = P.field(ny_).data();
     const double* nmag = P.field(nmag_).data();
     double* delta = P.field(delta_).data();
-    const double C = delta_lattice_, h = c.mp.h;
+    const double C = delta_lattice_;
+    const CubicSpline line(c.mp.h);
 #pragma omp parallel for schedule(static)
     for (std::size_t i = 0; i < P.nf; ++i) {
       if (nmag[i] == 0.0) {
@@ -243,7 +234,7 @@ class SurfaceTension final : public Term {
         if (!(nx[i] * nx[j] + ny[i] * ny[j] > 0)) continue;
         const double t =
             (P.x[j] - P.x[i]) * ny[i] - (P.y[j] - P.y[i]) * nx[i];  // along the surface
-        J += P.vol[j] * nmag[j] * line_kernel(t, h);
+        J += P.vol[j] * nmag[j] * line.w_line(t);
       }
       delta[i] = C * nmag[i] / J;
     }
