@@ -10,7 +10,8 @@ usage: /usr/bin/python3 compare/integrator_study.py [--quick] [--force] [--headl
   --scheduler, --workers  where the runs go: a Dask scheduler, or a LocalCluster of N workers
             (default: one per core); every run is on one thread (docs/running.md)
   --production SPEC ...  only case 2 at D/60 with the full model (delta-SPH), each SPEC
-            (TABLE:C=5 at a fixed Courant number, TABLE:rtol=1e-5, cvode:rtol=1e-5) against pc at
+            (TABLE:C=5 at a fixed Courant number, TABLE:rtol=1e-5 by error control alone,
+            TABLE:rtol=1e-5,cfl=2.2 under a stability cap at C = 2.2, cvode:rtol=1e-5) against pc at
             CFL 0.3 and CVODE at rtol 1e-7: docs/figures/integrator_production.{json,md}
   --tables  only rewrite docs/figures/integrator_study.md (the tables) from the json
   --headline  only the headline, on the impact to 1 ms (the --quick grid, both full models):
@@ -443,16 +444,20 @@ def position_error(run, ref, t):
 
 
 def production_sets(spec, h, c):
-    """'TABLE:C=5' (a fixed step at Courant number 5), 'TABLE:rtol=1e-5' (error control alone)
-    or 'cvode:rtol=1e-5' -> (label, overrides)."""
-    table, kv = spec.split(":")
-    key, value = kv.split("=")
+    """'TABLE:C=5' (a fixed step at Courant number 5), 'TABLE:rtol=1e-5' (error control alone),
+    'TABLE:rtol=1e-5,cfl=2.2' (error control under a stability cap at C = 2.2) or
+    'cvode:rtol=1e-5' -> (label, overrides)."""
+    table, kvs = spec.split(":")
+    kv = dict(item.split("=") for item in kvs.split(","))
     if table == "cvode":
-        return f"CVODE Adams, rtol {value}", ['integrator.method="cvode-adams"', f"integrator.rtol={value}"]
+        return f"CVODE Adams, rtol {kv['rtol']}", ['integrator.method="cvode-adams"', f"integrator.rtol={kv['rtol']}"]
     erk = ['integrator.method="arkode-erk"', f'integrator.table="{table}"']
-    if key == "C":
-        return f"{table}, C = {value}", erk + [f"integrator.dt={float(value) * h / c:.6g}"]
-    return f"{table}, rtol {value}", erk + [f"integrator.rtol={value}", "integrator.stability_limit=false"]
+    if "C" in kv:
+        return f"{table}, C = {kv['C']}", erk + [f"integrator.dt={float(kv['C']) * h / c:.6g}"]
+    if "cfl" in kv:
+        return (f"{table}, rtol {kv['rtol']}, cap C = {kv['cfl']}",
+                erk + [f"integrator.rtol={kv['rtol']}", "integrator.stability_limit=true", f"integrator.cfl={kv['cfl']}"])
+    return f"{table}, rtol {kv['rtol']}", erk + [f"integrator.rtol={kv['rtol']}", "integrator.stability_limit=false"]
 
 
 def production(st, specs, scene="paper_case2"):

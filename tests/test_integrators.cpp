@@ -300,6 +300,34 @@ TEST(Integrators, AdaptiveRunsMeetTheirTolerance) {
   }
 }
 
+// integrator.cfl above 1 caps each adaptive ERK step at that Courant number (ARKODE takes a
+// CFL fraction below 1 only; issue 19: a table's limit lies at C = 2-12). At rtol 1e-2 error
+// control alone takes steps of C = 3.7 on the drop (d0 = 0.1), so the cap is what bounds them.
+TEST(Integrators, StabilityLimitAboveOneCapsTheStep) {
+  ErkOptions o;
+  o.table = "RDPK3SpFSAL35";
+  o.rtol = 1e-2;
+  o.stability_limit = false;
+  Drop free_drop({"resolution.d0=0.1"});
+  ArkodeErk free_run(free_drop.problem(), free_drop.y0.data(), 0.0, o);
+  free_run.advance_to(kT);
+  Drop d({"resolution.d0=0.1", "integrator.cfl=1.5"});
+  OdeProblem pb = d.problem();
+  const double cap = pb.stable_dt();  // at t = 0; the drop's bound drifts < 1 % over kT
+  o.stability_limit = true;
+  ArkodeErk capped(std::move(pb), d.y0.data(), 0.0, o);
+  capped.advance_to(kT);
+  std::printf(
+      "free: dt_max %.3e s; capped: dt_max %.3e s, bound at C = 1.5 %.3e s, %ld of %ld steps "
+      "limited\n",
+      free_run.stats().dt_max, capped.stats().dt_max, cap, capped.stats().stability_limited_steps,
+      capped.stats().steps);
+  EXPECT_GT(free_run.stats().dt_max, 1.2 * cap);
+  EXPECT_LE(capped.stats().dt_max, 1.01 * cap);
+  EXPECT_GT(capped.stats().dt_max, 0.9 * cap);  // the cap sits at C = 1.5, not at C < 1
+  EXPECT_GT(capped.stats().stability_limited_steps, 0);
+}
+
 TEST(Integrators, AllMethodsAgreeOnTheSameState) {
   Drop d;
   const auto ref = reference(d);

@@ -26,6 +26,10 @@ int post_tramp(double t, N_Vector y, void* self) {
   return static_cast<ArkodeErk*>(self)->post_step(t, y);
 }
 
+// ARKODE 6.4 takes a CFL fraction below 1 only; the stability function returns the scene's bound
+// divided by this fraction, so the step is capped at the scene's `cfl`, whatever its size.
+constexpr double kCflFraction = 0.5;
+
 int controller_id(const std::string& c) {
   if (c == "PID") return 0;
   if (c == "PI") return 1;
@@ -68,7 +72,7 @@ ArkodeErk::ArkodeErk(OdeProblem problem, const double* y0, double t0, const ErkO
           "ERKStepSetAdaptivityMethod");
     if (opt_.stability_limit) {
       check(ERKStepSetStabilityFn(mem_, stab_tramp, this), "ERKStepSetStabilityFn");
-      check(ERKStepSetCFLFraction(mem_, pb_.cfl), "ERKStepSetCFLFraction");
+      check(ERKStepSetCFLFraction(mem_, kCflFraction), "ERKStepSetCFLFraction");
       // ARKODE does not call the stability function for the first step: give it the bound.
       std::vector<double> f0(pb_.size);
       pb_.rhs(t0, y_.data(), f0.data());
@@ -99,8 +103,9 @@ int ArkodeErk::rhs(double t, N_Vector y, N_Vector ydot) {
 }
 
 int ArkodeErk::stability(N_Vector /*y*/, double* dt) {
-  // The bound at Courant number 1; ARKODE multiplies it by the CFL fraction.
-  *dt = pb_.stable_dt() / pb_.cfl;
+  // The scene's bound (at its Courant number, which may exceed 1: a table's limit can reach
+  // C = 12), divided by the fraction ARKODE multiplies it with.
+  *dt = pb_.stable_dt() / kCflFraction;
   return 0;
 }
 

@@ -288,8 +288,6 @@ void read_integrator(TableReader& t, Scene& s) {
   non_negative(t, "dt", i.dt);
   i.cfl = t.number("cfl", i.cfl);
   positive(t, "cfl", i.cfl);
-  if (i.method == "arkode-erk" && !(i.cfl < 1.0))
-    t.fail("cfl", "must be below 1 for arkode-erk (ERKStepSetCFLFraction)");
   i.force_coeff = t.number("force_coeff", i.force_coeff);
   i.viscous_coeff = t.number("viscous_coeff", i.viscous_coeff);
   i.capillary_coeff = t.number("capillary_coeff", i.capillary_coeff);
