@@ -96,6 +96,13 @@ TEST(ErkTables, StabilityLimitsMatchTheAnalyticOnes) {
   EXPECT_GE(
       stability_radius(stability_polynomial(erk_table("SPH_IMAG2_16")), std::atan2(1.0, -0.02)),
       13.9965 * std::hypot(1.0, 0.02) * 0.999);
+  // SPH_DAMPED2_11: |R| <= 1 on the rays y(-0.003 + i) up to Y = 9.9456 and on [-2.5, 0], but not
+  // on the imaginary axis, where it exceeds 1 (up to 1.169) short of Y: a table for damped
+  // acoustic modes only.
+  const auto damped = stability_polynomial(erk_table("SPH_DAMPED2_11"));
+  EXPECT_GE(stability_radius(damped, std::atan2(1.0, -0.003)), 9.9456 * 0.999);
+  EXPECT_GE(real_limit("SPH_DAMPED2_11"), 2.5);
+  EXPECT_LT(imaginary_limit("SPH_DAMPED2_11"), 9.0);
 }
 
 TEST(ErkTables, EveryTableReachesItsOrderOnASmoothProblem) {

@@ -227,7 +227,8 @@ INSTANTIATE_TEST_SUITE_P(
                       TableCase{"FEHLBERG_13_7_8", 8, 2, 0, 7.0}, TableCase{"KNOTH_WOLKE_3_3", 3},
                       TableCase{"RDPK3Sp35", 3}, TableCase{"RDPK3SpFSAL35", 3},
                       TableCase{"RDPK3Sp49", 4, 8, 0, 3.6},
-                      TableCase{"RDPK3SpFSAL49", 4, 8, 0, 3.6}, TableCase{"SPH_IMAG2_16", 2}),
+                      TableCase{"RDPK3SpFSAL49", 4, 8, 0, 3.6}, TableCase{"SPH_IMAG2_16", 2},
+                      TableCase{"SPH_DAMPED2_11", 2}),
     [](const auto& info) { return std::string(info.param.name); });
 
 TEST(Integrators, Sundials311WorkaroundRestoresTheOrder) {
