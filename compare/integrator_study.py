@@ -371,8 +371,8 @@ def stability_scene(key):
     return Scene(key, scene, end, sets)
 
 
-def stability_of_tables(st, tables, key="impact"):
-    """The section-2 bisection (MLS off, 4 bisections) for the given methods only ("pc" or table
+def stability_of_tables(st, tables, key="impact", bisections=4):
+    """The section-2 bisection (MLS off, 4 bisections: +-4.4 %) for the given methods only ("pc" or table
     names), on the impact or the elliptical drop; merged into
     docs/figures/integrator_stability_tables[_ellipse].json, which compare/stability.py reads."""
     sc = stability_scene(key)
@@ -383,7 +383,7 @@ def stability_of_tables(st, tables, key="impact"):
     suffix = "" if key == "impact" else "_" + key
     path = os.path.join(common.figures_dir(), f"integrator_stability_tables{suffix}.json")
     res = json.load(open(path)) if os.path.exists(path) else {}
-    res.update(stability(st, sc, ref_out, methods, 4))
+    res.update(stability(st, sc, ref_out, methods, bisections))
     with open(path, "w") as f:
         json.dump(res, f, indent=1)
     for t in tables:
@@ -586,6 +586,8 @@ def main():
     ap.add_argument("--stability-tables", metavar="T1,T2",
                     help="only the stability bisection for these methods (pc or tables)")
     ap.add_argument("--stability-scene", choices=sorted(STABILITY_SCENES), default="impact")
+    ap.add_argument("--bisections", type=int, default=4,
+                    help="with --stability-tables: bisections after the bracket (4: +-4.4 %%, 6: +-1.1 %%)")
     ap.add_argument("--production", metavar="SPEC", nargs="+",
                     help="only case 2 at D/60 with the full model: each SPEC (TABLE:C=5, TABLE:rtol=1e-5, "
                          "cvode:rtol=1e-5) against pc at CFL 0.3 and CVODE at rtol 1e-7")
@@ -611,7 +613,7 @@ def study(a, st):
         tables_work_precision(st, a.work_precision_tables.split(","))
         return
     if a.stability_tables:
-        stability_of_tables(st, a.stability_tables.split(","), a.stability_scene)
+        stability_of_tables(st, a.stability_tables.split(","), a.stability_scene, a.bisections)
         return
     if a.headline:
         headline_1ms(st)
