@@ -235,15 +235,10 @@ void register_all() {
                      false,
                      2.5e-4});
   // The thin-sheet surface tension's cost on top of every term (issue 18): the per-interface
-  // delta, and with it the artificial stress.
+  // delta.
   cases.push_back({"paper_case2_all_terms_interface",
                    "paper_case2",
                    {"physics.surface_delta=interface"},
-                   false,
-                   2.5e-4});
-  cases.push_back({"paper_case2_all_terms_interface_art",
-                   "paper_case2",
-                   {"physics.surface_delta=interface", "physics.surface_artificial_stress=0.3"},
                    false,
                    2.5e-4});
   for (const auto& c : cases) {

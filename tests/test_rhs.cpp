@@ -136,14 +136,10 @@ TEST(Rhs, ConservesMomentumWithEveryTermOn) {
 
 TEST(Rhs, InterfaceDeltaConservesMomentum) {
   // The per-interface surface delta changes only the stress phi_i of (7): the pair forces of (8)
-  // stay antisymmetric. So does the artificial stress, a pair force (R_i + R_j) f_ij^4 grad W_ij.
+  // stay antisymmetric.
   const auto [x, y] = momentum_imbalance({"physics.surface_delta=interface"}, 2);
   EXPECT_LT(x, 1e-13);
   EXPECT_LT(y, 1e-13);
-  const auto [xa, ya] = momentum_imbalance(
-      {"physics.surface_delta=interface", "physics.surface_artificial_stress=0.3"}, 3);
-  EXPECT_LT(xa, 1e-13);
-  EXPECT_LT(ya, 1e-13);
 }
 
 // A scene's initial state and f there (one evaluation).
@@ -166,7 +162,7 @@ static FirstEvaluation first_evaluation(const Scene& s) {
 // A free flat sheet `rows` lattice rows thick and 3 mm long, half of it beside a symmetry plane.
 // The only force on the half-sheet is the other half's pull across the plane: its x-momentum
 // changes at minus the sheet's tension, 2 sigma if each face carries sigma.
-static double half_sheet_tension(int rows, const std::string& delta, double art_stress = 0) {
+static double half_sheet_tension(int rows, const std::string& delta) {
   const double d0 = 5e-5, e = rows * d0;
   const std::string text = R"([fluid]
 rho0 = 1000.0
@@ -189,9 +185,6 @@ y_max = 1.0e-3
 d0 = 5.0e-5
 [physics]
 gravity = false
-surface_artificial_stress = )" +
-                           std::to_string(art_stress) +
-                           R"(
 surface_delta = ")" + delta +
                            R"("
 [output]
@@ -214,9 +207,6 @@ TEST(Rhs, InterfaceDeltaSheetCarriesTwiceSigma) {
   EXPECT_NEAR(half_sheet_tension(6, "interface"), 1.0, 0.01);
   EXPECT_NEAR(half_sheet_tension(4, "interface"), 1.0, 0.1);
   EXPECT_LT(half_sheet_tension(6, "none"), 0.25);
-  // With the artificial stress the calibration counts its weight (1 - epsilon f^4) on each pair:
-  // the deep sheet still carries 2 sigma, and without that weight it would carry 0.90 of it.
-  EXPECT_NEAR(half_sheet_tension(10, "interface", 0.3), 1.0, 1e-3);
 }
 
 TEST(Rhs, InterfaceDeltaPullsADiscInWithItsLaplaceForce) {

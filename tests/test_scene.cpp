@@ -90,11 +90,6 @@ TEST(Scene, ImpossibleValues) {
   EXPECT_EQ(
       error_of(kBase + "[physics]\ncurvature_smoothing = 2\n"),
       "t.toml:20: physics.curvature_smoothing: not used by physics.surface_form = \"stress\"");
-  EXPECT_EQ(error_of(kBase + "[physics]\nsurface_artificial_stress = 1.5\n"),
-            "t.toml:20: physics.surface_artificial_stress: must lie in [0, 0.9], got 1.5");
-  EXPECT_EQ(
-      error_of(kBase + "[physics]\nsurface_form = \"csf\"\nsurface_artificial_stress = 0.3\n"),
-      "t.toml:21: physics.surface_artificial_stress: not used by physics.surface_form = \"csf\"");
   EXPECT_EQ(error_of(kBase + "[physics]\nnormal_threshold = 0.0\n"),
             "t.toml:20: physics.normal_threshold: must be a positive number, got 0");
 }

@@ -57,9 +57,8 @@ double flat_surface_band_integral(double h_over_d0, double normal_threshold) {
 // band (a sheet thinner than the kernel's support has a smaller colour jump on each face, spread
 // over fewer rows), so that delta integrates to C across every face. C is set on the flat lattice
 // surface so that the tension the discrete momentum equation (8) transmits across a cut normal to
-// it, the sum over pairs astride the cut of V_i V_j (phi_i + phi_j) . grad W_ij, is sigma; with
-// the artificial stress, phi_i + phi_j carries its weight (1 - epsilon f_ij^4).
-double interface_delta_constant(double h_over_d0, double normal_threshold, double art_stress) {
+// it, the sum over pairs astride the cut of V_i V_j (phi_i + phi_j) . grad W_ij, is sigma.
+double interface_delta_constant(double h_over_d0, double normal_threshold) {
   const CubicSpline k(h_over_d0);
   const std::vector<double> band = flat_surface_band(h_over_d0, normal_threshold);
   const int rows = static_cast<int>(band.size()), w = static_cast<int>(std::ceil(2 * h_over_d0));
@@ -81,8 +80,8 @@ double interface_delta_constant(double h_over_d0, double normal_threshold, doubl
     for (int rj = 0; rj < rows; ++rj)
       for (int ci = 1; ci <= w; ++ci)
         for (int cj = ci - w; cj <= 0; ++cj) {
-          const double dx = ci - cj, r = std::hypot(dx, ri - rj), f2 = k.w(r) / k.w(1.0);
-          tension -= (delta[ri] + delta[rj]) * (1 - art_stress * f2 * f2 * f2 * f2) * k.f(r) * dx;
+          const double dx = ci - cj, r = std::hypot(dx, ri - rj);
+          tension -= (delta[ri] + delta[rj]) * k.f(r) * dx;
         }
   return 1.0 / tension;
 }
@@ -95,7 +94,6 @@ struct Settings : TermSettings {
   std::string delta;        // "none" | "flat" | "interface" (docs/model.md)
   double threshold = 0.01;  // zeta h: a particle has a normal where |n| > zeta (MODEL.md: 0.01)
   int smoothing = 0;        // csf: Shepard passes over the curvature
-  double art_stress = 0.0;  // stress form: Monaghan's (2000) artificial stress epsilon
 };
 
 class SurfaceTension final : public Term {
@@ -103,14 +101,10 @@ class SurfaceTension final : public Term {
   SurfaceTension(const Settings& s, const Scene& scene, ParticleArrays& P)
       : s_(s),
         interface_(s.delta == "interface"),
-        art_(!s.csf && s.art_stress > 0),
-        stored_(s.csf || interface_ || art_),
+        stored_(s.csf || interface_),
         scale_(s.delta == "flat" ? 1.0 / flat_surface_band_integral(scene.h_over_d0, s.threshold)
                                  : 1.0),
-        delta_lattice_(interface_ ? interface_delta_constant(scene.h_over_d0, s.threshold,
-                                                             art_ ? s.art_stress : 0.0)
-                                  : 0.0),
-        w_d0_(CubicSpline(scene.h_over_d0 * scene.d0).w(scene.d0)),
+        delta_lattice_(interface_ ? interface_delta_constant(scene.h_over_d0, s.threshold) : 0.0),
         colour_(P.add_field("colour")) {
     if (!stored_) return;
     nx_ = P.add_field("normal_x");
@@ -133,7 +127,6 @@ class SurfaceTension final : public Term {
                            {&c.P.field(ny_), Parity::Even},
                            {&c.P.field(nmag_), Parity::Even}});
     if (interface_) interface_delta(c);
-    if (art_ && interface_) c.ghosts.refresh(c.P, {{&c.P.field(delta_), Parity::Even}});
     if (!s_.csf) return add_stress(c);
     curvature(c);
     for (int k = 0; k < s_.smoothing; ++k) {
@@ -144,7 +137,6 @@ class SurfaceTension final : public Term {
 
   // csf: a_i += sigma kappa_i n_i / rho_i, per particle.
   void rates(TermContext& c, double* ydot) override {
-    if (art_) return artificial_stress(c, ydot);
     if (!s_.csf) return;
     const ParticleArrays& P = c.P;
     const std::size_t nf = P.nf;
@@ -248,42 +240,6 @@ class SurfaceTension final : public Term {
     }
   }
 
-  // Monaghan's (2000) artificial stress against the tensile instability of the surface stress,
-  // which is a tension along the surface: R_i = -epsilon phi_i / rho_i^2, added to (8) between
-  // each pair with the weight f_ij^4, f_ij = W_ij / W(d0), a_i += sum_j m_j f_ij^4 (R_i + R_j) .
-  // grad_i W_ij. f grows as a pair closes below d0, so R resists the clumping of surface
-  // particles into chains along the tension, and vanishes beyond a few d0. Pairwise and
-  // antisymmetric: momentum is conserved. Needs the ghosts' normals and delta.
-  void artificial_stress(TermContext& c, double* ydot) const {
-    const ParticleArrays& P = c.P;
-    const NeighbourList& nl = c.nl;
-    const std::size_t nf = P.nf;
-    const double* nx = P.field(nx_).data();
-    const double* ny = P.field(ny_).data();
-    const double* delta = P.field(interface_ ? delta_ : nmag_).data();
-    const double k = -s_.art_stress * c.mp.sigma, inv_wd0 = 1.0 / w_d0_;
-#pragma omp parallel for schedule(static)
-    for (std::size_t i = 0; i < nf; ++i) {
-      const double ri = k * delta[i] * P.inv_rho2[i];  // R_i = ri (I - n^_i n^_i)
-      const double rxxi = ri * (1 - nx[i] * nx[i]), rxyi = -ri * nx[i] * ny[i],
-                   ryyi = ri * (1 - ny[i] * ny[i]);
-      double ax = 0, ay = 0;
-      for (std::uint32_t q = nl.first[i]; q < nl.last[i]; ++q) {
-        const std::uint32_t j = nl.j[q];
-        if (delta[j] == 0.0 && ri == 0.0) continue;
-        const double rj = k * delta[j] * P.inv_rho2[j], f2 = nl.w[q] * inv_wd0,
-                     g = P.m[j] * f2 * f2 * f2 * f2 * nl.f[q];
-        const double rxx = rxxi + rj * (1 - nx[j] * nx[j]), rxy = rxyi - rj * nx[j] * ny[j],
-                     ryy = ryyi + rj * (1 - ny[j] * ny[j]);
-        const double xij = P.x[i] - P.x[j], yij = P.y[i] - P.y[j];
-        ax += g * (rxx * xij + rxy * yij);
-        ay += g * (rxy * xij + ryy * yij);
-      }
-      ydot[2 * nf + i] += ax;
-      ydot[3 * nf + i] += ay;
-    }
-  }
-
   // The surface stress (7) phi_i = sigma delta_i (I - n^_i n^_i) from the stored normals, added to
   // S.
   void add_stress(TermContext& c) const {
@@ -356,11 +312,9 @@ class SurfaceTension final : public Term {
 
   Settings s_;
   bool interface_;        // surface_delta = "interface"
-  bool art_;              // the stress form with Monaghan's artificial stress
   bool stored_;           // the normals are stored (csf or interface) rather than used at once
   double scale_;          // multiplies |n|: 1, or 1 / (band integral) with surface_delta = "flat"
   double delta_lattice_;  // interface: C of interface_delta_constant
-  double w_d0_;           // W(d0), for the artificial stress's f_ij
   ParticleArrays::FieldId colour_, nx_ = 0, ny_ = 0, nmag_ = 0, delta_ = 0, kappa_ = 0,
                                    kappa_prev_ = 0;
 };
@@ -375,10 +329,6 @@ std::shared_ptr<const TermSettings> read(KeyReader& k) {
   if (s->smoothing < 0) k.fail("curvature_smoothing", "must be >= 0");
   if (k.has("curvature_smoothing") && !s->csf)
     k.fail("curvature_smoothing", "not used by physics.surface_form = \"stress\"");
-  // Monaghan (2000) uses 0.2-0.3; at 1 the nearest pairs would carry no tension at all.
-  s->art_stress = k.in_range("surface_artificial_stress", 0.0, 0.0, 0.9);
-  if (k.has("surface_artificial_stress") && s->csf)
-    k.fail("surface_artificial_stress", "not used by physics.surface_form = \"csf\"");
   return s;
 }
 
@@ -395,12 +345,12 @@ std::unique_ptr<Term> make(const TermSettings& t, const Scene& scene, ParticleAr
 
 }  // namespace
 
-extern const TermType kSurfaceTensionTerm{"surface_tension",
-                                          "capillary",
-                                          read,
-                                          off,
-                                          {"surface_form", "surface_delta", "normal_threshold",
-                                           "curvature_smoothing", "surface_artificial_stress"},
-                                          make};
+extern const TermType kSurfaceTensionTerm{
+    "surface_tension",
+    "capillary",
+    read,
+    off,
+    {"surface_form", "surface_delta", "normal_threshold", "curvature_smoothing"},
+    make};
 
 }  // namespace crownsph
