@@ -1,10 +1,12 @@
 // Lattice generators and wall rows (MODEL.md sections 3 and 5).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <set>
 
+#include "crownsph/diagnostics.hpp"
 #include "crownsph/layout.hpp"
 #include "crownsph/scene.hpp"
 
@@ -123,4 +125,29 @@ end_time = 1e-3
   EXPECT_EQ(drop, 158u);
   const double lowest_drop = s.drop.center[1] - 0.5 * s.drop.diameter;
   EXPECT_NEAR(lowest_drop, 10 * d0 + d0, 1e-12);  // one spacing above the top film row
+}
+
+// Flung particles (issue 18's check): a fluid particle with no other fluid particle within 2h.
+// On the tank's lattice (d0 spacing, 2h = 3 d0) there is none. One particle moved 10 d0 above
+// the block is alone; with a symmetry plane, one within h of the plane has its own image.
+TEST(Layout, IsolatedParticlesHaveNoFluidNeighbourWithinTwoH) {
+  const Scene s = load_scene_text(kTank, "tank.toml");
+  const Layout L = make_layout(s);
+  std::vector<double> x = L.fluid.x, y = L.fluid.y;
+  const std::size_t n = x.size();
+  EXPECT_EQ(count_isolated(L, x.data(), y.data(), n, 2 * L.h), 0u);
+  x[0] = 0.05, y[0] = 0.05 + 10 * L.d0;
+  EXPECT_EQ(count_isolated(L, x.data(), y.data(), n, 2 * L.h), 1u);
+  // Straight above a top-row particle k: alone at 2.1 h from it, not at 1.9 h.
+  const std::size_t k =
+      static_cast<std::size_t>(std::max_element(y.begin() + 1, y.end()) - y.begin());
+  x[0] = x[k], y[0] = y[k] + 2.1 * L.h;
+  EXPECT_EQ(count_isolated(L, x.data(), y.data(), n, 2 * L.h), 1u);
+  y[0] = y[k] + 1.9 * L.h;
+  EXPECT_EQ(count_isolated(L, x.data(), y.data(), n, 2 * L.h), 0u);
+  Layout mirrored = L;
+  mirrored.symmetry_plane = true;
+  x[0] = 0.4 * L.h, y[0] = 0.09;  // near x = 0, far above the block: its image is 0.8 h away
+  EXPECT_EQ(count_isolated(mirrored, x.data(), y.data(), n, 2 * L.h), 0u);
+  EXPECT_EQ(count_isolated(L, x.data(), y.data(), n, 2 * L.h), 1u);
 }

@@ -12,6 +12,12 @@ namespace crownsph {
 // positions are unwrapped, so the work a body force along it did).
 DiagnosticsRow diagnose(const Layout& layout, const double* y, double rho0, double gx, double gy);
 
+// Fluid particles with no other fluid particle within `reach` [m] (2h in the diagnostics): flung
+// out or torn off alone. With a symmetry plane a particle's own image counts as a neighbour;
+// images across a periodic side do not (a particle alone at a periodic side is counted).
+std::size_t count_isolated(const Layout& layout, const double* x, const double* y, std::size_t n,
+                           double reach);
+
 // The first thing wrong with the state, or nothing: a non-finite value, a density deviation
 // beyond max_dev, or a fluid particle outside the domain. Names the particle and its place.
 std::optional<std::string> find_blow_up(const Layout& layout, const double* y, double rho0,

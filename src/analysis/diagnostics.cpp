@@ -3,6 +3,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "crownsph/neighbours.hpp"
+
 namespace crownsph {
 
 DiagnosticsRow diagnose(const Layout& L, const double* y, double rho0, double gx, double gy) {
@@ -24,7 +26,27 @@ DiagnosticsRow diagnose(const Layout& L, const double* y, double rho0, double gx
   r.max_density_dev = dev;
   r.past_walls = count_past_walls(L, y, y + n, n);
   r.wall_clearance = wall_clearance(L, y, y + n, n);
+  r.isolated = count_isolated(L, y, y + n, n, 2.0 * L.h);
   return r;
+}
+
+std::size_t count_isolated(const Layout& L, const double* x, const double* y, std::size_t n,
+                           double reach) {
+  const Box& d = L.domain;
+  CellList cells;
+  cells.build(x, y, n, {d.x_min - reach, d.x_max + reach, d.y_min - reach, d.y_max + reach}, reach);
+  const double r2 = reach * reach;
+  std::size_t alone = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    bool near = L.symmetry_plane && 2.0 * std::abs(x[i]) < reach;  // its image, across x = 0
+    if (!near)
+      cells.for_each_candidate(x[i], y[i], [&](std::uint32_t j) {
+        const double dx = x[i] - x[j], dy = y[i] - y[j];
+        near = near || (j != i && dx * dx + dy * dy < r2);
+      });
+    alone += near ? 0 : 1;
+  }
+  return alone;
 }
 
 std::optional<std::string> find_blow_up(const Layout& L, const double* y, double rho0,

@@ -96,7 +96,7 @@ OutputWriter::OutputWriter(const std::string& dir, bool append) : dir_(dir) {
         "max_density_deviation [-],fluid_past_walls,wall_clearance [m],wall_time [s],"
         "crown_outer [m],crown_inner [m],crown_full_width [m],crown_half_width [m],crown_height "
         "[m],cavity_depth [m],droplets,"
-        "droplet_sizes [particles]\n");
+        "droplet_sizes [particles],isolated_particles\n");
   }
 }
 
@@ -149,7 +149,7 @@ void OutputWriter::write_diagnostics(const DiagnosticsRow& r) {
   } else {
     row << ",,,,,,,,";
   }
-  row << '\n';
+  row << ',' << r.isolated << '\n';
   csv_.append(row.str());
 }
 

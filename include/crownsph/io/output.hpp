@@ -31,7 +31,8 @@ struct DiagnosticsRow {
   std::size_t past_walls;
   double wall_clearance;  // [m] (wall_clearance in layout.hpp)
   double wall_time;
-  bool has_crown = false;  // scenes with a film: the crown metrics below are measured
+  std::size_t isolated = 0;  // fluid particles with no fluid neighbour within 2h (count_isolated)
+  bool has_crown = false;    // scenes with a film: the crown metrics below are measured
   CrownMetrics crown;
 };
 
