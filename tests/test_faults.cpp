@@ -71,7 +71,8 @@ void expect_readable(const fs::path& dir) {
       for (std::size_t k = 0; k < rows; ++k) {
         const std::size_t end = csv.find('\n', line_start);
         const std::string line = csv.substr(line_start, end - line_start);
-        EXPECT_EQ(std::count(line.begin(), line.end(), ','), 18) << "row " << k << ": " << line;
+        // 20 columns (docs/running.md): no torn row
+        EXPECT_EQ(std::count(line.begin(), line.end(), ','), 19) << "row " << k << ": " << line;
         line_start = end + 1;
       }
     }
