@@ -1,9 +1,9 @@
 #!/usr/bin/env python3
-"""Designs crownsph's SPH_IMAG2_S<s> tables: explicit, second order, s stages, with a stability
-polynomial R(z) = 1 + z + z^2/2 + sum_{k>=3} g_k z^k that keeps |R| <= 1 on the imaginary
-segment [-iY, iY] (where `crownsph spectrum` finds the impact's extreme eigenvalues:
-docs/integrators.md, "Stability predicted"), on the damped rays z = y(-eps + i), and on the real
-segment [-X, 0]. In the manner of Ketcheson & Ahmadia (2012): for fixed Y the constraints are
+"""Designs crownsph's SPH_IMAG2_<s> and SPH_DAMPED2_<s> tables: explicit, second order, s stages,
+with a stability polynomial R(z) = 1 + z + z^2/2 + sum_{k>=3} g_k z^k that keeps |R| <= 1 on the
+imaginary segment [-iY, iY] (where `crownsph spectrum` finds the impact's extreme eigenvalues:
+docs/integrators.md, "Stability predicted"; left out with --no-axis, the DAMPED tables), on the
+damped rays z = y(-eps + i), and on the real segment [-X, 0]. In the manner of Ketcheson & Ahmadia (2012): for fixed Y the constraints are
 convex in g (R is affine in g); |R| <= 1 is imposed through M = 64 projections
 Re(R e^(-i phi_m)) <= t cos(pi/M), which imply |R| <= t, at |z| > 0.5, and <= t at |z| <= 0.5
 (where R ~ e^z keeps |R| ~ 1 and the stricter bound cannot hold; the result is checked on a fine
