@@ -41,14 +41,16 @@ from crownsph_io import Run  # noqa: E402
 
 RUNS = os.path.join(common.ROOT, "runs", "integrator_study")
 ERK_TABLES = ["HEUN_EULER_2_1_2", "BOGACKI_SHAMPINE_4_2_3", "ZONNEVELD_5_3_4", "CASH_KARP_6_4_5",
-              "DORMAND_PRINCE_7_4_5", "VERNER_8_5_6", "RDPK3SpFSAL35", "RDPK3SpFSAL49", "SPH_IMAG2_16"]
+              "DORMAND_PRINCE_7_4_5", "VERNER_8_5_6", "RDPK3SpFSAL35", "RDPK3SpFSAL49", "SPH_IMAG2_16",
+              "SPH_DAMPED2_11"]
 SHORT = {"HEUN_EULER_2_1_2": "Heun-Euler 2", "BOGACKI_SHAMPINE_4_2_3": "Bogacki-Shampine 3",
          "ZONNEVELD_5_3_4": "Zonneveld 4", "CASH_KARP_6_4_5": "Cash-Karp 5",
          "DORMAND_PRINCE_7_4_5": "Dormand-Prince 5", "VERNER_8_5_6": "Verner 6",
-         "RDPK3SpFSAL35": "RDPK3SpFSAL35", "RDPK3SpFSAL49": "RDPK3SpFSAL49", "SPH_IMAG2_16": "SPH_IMAG2_16"}
+         "RDPK3SpFSAL35": "RDPK3SpFSAL35", "RDPK3SpFSAL49": "RDPK3SpFSAL49", "SPH_IMAG2_16": "SPH_IMAG2_16",
+         "SPH_DAMPED2_11": "SPH_DAMPED2_11"}
 # Tightest tolerance per table in the sweeps: below it the low-order tables need 10^5+ steps
 # (SPH_IMAG2_16's first-order estimate: 135 000 evaluations at 1e-7 on the impact).
-MIN_TOL = {"HEUN_EULER_2_1_2": 1e-6, "BOGACKI_SHAMPINE_4_2_3": 1e-8, "SPH_IMAG2_16": 1e-5}
+MIN_TOL = {"HEUN_EULER_2_1_2": 1e-6, "BOGACKI_SHAMPINE_4_2_3": 1e-8, "SPH_IMAG2_16": 1e-5, "SPH_DAMPED2_11": 1e-5}
 STABILITY_ERROR_BOUND = 1.0  # [d0] RMS position error beyond which a finished run counts as failed
 
 
