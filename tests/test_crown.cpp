@@ -106,7 +106,7 @@ TEST(Crown, AWideFilmInsideItsDomainIsOneBody) {
   EXPECT_GT(wrong.droplets, 40u);  // its 48 particles, each a droplet (with its twin)
   s.add(1e150, 1e150);
   CrownInput in = s.input(d0, 4.5 * d0, true);
-  in.x_lo = 0, in.x_hi = 3000 * d0, in.y_lo = 0, in.y_hi = 100 * d0;
+  in.domain = {0, 3000 * d0, 0, 100 * d0};
   const auto m = measure_crown(in);
   EXPECT_TRUE(m.crown);
   EXPECT_NEAR(m.half_width, 22.5 * d0, 1e-12);

@@ -47,8 +47,8 @@ Box cluster_box(const CrownInput& in, double reach) {
     hi = std::min(*b, domain ? d_hi : mid + half) + reach;
   };
   Box box{};
-  side(xs, in.x_lo, in.x_hi, box.x_min, box.x_max);
-  side(ys, in.y_lo, in.y_hi, box.y_min, box.y_max);
+  side(xs, in.domain.x_min, in.domain.x_max, box.x_min, box.x_max);
+  side(ys, in.domain.y_min, in.domain.y_max, box.y_min, box.y_max);
   return box;
 }
 

@@ -220,8 +220,7 @@ class RunInProgress {
                     scene_.domain.y_min + scene_.film.thickness,
                     layout_.symmetry_plane};
       ci.bottom = scene_.domain.y_min;
-      ci.x_lo = layout_.domain.x_min, ci.x_hi = layout_.domain.x_max;
-      ci.y_lo = layout_.domain.y_min, ci.y_hi = layout_.domain.y_max;
+      ci.domain = layout_.domain;
       row.has_crown = true;
       row.crown = measure_crown(ci);
     }

@@ -4,6 +4,8 @@
 #include <cstddef>
 #include <vector>
 
+#include "crownsph/layout.hpp"
+
 namespace crownsph {
 
 struct CrownMetrics {
@@ -34,7 +36,7 @@ struct CrownInput {
   // The domain [m]: every particle of a run that has not stopped lies inside it; the clustering
   // ignores what lies outside (a frame written as a run blows up). Without it (infinite), a box
   // of at most sqrt(64 n + 4096) link lengths a side about the median particle.
-  double x_lo = -INFINITY, x_hi = INFINITY, y_lo = -INFINITY, y_hi = INFINITY;
+  Box domain{-INFINITY, INFINITY, -INFINITY, INFINITY};
 };
 
 CrownMetrics measure_crown(const CrownInput& in);
