@@ -18,6 +18,9 @@ option(CROWNSPH_BUILD_BENCHMARKS "Build the Google Benchmark executable (bench/)
 # SSE2): 7.5 % off the right-hand side on 2 threads (docs/performance.md). The binary then runs
 # only on CPUs like the builder's, and its results differ from a portable build's
 # (-DCROWNSPH_NATIVE=OFF) in the last bits (FMA contraction).
+# MPI: `mpirun -np N crownsph run` splits one run over N processes (docs/running.md). Off: no
+# MPI anywhere, and a run is one process as before.
+option(CROWNSPH_MPI "Build with MPI (Open MPI) for runs over several processes" OFF)
 option(CROWNSPH_NATIVE "Optimise for the building machine's CPU (-march=native)" ON)
 
 find_package(SUNDIALS 6.4 REQUIRED)
@@ -26,6 +29,9 @@ find_package(spectra 1.0 REQUIRED)  # Arnoldi for `crownsph spectrum` (header-on
 find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(toml11 REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS C CXX)
+if(CROWNSPH_MPI)
+  find_package(MPI REQUIRED COMPONENTS C CXX)
+endif()
 
 add_compile_options(-Wall -Wextra)
 # Nothing reads errno after a math call; without this the compiler must keep every sqrt scalar
@@ -73,6 +79,8 @@ add_library(crownsph_lib
   src/rhs/rhs.cpp
   src/rhs/semidiscretisation.cpp
   src/parallel/thread_governor.cpp
+  src/parallel/communicator.cpp
+  src/parallel/decomposition.cpp
   src/integrators/predictor_corrector.cpp
   src/integrators/sundials.cpp
   src/integrators/arkode_erk.cpp
@@ -98,6 +106,10 @@ target_include_directories(crownsph_lib PUBLIC include ${CMAKE_BINARY_DIR}/gener
 target_link_libraries(crownsph_lib PUBLIC
   SUNDIALS::arkode SUNDIALS::cvode SUNDIALS::nvecserial
   Eigen3::Eigen Spectra::Spectra hdf5::hdf5 toml11::toml11 OpenMP::OpenMP_CXX)
+if(CROWNSPH_MPI)
+  target_link_libraries(crownsph_lib PUBLIC MPI::MPI_CXX SUNDIALS::nvecmpiplusx)
+  target_compile_definitions(crownsph_lib PUBLIC CROWNSPH_HAVE_MPI)
+endif()
 
 add_executable(crownsph src/cli/main.cpp src/cli/progress.cpp src/cli/spectrum.cpp)
 target_link_libraries(crownsph PRIVATE crownsph_lib)

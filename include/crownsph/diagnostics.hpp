@@ -2,6 +2,7 @@
 // Per-frame diagnostics and blow-up detection on a fluid state (layout of rhs.hpp).
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "crownsph/io/output.hpp"
 #include "crownsph/layout.hpp"
@@ -19,8 +20,10 @@ std::size_t count_isolated(const Layout& layout, const double* x, const double* 
                            double reach);
 
 // The first thing wrong with the state, or nothing: a non-finite value, a density deviation
-// beyond max_dev, or a fluid particle outside the domain. Names the particle and its place.
+// beyond max_dev, or a fluid particle outside the domain. Names the particle and its place: by
+// ids[i] where given (a process's share of a run names particles by their global number).
 std::optional<std::string> find_blow_up(const Layout& layout, const double* y, double rho0,
-                                        double max_dev);
+                                        double max_dev,
+                                        const std::vector<std::size_t>* ids = nullptr);
 
 }  // namespace crownsph

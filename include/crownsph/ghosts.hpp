@@ -1,17 +1,23 @@
 #pragma once
 // Ghost particles: copies of fluid and wall particles that extend the state beyond the edges of
 // the domain, so that a particle near an edge sees a whole neighbourhood. This module alone owns
-// them: the mirror images across a symmetry plane x = 0, periodic images in x and/or y, and
-// (later) an MPI halo.
+// them: the mirror images across a symmetry plane x = 0, periodic images in x and/or y, and the
+// halo of a run split over processes (MPI): copies of other processes' particles near this one's.
 //
 // A ghost is a source particle and a transform: its position is the transform of the source's,
 // and every field is the source's, with the sign a mirror gives it (Parity). The ghosts are chosen
 // with the Verlet lists (select, every particle within `reach` of an edge) and then follow their
 // sources (place, refresh) until the next rebuild, so that they, too, move continuously.
+//
+// A halo particle's source is on another process: the same refreshes bring its fields over
+// (Communicator::exchange), then the images are made of the own and the halo particles alike.
+// P's ghost slots hold the halo first, by sending process, then the images.
 #include <cstdint>
 #include <initializer_list>
 #include <utility>
 #include <vector>
+
+#include "crownsph/parallel/communicator.hpp"
 
 namespace crownsph {
 
@@ -35,25 +41,39 @@ struct GhostSpec {
   double wrap(int axis, double v) const;
 };
 
+// The box [m] of the points whose neighbourhoods a process evaluates (its particles and wall
+// probes): other processes send it their particles within the halo reach of it.
+struct Extent {
+  double x_min, x_max, y_min, y_max;
+};
+
 class Ghosts {
  public:
-  explicit Ghosts(const GhostSpec& spec);
+  explicit Ghosts(const GhostSpec& spec, const Communicator& comm = {});
   const GhostSpec& spec() const { return spec_; }
   bool any() const { return spec_.mirror_x0 || spec_.periodic_x || spec_.periodic_y; }
 
-  // Chooses the ghosts of every particle of P (fluid and walls) that lies within `reach` of an
-  // edge, appends them to P (growing its arrays when there are more than ever before), copies
-  // kind and mass, and gives them their sources' state (refresh_state).
-  void select(ParticleArrays& P, double reach);
+  // Collective over the processes. Chooses the halo, every other process's particle (or an image
+  // of it) within `halo_reach` of `own`, then the images of every particle of P (own and halo,
+  // fluid and walls) within `reach` of an edge; appends them to P (growing its arrays when there
+  // are more than ever before), copies kind and mass, and gives them their sources' state.
+  void select(ParticleArrays& P, double reach, const Extent& own = {}, double halo_reach = 0);
+  std::size_t halo_size() const { return nh_; }
   // Positions of the chosen ghosts from their sources' current positions.
   void place(ParticleArrays& P) const;
   // Copies fields from the sources to the ghosts, with the parity of each under a mirror.
+  // Collective (the halo's values come from their processes).
   using Field = std::pair<std::vector<double>*, Parity>;
   void refresh(ParticleArrays& P, std::initializer_list<Field> fields) const;
-  // The state every pass reads: positions, velocity, density, pressure, volume.
+  // The state every pass reads: positions, velocity, density, pressure, volume. Collective.
   void refresh_state(ParticleArrays& P) const;
 
  private:
+  void select_halo(ParticleArrays& P, const Extent& own, double halo_reach);
+  void exchange_halo(ParticleArrays& P, const std::vector<std::vector<double>*>& fields) const;
+  void refresh_images(ParticleArrays& P, std::initializer_list<Field> fields) const;
+  std::size_t image_base(const ParticleArrays& P) const;
+
   struct Transform {
     double shift_x, shift_y;
     bool mirror;  // x -> -x, then the shift
@@ -64,6 +84,12 @@ class Ghosts {
   std::vector<std::uint32_t> source_;
   std::vector<double> sign_, shift_x_, shift_y_;
   GhostSpec spec_;
+  // The halo: per process, the own particles it is sent and how many of its particles arrive.
+  Communicator comm_;
+  std::vector<std::vector<std::uint32_t>> halo_send_;
+  std::vector<std::size_t> halo_recv_;
+  std::size_t nh_ = 0;
+  mutable std::vector<std::vector<double>> send_buf_, recv_buf_;
 };
 
 }  // namespace crownsph

@@ -35,10 +35,15 @@ ModelParams model_params(const Scene& scene, const Layout& layout);
 
 class RightHandSide {
  public:
-  // Composes the terms that `scene` turns on (term.hpp).
-  RightHandSide(const Scene& scene, const Layout& layout);
+  // Composes the terms that `scene` turns on (term.hpp). `layout` holds this process's particles
+  // (all of them for a run on one process); with other processes in `comm`, the halo of their
+  // particles comes through the ghosts, and every evaluation is collective.
+  RightHandSide(const Scene& scene, const Layout& layout, const Communicator& comm = {});
 
   std::size_t n_fluid() const { return nf_; }
+  // The layout it was made with now holds other particles (a run re-partitioned over its
+  // processes): take them. The next evaluation rebuilds the lists.
+  void repartition();
   std::size_t state_size() const { return 5 * nf_; }
 
   // f(t, y): reads only y (not t: the model is autonomous) and writes ydot.
@@ -52,7 +57,7 @@ class RightHandSide {
   void prepare(const double* y);
 
   // The explicit step bound at the state of the last evaluation (MODEL.md section 4): the
-  // acoustic and force bounds, and each enabled term's, by its bound name.
+  // acoustic and force bounds, and each enabled term's, by its bound name, over every process.
   struct Bounds {
     double acoustic, force;
     std::vector<std::pair<std::string, double>> terms;
@@ -62,6 +67,8 @@ class RightHandSide {
   Bounds bounds(const IntegratorSpec& ig) const;
 
   const ParticleArrays& particles() const { return P_; }
+  const Ghosts& ghosts() const { return ghosts_; }
+  const Communicator& comm() const { return comm_; }
   // Neighbour pairs (self included) that the last evaluation summed over, of the fluid and
   // the wall particles.
   std::size_t pairs() const { return pairs_; }
@@ -94,9 +101,12 @@ class RightHandSide {
   void wrap_periodic(const double* y);
   bool lists_valid() const;
   void rebuild_lists(const double* y);
+  Extent own_extent() const;
 
   ModelParams mp_;
   const Layout& layout_;
+  Communicator comm_;
+  bool walls_anywhere_;  // on any process: the wall pass is collective (its ghosts' refresh)
   std::vector<MadeTerm> terms_;  // the enabled terms, in registry order
   TermNeeds needs_;              // what any of them needs
   unsigned pair_bits_ = 0;       // the pair terms they turn on

@@ -8,6 +8,7 @@
 #include "crownsph/integrators/integrator.hpp"
 #include "crownsph/io/output.hpp"
 #include "crownsph/layout.hpp"
+#include "crownsph/parallel/communicator.hpp"
 #include "crownsph/rhs.hpp"
 #include "crownsph/scene.hpp"
 
@@ -30,6 +31,13 @@ struct RunOptions {
   // busy (parallel/thread_governor.hpp); false: exactly OpenMP's count (--fixed-threads).
   bool adaptive_threads = true;
   std::function<void(const std::string&)> on_note;  // one-line notes (thread count changes)
+  // The processes the run is split over (parallel/decomposition.hpp); every one calls run()
+  // alike. Only the first writes files; all return the same status.
+  Communicator comm;
+  // Re-partition when a fluid particle is this far outside its process's slab, in units of
+  // h, or the largest share exceeds the mean by the factor `rebalance` (at step boundaries, where
+  // the integrator allows it: pc and arkode-erk).
+  double migrate_overshoot = 4.0, rebalance = 1.2;
 };
 
 struct RunResult {
@@ -43,6 +51,8 @@ struct RunResult {
   long list_rebuilds = 0;  // Verlet candidate lists rebuilt (docs/performance.md)
   std::vector<std::pair<std::string, long>> term_counters;  // the terms' own counts, by name
   int max_threads = 1, cores = 1;
+  int processes = 1;
+  long migrations = 0;                     // re-partitions of a run over processes
   std::vector<double> seconds_at_threads;  // [n]: wall seconds spent on n threads
 };
 

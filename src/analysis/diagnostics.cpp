@@ -50,11 +50,11 @@ std::size_t count_isolated(const Layout& L, const double* x, const double* y, st
 }
 
 std::optional<std::string> find_blow_up(const Layout& L, const double* y, double rho0,
-                                        double max_dev) {
+                                        double max_dev, const std::vector<std::size_t>* ids) {
   const std::size_t n = L.fluid.size();
   auto where = [&](std::size_t i) {
     std::ostringstream s;
-    s << "fluid particle " << i << " at (" << y[i] << ", " << y[n + i] << ") m";
+    s << "fluid particle " << (ids ? (*ids)[i] : i) << " at (" << y[i] << ", " << y[n + i] << ") m";
     return s.str();
   };
   for (std::size_t i = 0; i < n; ++i) {

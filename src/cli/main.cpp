@@ -18,6 +18,7 @@
 #include "crownsph/analysis/state_diff.hpp"
 #include "crownsph/error.hpp"
 #include "crownsph/io/file.hpp"
+#include "crownsph/parallel/communicator.hpp"
 #include "crownsph/simulation.hpp"
 #include "crownsph/version.hpp"
 #include "progress.hpp"
@@ -403,12 +404,16 @@ int cmd_run(const Args& a) {
   install_signal_handlers();
   cli::ProgressDisplay progress;
   RunOptions opt;
+  opt.comm = Communicator::world();
   opt.out_dir = out;
   opt.resume = !a.resume.empty();
   opt.stop_signal = &g_stop_signal;
-  opt.on_progress = [&](const Progress& p) { progress.update(p); };
+  if (opt.comm.root()) {
+    opt.on_progress = [&](const Progress& p) { progress.update(p); };
+    opt.on_note = [&](const std::string& msg) { progress.note(msg); };
+  }
   opt.adaptive_threads = !a.fixed_threads;
-  opt.on_note = [&](const std::string& msg) { progress.note(msg); };
+  opt.comm.all(true);  // every process has checked the folder before the root writes into it
   const RunResult r = sim.run(opt);
   progress.finish();
   const auto& st = r.stats;
@@ -432,6 +437,10 @@ int cmd_run(const Args& a) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  const MpiSession mpi(argc, argv);  // under mpirun: one process of a run split over several
+  // The other processes compute the same checks and results as the first: it alone speaks,
+  // except for an error only they meet.
+  if (!Communicator::world().root()) std::freopen("/dev/null", "w", stdout);
   if (argc >= 2 && (std::strcmp(argv[1], "--help") == 0 || std::strcmp(argv[1], "-h") == 0)) {
     std::fputs(kUsage, stdout);
     return 0;

@@ -8,7 +8,7 @@ namespace crownsph {
 
 // The transforms: each periodic axis gives shifts of -L, 0 and +L, and their combinations (the
 // corner images of a doubly periodic box); a symmetry plane gives the mirror of each of those.
-Ghosts::Ghosts(const GhostSpec& spec) : spec_(spec) {
+Ghosts::Ghosts(const GhostSpec& spec, const Communicator& comm) : spec_(spec), comm_(comm) {
   const double lx = spec.length_x(), ly = spec.length_y();
   for (int mirror = 0; mirror <= (spec.mirror_x0 ? 1 : 0); ++mirror)
     for (int a = -1; a <= 1; ++a)
@@ -19,8 +19,79 @@ Ghosts::Ghosts(const GhostSpec& spec) : spec_(spec) {
       }
 }
 
-void Ghosts::select(ParticleArrays& P, double reach) {
-  const std::size_t base = P.nf + P.nw;
+std::size_t Ghosts::image_base(const ParticleArrays& P) const {
+  return P.nf + P.nw + nh_;
+}
+
+// Every other process's box, and the own particles within halo_reach of it (or whose image is:
+// the image is then made on that process); then how many each sends here, and their kind and
+// mass. The state follows in refresh_state.
+void Ghosts::select_halo(ParticleArrays& P, const Extent& own, double r) {
+  const std::size_t base = P.nf + P.nw, np = static_cast<std::size_t>(comm_.size());
+  const std::vector<double> boxes = comm_.all_gather({own.x_min, own.x_max, own.y_min, own.y_max});
+  halo_send_.assign(np, {});
+  for (std::size_t q = 0; q < np; ++q) {
+    if (static_cast<int>(q) == comm_.rank()) continue;
+    const double* b = &boxes[4 * q];
+    auto inside = [&](double x, double y) {
+      return x >= b[0] - r && x <= b[1] + r && y >= b[2] - r && y <= b[3] + r;
+    };
+    for (std::size_t s = 0; s < base; ++s) {
+      bool near = inside(P.x[s], P.y[s]);
+      for (std::size_t t = 0; t < transforms_.size() && !near; ++t) {
+        const Transform& T = transforms_[t];
+        near = inside((T.mirror ? -P.x[s] : P.x[s]) + T.shift_x, P.y[s] + T.shift_y);
+      }
+      if (near) halo_send_[q].push_back(static_cast<std::uint32_t>(s));
+    }
+  }
+  std::vector<double> counts(np);
+  for (std::size_t q = 0; q < np; ++q) counts[q] = static_cast<double>(halo_send_[q].size());
+  const std::vector<double> all = comm_.all_gather(counts);  // row q: what q sends to each
+  halo_recv_.assign(np, 0);
+  nh_ = 0;
+  for (std::size_t q = 0; q < np; ++q) {
+    halo_recv_[q] = static_cast<std::size_t>(all[q * np + static_cast<std::size_t>(comm_.rank())]);
+    nh_ += halo_recv_[q];
+  }
+  P.ng = nh_;
+  if (P.size() > P.x.size()) P.resize(P.size());
+  std::vector<double> kind(P.kind.size());
+  for (std::size_t i = 0; i < base; ++i) kind[i] = static_cast<double>(P.kind[i]);
+  exchange_halo(P, {&kind, &P.m, &P.x, &P.y});  // positions: the images of the halo need them
+  for (std::size_t k = 0; k < nh_; ++k)
+    P.kind[base + k] = static_cast<Kind>(static_cast<int>(kind[base + k]));
+}
+
+// The fields of the halo particles from their processes, all fields in one message per pair.
+void Ghosts::exchange_halo(ParticleArrays& P,
+                           const std::vector<std::vector<double>*>& fields) const {
+  if (comm_.alone()) return;
+  const std::size_t np = halo_send_.size(), nfield = fields.size();
+  send_buf_.resize(np);
+  recv_buf_.resize(np);
+  for (std::size_t q = 0; q < np; ++q) {
+    auto& out = send_buf_[q];
+    out.resize(halo_send_[q].size() * nfield);
+    std::size_t k = 0;
+    for (const std::vector<double>* f : fields)
+      for (std::uint32_t s : halo_send_[q]) out[k++] = (*f)[s];
+    recv_buf_[q].resize(halo_recv_[q] * nfield);
+  }
+  comm_.exchange(send_buf_, recv_buf_);
+  std::size_t at = P.nf + P.nw;  // the halo's slots: by sending process
+  for (std::size_t q = 0; q < np; ++q) {
+    const std::size_t n = halo_recv_[q];
+    std::size_t k = 0;
+    for (std::vector<double>* f : fields)
+      for (std::size_t i = 0; i < n; ++i) (*f)[at + i] = recv_buf_[q][k++];
+    at += n;
+  }
+}
+
+void Ghosts::select(ParticleArrays& P, double reach, const Extent& own, double halo_reach) {
+  if (!comm_.alone()) select_halo(P, own, halo_reach);
+  const std::size_t base = image_base(P);
   source_.clear();
   sign_.clear();
   shift_x_.clear();
@@ -45,9 +116,9 @@ void Ghosts::select(ParticleArrays& P, double reach) {
       }
     }
   }
-  P.ng = source_.size();
+  P.ng = nh_ + source_.size();
   if (P.size() > P.x.size()) P.resize(P.size());
-  for (std::size_t g = 0; g < P.ng; ++g) {
+  for (std::size_t g = 0; g < source_.size(); ++g) {
     P.kind[base + g] = P.kind[source_[g]];
     P.m[base + g] = P.m[source_[g]];
   }
@@ -55,7 +126,7 @@ void Ghosts::select(ParticleArrays& P, double reach) {
 }
 
 void Ghosts::place(ParticleArrays& P) const {
-  const std::size_t base = P.nf + P.nw;
+  const std::size_t base = image_base(P);
   for (std::size_t g = 0; g < source_.size(); ++g) {
     const std::size_t s = source_[g];
     P.x[base + g] = sign_[g] * P.x[s] + shift_x_[g];
@@ -64,7 +135,17 @@ void Ghosts::place(ParticleArrays& P) const {
 }
 
 void Ghosts::refresh(ParticleArrays& P, std::initializer_list<Field> fields) const {
-  const std::size_t base = P.nf + P.nw;
+  if (!comm_.alone()) {
+    // The halo first: the images of its particles copy from it.
+    std::vector<std::vector<double>*> f;
+    for (const auto& [field, parity] : fields) f.push_back(field);
+    exchange_halo(P, f);
+  }
+  refresh_images(P, fields);
+}
+
+void Ghosts::refresh_images(ParticleArrays& P, std::initializer_list<Field> fields) const {
+  const std::size_t base = image_base(P);
   for (const auto& [field, parity] : fields) {
     double* f = field->data();
     const std::size_t n = source_.size();
@@ -76,13 +157,14 @@ void Ghosts::refresh(ParticleArrays& P, std::initializer_list<Field> fields) con
 }
 
 void Ghosts::refresh_state(ParticleArrays& P) const {
+  exchange_halo(P, {&P.x, &P.y, &P.u, &P.v, &P.rho, &P.p, &P.vol});
   if (source_.empty()) return;
   place(P);
-  refresh(P, {{&P.u, Parity::Odd},
-              {&P.v, Parity::Even},
-              {&P.rho, Parity::Even},
-              {&P.p, Parity::Even},
-              {&P.vol, Parity::Even}});
+  refresh_images(P, {{&P.u, Parity::Odd},
+                     {&P.v, Parity::Even},
+                     {&P.rho, Parity::Even},
+                     {&P.p, Parity::Even},
+                     {&P.vol, Parity::Even}});
 }
 
 double GhostSpec::wrap(int axis, double v) const {

@@ -50,14 +50,14 @@ bool erk_table_needs_fresh_evaluation(const std::string& name) {
 ArkodeErk::ArkodeErk(OdeProblem problem, const double* y0, double t0, const ErkOptions& options)
     : pb_(std::move(problem)),
       opt_(options),
-      y_(pb_.size, ctx_),
-      atol_(pb_.size, ctx_),
+      y_(std::make_unique<sun::Vector>(pb_.size, ctx_, pb_.comm)),
+      atol_(std::make_unique<sun::Vector>(pb_.size, ctx_, pb_.comm)),
       t_(t0),
       t_last_step_(t0) {
   const ErkTable spec = erk_table(opt_.table);
   table_ = make_butcher_table(spec);
-  std::copy(y0, y0 + pb_.size, y_.data());
-  mem_ = ERKStepCreate(rhs_tramp, t0, y_.get(), ctx_.get());
+  std::copy(y0, y0 + pb_.size, y_->data());
+  mem_ = ERKStepCreate(rhs_tramp, t0, y_->get(), ctx_.get());
   if (!mem_) throw SystemError("ERKStepCreate failed");
   check(ERKStepSetUserData(mem_, this), "ERKStepSetUserData");
   check(ERKStepSetTable(mem_, table_.get()), "ERKStepSetTable");
@@ -65,9 +65,7 @@ ArkodeErk::ArkodeErk(OdeProblem problem, const double* y0, double t0, const ErkO
   if (opt_.dt_fixed > 0) {
     check(ERKStepSetFixedStep(mem_, opt_.dt_fixed), "ERKStepSetFixedStep");
   } else {
-    for (std::size_t k = 0; k < pb_.size; ++k)
-      atol_.data()[k] = opt_.rtol * opt_.atol_scale * pb_.scale[k];
-    check(ERKStepSVtolerances(mem_, opt_.rtol, atol_.get()), "ERKStepSVtolerances");
+    set_tolerances();
     check(ERKStepSetAdaptivityMethod(mem_, controller_id(opt_.controller), 1, 0, nullptr),
           "ERKStepSetAdaptivityMethod");
     if (opt_.stability_limit) {
@@ -75,7 +73,7 @@ ArkodeErk::ArkodeErk(OdeProblem problem, const double* y0, double t0, const ErkO
       check(ERKStepSetCFLFraction(mem_, kCflFraction), "ERKStepSetCFLFraction");
       // ARKODE does not call the stability function for the first step: give it the bound.
       std::vector<double> f0(pb_.size);
-      pb_.rhs(t0, y_.data(), f0.data());
+      pb_.rhs(t0, y_->data(), f0.data());
       ++stats_.rhs_evals;
       check(ERKStepSetInitStep(mem_, pb_.stable_dt()), "ERKStepSetInitStep");
     }
@@ -122,7 +120,7 @@ void ArkodeErk::record_step(double t_new) {
   if (pb_.step_log) {
     double err = -1;
     if (opt_.dt_fixed <= 0) {
-      sun::Vector e(pb_.size, ctx_), w(pb_.size, ctx_);
+      sun::Vector e(pb_.size, ctx_, pb_.comm), w(pb_.size, ctx_, pb_.comm);
       check(ERKStepGetEstLocalErrors(mem_, e.get()), "ERKStepGetEstLocalErrors");
       check(ERKStepGetErrWeights(mem_, w.get()), "ERKStepGetErrWeights");
       err = N_VWrmsNorm(e.get(), w.get());
@@ -145,7 +143,7 @@ int ArkodeErk::post_step(double t, N_Vector y) {
       // The step was taken, but ERKStepEvolve will return without copying it out: keep its
       // state and time, so that a final frame (interruption, blow-up) shows the step reached.
       const double* src = N_VGetArrayPointer(y);
-      if (src != y_.data()) std::copy(src, src + pb_.size, y_.data());
+      if (src != y_->data()) std::copy(src, src + pb_.size, y_->data());
       t_ = t;
       throw;
     }
@@ -153,9 +151,27 @@ int ArkodeErk::post_step(double t, N_Vector y) {
   });
 }
 
+void ArkodeErk::set_tolerances() {
+  for (std::size_t k = 0; k < pb_.size; ++k)
+    atol_->data()[k] = opt_.rtol * opt_.atol_scale * pb_.scale[k];
+  check(ERKStepSVtolerances(mem_, opt_.rtol, atol_->get()), "ERKStepSVtolerances");
+}
+
+// ERKStepResize keeps the step size and the controller's history; the tolerance vector must be
+// given again (ARKODE's documentation), and the stop time is set by every advance_to.
+void ArkodeErk::resize(const double* y, std::size_t n, const std::vector<double>& scale) {
+  pb_.size = n;
+  pb_.scale = scale;
+  y_ = std::make_unique<sun::Vector>(n, ctx_, pb_.comm);
+  atol_ = std::make_unique<sun::Vector>(n, ctx_, pb_.comm);
+  std::copy(y, y + n, y_->data());
+  check(ERKStepResize(mem_, y_->get(), 1.0, t_, nullptr, nullptr), "ERKStepResize");
+  if (opt_.dt_fixed <= 0) set_tolerances();
+}
+
 void ArkodeErk::restart(const double* y) {
-  std::copy(y, y + pb_.size, y_.data());
-  check(ERKStepReset(mem_, t_, y_.get()), "ERKStepReset");
+  std::copy(y, y + pb_.size, y_->data());
+  check(ERKStepReset(mem_, t_, y_->get()), "ERKStepReset");
 }
 
 void ArkodeErk::advance_to(double t_stop) {
@@ -163,15 +179,15 @@ void ArkodeErk::advance_to(double t_stop) {
   check(ERKStepSetStopTime(mem_, t_stop), "ERKStepSetStopTime");
   while (t_ < t_stop) {
     double t_reached = t_;
-    const int flag = ERKStepEvolve(mem_, t_stop, y_.get(), &t_reached,
+    const int flag = ERKStepEvolve(mem_, t_stop, y_->get(), &t_reached,
                                    opt_.reset_mode ? ARK_ONE_STEP : ARK_NORMAL);
     parked_.rethrow();  // a blow-up found by a hook, or an exception of f
     check(flag, "ERKStepEvolve");
     t_ = t_reached;
     if (opt_.reset_mode) {
       if (!fresh_evaluation_) record_step(t_);
-      if (pb_.after_step && pb_.after_step(t_, y_.data(), stats_.steps)) {
-        check(ERKStepReset(mem_, t_, y_.get()), "ERKStepReset");
+      if (pb_.after_step && pb_.after_step(t_, y_->data(), stats_.steps)) {
+        check(ERKStepReset(mem_, t_, y_->get()), "ERKStepReset");
         check(ERKStepSetStopTime(mem_, t_stop), "ERKStepSetStopTime");  // 6.4.1: Reset clears it
       }
     }

@@ -17,7 +17,11 @@ int rhs_tramp(double t, N_Vector y, N_Vector yd, void* self) {
 }  // namespace
 
 CvodeAdams::CvodeAdams(OdeProblem problem, const double* y0, double t0, const CvodeOptions& options)
-    : pb_(std::move(problem)), opt_(options), y_(pb_.size, ctx_), atol_(pb_.size, ctx_), t_(t0) {
+    : pb_(std::move(problem)),
+      opt_(options),
+      y_(pb_.size, ctx_, pb_.comm),
+      atol_(pb_.size, ctx_, pb_.comm),
+      t_(t0) {
   std::copy(y0, y0 + pb_.size, y_.data());
   mem_ = CVodeCreate(CV_ADAMS, ctx_.get());
   if (!mem_) throw SystemError("CVodeCreate failed");

@@ -16,6 +16,14 @@ PredictorCorrector::PredictorCorrector(OdeProblem problem, const double* y0, dou
       yh_(pb_.size),
       f_(pb_.size) {}
 
+void PredictorCorrector::resize(const double* y, std::size_t n, const std::vector<double>& scale) {
+  pb_.size = n;
+  pb_.scale = scale;
+  y_.assign(y, y + n);
+  yh_.resize(n);
+  f_.resize(n);
+}
+
 void PredictorCorrector::advance_to(double t_stop) {
   const std::size_t n = pb_.size;
   while (t_ < t_stop) {

@@ -68,16 +68,17 @@ void pack_initial_state(const FluidSet& f, double* y) {
   std::copy(f.rho.begin(), f.rho.end(), y + 4 * n);
 }
 
-RightHandSide::RightHandSide(const Scene& scene, const Layout& layout)
+RightHandSide::RightHandSide(const Scene& scene, const Layout& layout, const Communicator& comm)
     : mp_(model_params(scene, layout)),
       layout_(layout),
+      comm_(comm),
+      walls_anywhere_(comm.max(layout.walls.size() > 0 ? 1 : 0) > 0),
       kernel_(layout.h),
       nf_(layout.fluid.size()),
-      ghosts_(layout.ghosts),
+      ghosts_(layout.ghosts, comm),
       skin_(kSkinOverH * layout.h) {
-  const auto& W = layout.walls;
   P_.nf = nf_;
-  P_.nw = W.size();
+  P_.nw = layout.walls.size();
   terms_ = make_terms(scene, P_);  // their arrays join P's
   for (const MadeTerm& t : terms_) {
     const TermNeeds n = t.term->needs();
@@ -92,10 +93,21 @@ RightHandSide::RightHandSide(const Scene& scene, const Layout& layout)
   }
   if (needs_.stress) pair_bits_ |= kPairStress;
   fused_ = can_fuse();
-  // Ghosts get room when they are first chosen (Ghosts::select), and more only when more are
-  // needed than ever before.
+  repartition();
+}
+
+// The layout's particles into P: fluid slots (their state comes with each y), then the fixed
+// walls. Ghosts get room when they are first chosen (Ghosts::select), and more only when more
+// are needed than ever before.
+void RightHandSide::repartition() {
+  const auto& W = layout_.walls;
+  nf_ = layout_.fluid.size();
+  P_.nf = nf_;
+  P_.nw = W.size();
+  P_.ng = 0;
   P_.resize(nf_ + P_.nw);
-  std::fill(P_.m.begin(), P_.m.begin() + nf_, layout.fluid.mass);
+  std::fill(P_.m.begin(), P_.m.begin() + nf_, layout_.fluid.mass);
+  std::fill(P_.kind.begin(), P_.kind.begin() + nf_, Kind::Fluid);
   for (std::size_t k = 0; k < P_.nw; ++k) {
     P_.x[nf_ + k] = W.x[k];
     P_.y[nf_ + k] = W.y[k];
@@ -111,8 +123,10 @@ RightHandSide::RightHandSide(const Scene& scene, const Layout& layout)
     if (W.kind[k] == Kind::WallI) probe_x_[k] = W.probe_x[k], probe_y_[k] = W.probe_y[k];
   x_built_.assign(nf_, 0.0);
   y_built_.assign(nf_, 0.0);
+  // Periodic wraps start from none: the first rebuild (next) finds each particle's own.
   shift_x_.assign(nf_, 0.0);
   shift_y_.assign(nf_, 0.0);
+  built_ = false;
 }
 
 void RightHandSide::load(const double* y) {
@@ -150,9 +164,10 @@ void RightHandSide::wrap_periodic(const double* y) {
 }
 
 // The lists still hold every pair within 2h if no fluid particle has moved more than skin / 2
-// since they were built (walls are fixed; images move with their sources). NaN: rebuild.
+// since they were built (walls are fixed; images and halo move with their sources). NaN:
+// rebuild. Every process rebuilds when one must: the halo is chosen anew.
 bool RightHandSide::lists_valid() const {
-  if (!built_ || outside_built_ > 0) return false;
+  if (!comm_.all(built_ && outside_built_ == 0)) return false;
   const double limit = 0.25 * skin_ * skin_;
   double worst = 0.0;
 #pragma omp parallel for schedule(static) reduction(max : worst)
@@ -160,14 +175,30 @@ bool RightHandSide::lists_valid() const {
     const double dx = P_.x[i] - x_built_[i], dy = P_.y[i] - y_built_[i], d2 = dx * dx + dy * dy;
     worst = std::max(worst, d2 == d2 ? d2 : std::numeric_limits<double>::infinity());
   }
-  return worst <= limit;
+  return comm_.all(worst <= limit);
 }
 
-// Ghosts within reach + skin / 2 of an edge: a superset that stays valid as long as the lists.
+// The box of the points this process evaluates neighbourhoods of: its fluid, walls and probes
+// (empty, min > max, when it holds none).
+Extent RightHandSide::own_extent() const {
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  Extent e{inf, -inf, inf, -inf};
+  auto add = [&e](double x, double y) {
+    e = {std::min(e.x_min, x), std::max(e.x_max, x), std::min(e.y_min, y), std::max(e.y_max, y)};
+  };
+  for (std::size_t i = 0; i < P_.targets(); ++i) add(P_.x[i], P_.y[i]);
+  for (std::size_t k = 0; k < P_.nw; ++k)
+    if (probe_x_[k] == probe_x_[k]) add(probe_x_[k], probe_y_[k]);
+  return e;
+}
+
+// Images within reach + skin / 2 of an edge: a superset that stays valid as long as the lists.
+// The halo within reach + skin of this process's box: both it and they may move skin / 2.
 void RightHandSide::rebuild_lists(const double* y) {
   const double reach = kernel_.support() + skin_;
   wrap_periodic(y);
-  ghosts_.select(P_, kernel_.support() + 0.5 * skin_);
+  ghosts_.select(P_, kernel_.support() + 0.5 * skin_, comm_.alone() ? Extent{} : own_extent(),
+                 reach);
   cells_.build(P_.x.data(), P_.y.data(), P_.size(), layout_.search_box, reach, kCellSplit);
   // The walls' lists serve the Shepard interpolation of the fluid (11), and for a term that
   // needs them (the viscous stress: the walls' velocity gradients) every neighbour.
@@ -203,7 +234,7 @@ void RightHandSide::prepare(const double* y, bool fluid_lists) {
       probe_candidates_.filter(kernel_, probe_x_.data(), probe_y_.data(), P_.x.data(), P_.y.data(),
                                probe_nl_);
   }
-  if (P_.nw > 0) {
+  if (walls_anywhere_) {
     PassTimer t(stats_, kPassWalls);
     update_walls(P_, layout_.walls, nl_, probe_nl_, mp_);
     ghosts_.refresh_state(P_);  // wall ghosts take the new wall values
@@ -300,6 +331,12 @@ RightHandSide::Bounds RightHandSide::bounds(const IntegratorSpec& ig) const {
   for (const MadeTerm& t : terms_)
     if (*t.type->bound_name != '\0')
       b.terms.emplace_back(t.type->bound_name, t.term->step_bound(mp_, ig));
+  if (comm_.alone()) return b;
+  std::vector<double> all{b.acoustic, b.force};  // the smallest over the processes
+  for (const auto& [name, dt] : b.terms) all.push_back(dt);
+  comm_.min(all);
+  b.acoustic = all[0], b.force = all[1];
+  for (std::size_t k = 0; k < b.terms.size(); ++k) b.terms[k].second = all[2 + k];
   return b;
 }
 

@@ -5,6 +5,7 @@ namespace crownsph {
 OdeProblem semidiscretisation(const Scene& s, const Layout& L, RightHandSide& f) {
   OdeProblem pb;
   pb.size = f.state_size();
+  pb.comm = f.comm();
   pb.rhs = [&f](double t, const double* y, double* yd) { f.evaluate(t, y, yd); };
   const IntegratorSpec ig = s.integrator;
   pb.cfl = ig.cfl;

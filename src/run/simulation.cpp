@@ -8,12 +8,15 @@
 #include <fstream>
 #include <iomanip>
 #include <limits>
+#include <memory>
+#include <optional>
 #include <sstream>
 
 #include "crownsph/diagnostics.hpp"
 #include "crownsph/error.hpp"
 #include "crownsph/io/file.hpp"
 #include "crownsph/io/output.hpp"
+#include "crownsph/parallel/decomposition.hpp"
 #include "crownsph/parallel/thread_governor.hpp"
 #include "crownsph/semidiscretisation.hpp"
 #include "crownsph/version.hpp"
@@ -106,20 +109,100 @@ StartPoint load_resume_point(const std::string& dir, const Layout& layout, std::
   return {f.time, f.step, f.dt};
 }
 
+// Where a run starts: afresh, or (resume) from the last complete frame of its folder, which the
+// root reads and every process receives. A resume killed before any frame past t = 0 simply
+// starts again.
+StartPoint start_point(const RunOptions& opt, const Layout& layout, std::vector<double>& y) {
+  const Communicator& comm = opt.comm;
+  StartPoint start;
+  std::string failed;
+  if (comm.root() && opt.resume && fs::exists(opt.out_dir + "/particles.h5")) {
+    try {
+      start = load_resume_point(opt.out_dir, layout, y);
+    } catch (const SystemError& e) {
+      failed = e.what();
+    }
+  }
+  failed = comm.first_message(failed);
+  if (!failed.empty()) throw SystemError(failed);
+  std::vector<double> s{start.t, static_cast<double>(start.steps), start.dt};
+  comm.broadcast(s);
+  start = {s[0], static_cast<long>(s[1]), s[2]};
+  if (!(start.t > 0)) return {};
+  comm.broadcast(y);
+  return start;
+}
+
 }  // namespace
 
 namespace {
+
+// This process's share of a run split over processes (parallel/decomposition.hpp): its
+// particles as a layout, the right-hand side over them, and the way to the global state. On one
+// process it is the whole run: the Simulation's layout and right-hand side.
+class Share {
+ public:
+  Share(const Scene& scene, const Layout& global, RightHandSide& whole, const Communicator& comm,
+        const double* y_global)
+      : comm_(comm), global_(global), whole_(whole) {
+    if (comm.alone()) return;
+    partition(y_global);
+    rhs_ = std::make_unique<RightHandSide>(scene, local_, comm);
+  }
+  const Communicator& comm() const { return comm_; }
+  const Layout& layout() const { return rhs_ ? local_ : global_; }
+  RightHandSide& rhs() { return rhs_ ? *rhs_ : whole_; }
+  // Global numbers of the own fluid particles (null on one process: they are the indices).
+  const std::vector<std::size_t>* ids() const { return rhs_ ? &dec_.fluid : nullptr; }
+  std::vector<double> part(const double* y_global) const {
+    if (!rhs_) return {y_global, y_global + 5 * global_.fluid.size()};
+    return local_part(y_global, dec_);
+  }
+  // The global state from every process's part y: on the root (null elsewhere). Collective.
+  const double* global(const double* y) {
+    if (!rhs_) return y;
+    gathered_ = gather_state(y, dec_, comm_);
+    return comm_.root() ? gathered_.data() : nullptr;
+  }
+  // Whether a fluid particle lies more than `limit` [m] outside its slab. Collective.
+  bool migration_due(const double* y, double limit) const {
+    return rhs_ && comm_.max(slab_overshoot(y, dec_, global_.ghosts, comm_)) > limit;
+  }
+  // New slabs of equal counts for the state y (the parts of every process): returns this
+  // process's new part. Collective; every process sees the whole state once.
+  std::vector<double> migrate(const double* y) {
+    std::vector<double> g = gather_state(y, dec_, comm_);
+    comm_.broadcast(g);
+    partition(g.data());
+    rhs_->repartition();
+    return local_part(g.data(), dec_);
+  }
+
+ private:
+  void partition(const double* y_global) {
+    dec_ = decompose(global_, y_global, comm_);
+    local_ = local_layout(global_, dec_, y_global);  // in place: rhs_ keeps referring to it
+  }
+  Communicator comm_;
+  const Layout& global_;
+  RightHandSide& whole_;
+  Decomposition dec_;
+  Layout local_;
+  std::unique_ptr<RightHandSide> rhs_;
+  std::vector<double> gathered_;
+};
 
 // One run in progress: what its step hooks and frames need. Simulation::run wires it to an
 // integrator; each hook below is one concern of what happens after an accepted step.
 class RunInProgress {
  public:
-  RunInProgress(const Scene& scene, const Layout& layout, RightHandSide& rhs, const RunOptions& opt,
-                RunResult& result, OutputWriter& out, double t_start,
+  // `out`: null on every process but the root, which alone writes.
+  RunInProgress(const Scene& scene, const Layout& layout, Share& share, const RunOptions& opt,
+                RunResult& result, OutputWriter* out, double t_start,
                 const std::function<Frame(const double*, double, long, double)>& make_frame)
       : scene_(scene),
         layout_(layout),
-        rhs_(rhs),
+        share_(share),
         opt_(opt),
         result_(result),
         out_(out),
@@ -140,31 +223,44 @@ class RunInProgress {
 
   // Accepted steps, one row each, into steps.csv; appended at each frame (a checked write).
   void log_step(double t, double dt, double err, bool limited, long rejected) {
+    if (!out_) return;  // every process takes the same steps: the root logs them
     std::ostringstream r;
     r << std::setprecision(12) << t << ',' << dt << ',' << err << ',' << limited << ',' << rejected
       << '\n';
     steps_ += r.str();
   }
   void open_step_log(bool resume) {
+    if (!out_) return;
     step_log_ = AppendFile(opt_.out_dir + "/steps.csv", !resume);
     if (!resume)
       step_log_.append(
           "t [s],dt [s],error_estimate [-],stability_limited [0/1],rejected_before [-]\n");
   }
 
-  // A frame and its diagnostics row.
+  // A frame and its diagnostics row, of this process's part y of the state. Collective: a
+  // write that fails on the root stops every process.
   void frame(const double* y, double t, long step, double dt) {
-    flush_step_log();
-    out_.write_frame(make_frame_(y, t, step, dt));
-    out_.write_diagnostics(diagnostics(y, t, step, dt));
+    const double* g = share_.global(y);
+    std::string failed;
+    if (out_) {
+      try {
+        flush_step_log();
+        out_->write_frame(make_frame_(g, t, step, dt));
+        out_->write_diagnostics(diagnostics(g, t, step, dt));
+      } catch (const SystemError& e) {
+        failed = e.what();
+      }
+    }
+    failed = share_.comm().first_message(failed);
+    if (!failed.empty()) throw SystemError(failed);
   }
   // The state an integrator reached when the run stopped early, if finite enough to write.
   void last_frame(const Integrator& in) {
     const double* y = in.state();
-    const std::size_t nf = layout_.fluid.size();
+    const std::size_t nf = share_.layout().fluid.size();
     bool finite = true;
     for (std::size_t k = 0; k < 2 * nf && finite; ++k) finite = std::isfinite(y[k]);
-    if (finite) frame(y, in.time(), in.stats().steps, in.stats().last_dt);
+    if (share_.comm().all(finite)) frame(y, in.time(), in.stats().steps, in.stats().last_dt);
   }
   void flush_step_log() {
     if (steps_.empty()) return;
@@ -179,10 +275,12 @@ class RunInProgress {
                      std::to_string(scene_.limits.max_steps) + " steps taken");
   }
   void check_blow_up(double t, const double* y, long step) const {
-    if (auto bad =
-            find_blow_up(layout_, y, scene_.fluid.rho0, scene_.limits.max_density_deviation)) {
+    const auto bad = find_blow_up(share_.layout(), y, scene_.fluid.rho0,
+                                  scene_.limits.max_density_deviation, share_.ids());
+    const std::string first = share_.comm().first_message(bad ? *bad : std::string());
+    if (!first.empty()) {
       std::ostringstream s;
-      s << "unstable at t = " << std::setprecision(6) << t << " s, step " << step << ": " << *bad;
+      s << "unstable at t = " << std::setprecision(6) << t << " s, step " << step << ": " << first;
       throw RunError(s.str());
     }
   }
@@ -190,7 +288,7 @@ class RunInProgress {
   // the schedule).
   bool reinitialise_density(double* y, long step) {
     if (mls_every_ <= 0 || step % mls_every_ != 0) return false;
-    rhs_.reinitialise_density(y);
+    share_.rhs().reinitialise_density(y);
     ++result_.mls_applications;
     return true;
   }
@@ -198,9 +296,10 @@ class RunInProgress {
     if (opt_.on_progress)
       opt_.on_progress({t, scene_.output.end_time, step, omp_get_wtime() - t_start_});
   }
+  // Every process stops at the same step, whichever of them the signal reached.
   void check_signal() const {
-    if (opt_.stop_signal && opt_.stop_signal->load() != 0)
-      throw Interrupted{opt_.stop_signal->load()};
+    const int s = share_.comm().max(opt_.stop_signal ? opt_.stop_signal->load() : 0);
+    if (s != 0) throw Interrupted{s};
   }
   DiagnosticsRow diagnostics(const double* y, double t, long step, double dt) const {
     const bool g_on = scene_.physics.gravity;
@@ -228,11 +327,11 @@ class RunInProgress {
   }
 
   const Scene& scene_;
-  const Layout& layout_;
-  RightHandSide& rhs_;
+  const Layout& layout_;  // of the whole run: diagnostics see the global state
+  Share& share_;
   const RunOptions& opt_;
   RunResult& result_;
-  OutputWriter& out_;
+  OutputWriter* out_;
   double t_start_;
   const std::function<Frame(const double*, double, long, double)>& make_frame_;
   int mls_every_;
@@ -290,33 +389,32 @@ RunResult Simulation::run(const RunOptions& opt) {
   result.status = "running";
   result.max_threads = threads.max_threads();
   result.cores = threads.cores();
+  const Communicator& comm = opt.comm;
+  result.processes = comm.size();
   std::vector<double> y0(5 * layout_.fluid.size());
-  StartPoint start;
-  // A resume continues from the last complete frame; one killed before any frame past t = 0
-  // simply starts again.
-  if (opt.resume && fs::exists(opt.out_dir + "/particles.h5"))
-    start = load_resume_point(opt.out_dir, layout_, y0);
+  const StartPoint start = start_point(opt, layout_, y0);
   const bool resume = start.t > 0;
-  if (resume) {
-    result.resumed_from = start.t;
-  } else {
-    start = {};
-    pack_initial_state(layout_.fluid, y0.data());
-    write_file_atomically(opt.out_dir + "/scene.toml", scene_.source);
+  if (resume) result.resumed_from = start.t;
+  if (!resume) pack_initial_state(layout_.fluid, y0.data());
+  std::optional<OutputWriter> out;  // the root writes every file
+  if (comm.root()) {
+    if (!resume) write_file_atomically(opt.out_dir + "/scene.toml", scene_.source);
+    write_summary(opt.out_dir, scene_, layout_, result);
+    out.emplace(opt.out_dir, resume);
+    open_output(*out);
   }
-  write_summary(opt.out_dir, scene_, layout_, result);
-  OutputWriter out(opt.out_dir, resume);
-  open_output(out);
   const std::function<Frame(const double*, double, long, double)> frame_of =
       [this](const double* y, double t, long step, double dt) {
         return make_frame(y, t, step, dt);
       };
-  RunInProgress run(scene_, layout_, *rhs_, opt, result, out, t_start, frame_of);
+  Share share(scene_, layout_, *rhs_, comm, y0.data());
+  RightHandSide& f = share.rhs();
+  RunInProgress run(scene_, layout_, share, opt, result, out ? &*out : nullptr, t_start, frame_of);
 
-  OdeProblem pb = semidiscretisation(scene_, layout_, *rhs_);
-  pb.rhs = [this, &threads](double t, const double* y, double* yd) {
+  OdeProblem pb = semidiscretisation(scene_, share.layout(), f);
+  pb.rhs = [&f, &threads](double t, const double* y, double* yd) {
     threads.update();  // the cores other processes leave free (thread_governor.hpp)
-    rhs_->evaluate(t, y, yd);
+    f.evaluate(t, y, yd);
   };
   if (scene_.integrator.step_log) {
     run.open_step_log(resume);
@@ -326,21 +424,28 @@ RunResult Simulation::run(const RunOptions& opt) {
   }
   pb.after_step = [&run](double t, double* y, long step) { return run.after_step(t, y, step); };
 
-  auto integrator = make_integrator(scene_, pb, y0.data(), start);
+  std::vector<double> y = share.part(y0.data());
+  auto integrator = make_integrator(scene_, pb, y.data(), start);
   const double mls_interval = scene_.physics.mls ? scene_.physics.mls_interval : 0.0;
   try {
-    if (!resume) run.frame(y0.data(), 0.0, 0, 0.0);
-    std::vector<double> y;
+    if (!resume) run.frame(y.data(), 0.0, 0, 0.0);
     for (const Stop& stop : stop_schedule(scene_.output.times, mls_interval, start.t)) {
       integrator->advance_to(stop.t);
       if (stop.output)  // before the MLS of the same time (docs/model.md)
         run.frame(integrator->state(), integrator->time(), integrator->stats().steps,
                   integrator->stats().last_dt);
       if (stop.mls) {  // MLS (10) at a fixed time, and every method starts afresh
-        y.assign(integrator->state(), integrator->state() + pb.size);
-        rhs_->reinitialise_density(y.data());
+        y.assign(integrator->state(), integrator->state() + y.size());
+        f.reinitialise_density(y.data());
         integrator->restart(y.data());
         ++result.mls_applications;
+      }
+      // Over processes: new slabs once a particle has drifted far from its own.
+      if (integrator->resizable() &&
+          share.migration_due(integrator->state(), opt.migrate_overshoot * layout_.h)) {
+        y = share.migrate(integrator->state());
+        integrator->resize(y.data(), y.size(), semidiscretisation(scene_, share.layout(), f).scale);
+        ++result.migrations;
       }
     }
     result.status = "finished";
@@ -369,12 +474,17 @@ RunResult Simulation::run(const RunOptions& opt) {
   }
   result.stats = integrator->stats();
   result.wall_seconds = omp_get_wtime() - t_start;
-  result.list_rebuilds = rhs_->rebuilds();
+  result.list_rebuilds = f.rebuilds();
   result.seconds_at_threads = threads.seconds_at();
-  const auto& ps = rhs_->stats();
+  const auto& ps = f.stats();
   for (std::size_t p = 0; p < ps.seconds.size(); ++p)
     if (p != kPassMls) result.rhs_seconds += ps.seconds[p];
-  result.term_counters = rhs_->term_counters();
+  result.term_counters = f.term_counters();
+  std::vector<long> counts;  // over every process
+  for (const auto& [name, n] : result.term_counters) counts.push_back(n);
+  comm.sum(counts);
+  for (std::size_t k = 0; k < counts.size(); ++k) result.term_counters[k].second = counts[k];
+  if (!comm.root()) return result;
   try {
     run.flush_step_log();
     write_summary(opt.out_dir, scene_, layout_, result);
@@ -447,6 +557,7 @@ void write_summary(const std::string& dir, const Scene& s, const Layout& L, cons
     << num(s.drop.center[0]) << ", " << num(s.drop.center[1]) << "]"
     << "},\n  \"integrator\": " << json_str(s.integrator.method)
     << ",\n  \"threads\": " << r.max_threads << ",\n  \"cores\": " << r.cores
+    << ",\n  \"processes\": " << r.processes << ",\n  \"migrations\": " << r.migrations
     << ",\n  \"seconds_on_threads\": {";
   for (std::size_t n = 1; n < r.seconds_at_threads.size(); ++n)
     j << (n > 1 ? ", " : "") << '"' << n << "\": " << num(r.seconds_at_threads[n]);

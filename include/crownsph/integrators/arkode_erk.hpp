@@ -1,5 +1,6 @@
 #pragma once
 // ARKODE's explicit Runge-Kutta stepper (ERKStep) with any table of erk_tables.hpp.
+#include <memory>
 #include <string>
 
 #include "crownsph/integrators/erk_tables.hpp"
@@ -34,8 +35,10 @@ class ArkodeErk final : public Integrator {
   std::string name() const override { return "arkode-erk"; }
   void advance_to(double t_stop) override;
   double time() const override { return t_; }
-  const double* state() const override { return y_.data(); }
+  const double* state() const override { return y_->data(); }
   void restart(const double* y) override;
+  bool resizable() const override { return true; }
+  void resize(const double* y, std::size_t n, const std::vector<double>& scale) override;
 
   // Callbacks (public for the C trampolines).
   int rhs(double t, N_Vector y, N_Vector ydot);
@@ -44,10 +47,11 @@ class ArkodeErk final : public Integrator {
 
  private:
   void record_step(double t_new);
+  void set_tolerances();
   OdeProblem pb_;
   ErkOptions opt_;
   sun::Context ctx_;
-  sun::Vector y_, atol_;
+  std::unique_ptr<sun::Vector> y_, atol_;
   ButcherTable table_;
   void* mem_ = nullptr;
   double t_, t_last_step_;

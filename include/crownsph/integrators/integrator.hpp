@@ -7,10 +7,13 @@
 #include <string>
 #include <vector>
 
+#include "crownsph/parallel/communicator.hpp"
+
 namespace crownsph {
 
 struct OdeProblem {
-  std::size_t size = 0;
+  std::size_t size = 0;  // of this process's part of y
+  Communicator comm;     // the processes that hold the other parts (rhs and stable_dt: collective)
   // y' = f(t, y).
   std::function<void(double t, const double* y, double* ydot)> rhs;
   // The explicit stability bound on the step at the state of the last rhs evaluation [s].
@@ -63,6 +66,12 @@ class Integrator {
   // Replaces the state at the current time by `y` (the MLS re-initialisation at a fixed time)
   // and starts afresh from it: no history of the old state is used (ERKStepReset, CVodeReInit).
   virtual void restart(const double* y) = 0;
+  // Continues at the current time from `y`, a state of another size (n values, `scale` their
+  // typical sizes), keeping the step size and the error history: a run re-partitioned over its
+  // processes. Only where resizable() (not CVODE: it cannot resize its Nordsieck history).
+  virtual bool resizable() const { return false; }
+  virtual void resize(const double* /*y*/, std::size_t /*n*/,
+                      const std::vector<double>& /*scale*/) {}
   const IntegratorStats& stats() const { return stats_; }
   // Continue the step count of a resumed run (the integrator's own start is set at construction).
   void continue_count(long steps) { stats_.steps = steps; }

@@ -18,6 +18,8 @@ class PredictorCorrector final : public Integrator {
   double time() const override { return t_; }
   const double* state() const override { return y_.data(); }
   void restart(const double* y) override { std::copy(y, y + pb_.size, y_.begin()); }
+  bool resizable() const override { return true; }
+  void resize(const double* y, std::size_t n, const std::vector<double>& scale) override;
 
  private:
   OdeProblem pb_;

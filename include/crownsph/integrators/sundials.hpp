@@ -7,6 +7,8 @@
 #include <exception>
 #include <string>
 
+#include "crownsph/parallel/communicator.hpp"
+
 namespace crownsph::sun {
 
 class Context {
@@ -25,11 +27,14 @@ class Context {
 // (docs/performance.md), and serial sums make ARKODE's and CVODE's error norms, and so their
 // step sizes, independent of the thread count, which the run changes with the machine's load
 // (parallel/thread_governor.hpp). Layout (rhs.hpp): five blocks of nf doubles, x | y | u | v | rho.
+// Over several processes it is an MPIPlusX vector over this process's serial part (n its
+// length): ARKODE's and CVODE's norms and dot products then reduce over all of them.
 class Vector {
  public:
-  Vector(std::size_t n, const Context& ctx);
+  Vector(std::size_t n, const Context& ctx, const Communicator& comm = {});
   ~Vector() {
     if (v_) N_VDestroy(v_);
+    if (local_) N_VDestroy(local_);
   }
   Vector(const Vector&) = delete;
   Vector& operator=(const Vector&) = delete;
@@ -39,6 +44,7 @@ class Vector {
 
  private:
   N_Vector v_ = nullptr;
+  N_Vector local_ = nullptr;  // the serial part of an MPIPlusX vector (it does not own it)
   std::size_t n_;
 };
 
