@@ -8,7 +8,11 @@
 
 namespace crownsph {
 
-StateDiff diff_frames(const Frame& a, const Frame& b, double d0, double U, double rho0) {
+StateDiff diff_frames(const Frame& a, const Frame& b, double d0, double U, double rho0,
+                      double period_x, double period_y) {
+  auto nearest = [](double d, double period) {
+    return period > 0 ? d - period * std::round(d / period) : d;
+  };
   if (a.size() != b.size() || a.id != b.id || a.kind != b.kind)
     throw SystemError("the two frames do not hold the same particles (" + std::to_string(a.size()) +
                       " vs " + std::to_string(b.size()) + ")");
@@ -19,7 +23,8 @@ StateDiff diff_frames(const Frame& a, const Frame& b, double d0, double U, doubl
   for (std::size_t i = 0; i < a.size(); ++i) {
     if (a.kind[i] != 0) continue;
     ++d.fluid;
-    const double ep = std::hypot(a.x[i] - b.x[i], a.y[i] - b.y[i]) / d0;
+    const double ep =
+        std::hypot(nearest(a.x[i] - b.x[i], period_x), nearest(a.y[i] - b.y[i], period_y)) / d0;
     const double ev = std::hypot(a.u[i] - b.u[i], a.v[i] - b.v[i]) / U;
     const double er = std::abs(a.rho[i] - b.rho[i]) / rho0;
     sp += ep * ep;
@@ -49,6 +54,12 @@ std::size_t frame_near(const std::string& dir, double t) {
     if (g < gap) gap = g, best = k;
   }
   return best;
+}
+
+double run_attribute(const std::string& dir, const std::string& name, double fallback) {
+  const std::string path = std::filesystem::is_directory(dir) ? dir + "/particles.h5" : dir;
+  h5::Handle f = h5::open_file(path, false);
+  return H5Aexists(f.get(), name.c_str()) > 0 ? h5::read_attr_double(f.get(), name) : fallback;
 }
 
 double run_attribute(const std::string& dir, const std::string& name) {

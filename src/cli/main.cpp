@@ -189,9 +189,10 @@ int cmd_diff(int argc, char** argv) {
   if (runs.size() != 2) throw std::invalid_argument("diff needs two run folders");
   const Frame a = read_frame(runs[0], frame_near(runs[0], t));
   const Frame b = read_frame(runs[1], frame_near(runs[1], t < 0 ? a.time : t));
-  const StateDiff d =
-      diff_frames(a, b, run_attribute(runs[0], "d0 [m]"), run_attribute(runs[0], "U [m/s]"),
-                  run_attribute(runs[0], "rho0 [kg/m^3]"));
+  const StateDiff d = diff_frames(
+      a, b, run_attribute(runs[0], "d0 [m]"), run_attribute(runs[0], "U [m/s]"),
+      run_attribute(runs[0], "rho0 [kg/m^3]"), run_attribute(runs[0], "period_x [m]", 0),
+      run_attribute(runs[0], "period_y [m]", 0));
   std::printf("frames     t = %.9g s and %.9g s, %zu fluid particles\n", d.time_a, d.time_b,
               d.fluid);
   std::printf("%-10s %14s %14s\n", "field", "RMS", "max");

@@ -374,6 +374,9 @@ void Simulation::open_output(OutputWriter& out) const {
   out.attribute("d0 [m]", layout_.d0);
   out.attribute("h [m]", layout_.h);
   out.attribute("symmetry_plane", layout_.symmetry_plane ? 1.0 : 0.0);
+  const GhostSpec& g = layout_.ghosts;  // 0: not periodic
+  out.attribute("period_x [m]", g.periodic_x ? g.length_x() : 0.0);
+  out.attribute("period_y [m]", g.periodic_y ? g.length_y() : 0.0);
   out.attribute("rho0 [kg/m^3]", scene_.fluid.rho0);
   out.attribute("c [m/s]", scene_.fluid.c);
   out.attribute("U [m/s]", scene_.derived.U > 0 ? scene_.derived.U : 1.0);
@@ -429,7 +432,8 @@ RunResult Simulation::run(const RunOptions& opt) {
   const double mls_interval = scene_.physics.mls ? scene_.physics.mls_interval : 0.0;
   try {
     if (!resume) run.frame(y.data(), 0.0, 0, 0.0);
-    for (const Stop& stop : stop_schedule(scene_.output.times, mls_interval, start.t)) {
+    const std::vector<Stop> stops = stop_schedule(scene_.output.times, mls_interval, start.t);
+    for (const Stop& stop : stops) {
       integrator->advance_to(stop.t);
       if (stop.output)  // before the MLS of the same time (docs/model.md)
         run.frame(integrator->state(), integrator->time(), integrator->stats().steps,
@@ -440,8 +444,8 @@ RunResult Simulation::run(const RunOptions& opt) {
         integrator->restart(y.data());
         ++result.mls_applications;
       }
-      // Over processes: new slabs once a particle has drifted far from its own.
-      if (integrator->resizable() &&
+      // Over processes: new slabs at a frame once a particle has drifted far from its own.
+      if (stop.output && &stop != &stops.back() && integrator->resizable() &&
           share.migration_due(integrator->state(), opt.migrate_overshoot * layout_.h)) {
         y = share.migrate(integrator->state());
         integrator->resize(y.data(), y.size(), semidiscretisation(scene_, share.layout(), f).scale);

@@ -1,0 +1,17 @@
+#!/usr/bin/env bash
+# `mpirun -np 2 crownsph run SCENE` gives the answer of `crownsph run SCENE`: the same steps,
+# and a final state equal to round-off (crownsph diff: RMS position difference below 1e-9 d0;
+# measured 5e-12 d0 at 7 ms, docs/running.md). Usage: mpi_cli.sh CROWNSPH MPIEXEC SCENE
+set -euo pipefail
+crownsph=$1 mpiexec=$2 scene=$3
+dir=$(mktemp -d)
+trap 'rm -rf "$dir"' EXIT
+sets=(--set output.end_time=1e-3 --set output.interval=2.5e-4)
+"$crownsph" run "$scene" --out "$dir/one" "${sets[@]}" > "$dir/one.log"
+"$mpiexec" --oversubscribe -np 2 "$crownsph" run "$scene" --out "$dir/two" "${sets[@]}" \
+  > "$dir/two.log"
+grep -q '"processes": 2' "$dir/two/summary.json" || { echo "not a 2-process run"; exit 1; }
+steps() { grep -o '"steps": [0-9]*' "$1/summary.json"; }
+[ "$(steps "$dir/one")" = "$(steps "$dir/two")" ] || { echo "steps differ"; exit 1; }
+"$crownsph" diff "$dir/one" "$dir/two" | tee "$dir/diff.txt"
+awk '$1 == "position" { bad = !($2 < 1e-9) } END { exit bad }' "$dir/diff.txt"

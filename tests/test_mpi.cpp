@@ -1,0 +1,212 @@
+// A run split over processes (MPI) against the same run on one process. Run by ctest under
+// `mpirun -np 2` and `-np 3` (tests/CMakeLists.txt); every process runs every test, and the
+// reference runs on one process happen on the root alone.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "crownsph/io/output.hpp"
+#include "crownsph/parallel/communicator.hpp"
+#include "crownsph/parallel/decomposition.hpp"
+#include "crownsph/simulation.hpp"
+
+namespace fs = std::filesystem;
+using namespace crownsph;
+
+namespace {
+
+const Communicator& world() {
+  static const Communicator c = Communicator::world();
+  return c;
+}
+
+std::string scene_path(const std::string& name) {
+  return std::string(CROWNSPH_SOURCE_DIR) + "/cases/" + name + ".toml";
+}
+
+// A folder every process names alike (the root's pid), fresh.
+std::string shared_dir(const std::string& tag) {
+  std::vector<double> pid{static_cast<double>(::getpid())};
+  world().broadcast(pid);
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  const std::string d =
+      (fs::temp_directory_path() /
+       ("crownsph_mpi_" + std::string(info->name()) + "_" + tag + "_" +
+        std::to_string(static_cast<long>(pid[0])) + "_np" + std::to_string(world().size())))
+          .string();
+  if (world().root()) {
+    fs::remove_all(d);
+    fs::create_directories(d);
+  }
+  world().all(true);  // it exists before anyone writes
+  return d;
+}
+
+RunResult run(const Scene& s, const std::string& dir, const Communicator& comm, bool resume = false,
+              double migrate_overshoot = 4.0) {
+  Simulation sim(s);
+  RunOptions opt;
+  opt.out_dir = dir;
+  opt.comm = comm;
+  opt.resume = resume;
+  opt.migrate_overshoot = migrate_overshoot;
+  return sim.run(opt);
+}
+
+Frame last_frame(const std::string& dir) {
+  const std::string h5 = dir + "/particles.h5";
+  return read_frame(h5, count_frames(h5) - 1);
+}
+
+// The largest difference of the fluid state between two frames, relative to the state's
+// scales: d0 for positions, U for velocities, rho0 for densities.
+double worst_difference(const Frame& a, const Frame& b, const Scene& s) {
+  const double d0 = s.d0, U = s.derived.U > 0 ? s.derived.U : 1.0, rho0 = s.fluid.rho0;
+  double worst = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    if (a.kind[i] != 0) continue;
+    worst = std::max({worst, std::abs(a.x[i] - b.x[i]) / d0, std::abs(a.y[i] - b.y[i]) / d0,
+                      std::abs(a.u[i] - b.u[i]) / U, std::abs(a.v[i] - b.v[i]) / U,
+                      std::abs(a.rho[i] - b.rho[i]) / rho0});
+  }
+  return worst;
+}
+
+// The worst difference (printed: docs/running.md quotes it) is below `bound`.
+void expect_close(const Frame& a, const Frame& b, const Scene& s, double bound,
+                  const std::string& what) {
+  const double d = worst_difference(a, b, s);
+  std::printf("[ measured ] %s on %d processes: worst difference %.3g of the scales (bound %.0e)\n",
+              what.c_str(), world().size(), d, bound);
+  EXPECT_LT(d, bound) << what;
+}
+
+// The coarse case 2 (2 298 fluid particles, walls, symmetry plane, every term of the paper).
+Scene coarse_case2(std::vector<std::string> sets) {
+  return load_scene(scene_path("paper_case2_coarse"), sets);
+}
+
+}  // namespace
+
+TEST(Mpi, RunsOnSeveralProcesses) {
+  // Without this the tests below would compare one process with itself.
+  EXPECT_GE(world().size(), 2);
+}
+
+// The parts of the processes gather back into the whole state, each particle once.
+TEST(Mpi, PartsGatherBackIntoTheWholeState) {
+  Simulation sim(coarse_case2({}));
+  const Layout& L = sim.layout();
+  const std::size_t nf = L.fluid.size();
+  std::vector<double> y(5 * nf);
+  pack_initial_state(L.fluid, y.data());
+  const Decomposition d = decompose(L, y.data(), world());
+  EXPECT_EQ(world().sum(static_cast<long>(d.fluid.size())), static_cast<long>(nf));
+  EXPECT_EQ(world().sum(static_cast<long>(d.walls.size())), static_cast<long>(L.walls.size()));
+  // Slabs of equal counts, up to one lattice column (the film is 10 rows deep and the drop 20
+  // across: a column holds at most ~30 particles).
+  EXPECT_LT(d.imbalance(), 1.0 + 3.0 * 30 * world().size() / static_cast<double>(nf));
+  const Layout local = local_layout(L, d, y.data());
+  for (std::size_t k = 0; k < local.walls.size(); ++k)  // I-particles go with their foot
+    ASSERT_GE(local.walls.foot[k], 0);
+  const std::vector<double> part = local_part(y.data(), d);
+  const std::vector<double> whole = gather_state(part.data(), d, world());
+  if (world().root()) {
+    EXPECT_EQ(whole, y);
+  }
+}
+
+// pc at a fixed step, 100 steps of case 2 (the impact: the drop spreads through the film). The
+// sums over a particle's neighbours run in another order on several processes (their lists hold
+// the halo after the own particles), so the answer is the same to round-off, not to the bit:
+// 1e-12 of the state's scales bounds a few hundred ulps after 100 steps (measured: ~2e-14).
+TEST(Mpi, PcAtAFixedStepGivesTheOneProcessAnswer) {
+  const Scene s =
+      coarse_case2({"integrator.dt=5e-7", "output.end_time=5e-5", "output.interval=2.5e-5"});
+  const std::string many = shared_dir("many"), one = shared_dir("one");
+  const RunResult r = run(s, many, world());
+  EXPECT_EQ(r.status, "finished");
+  EXPECT_EQ(r.stats.steps, 100);
+  if (!world().root()) return;
+  ASSERT_EQ(run(s, one, Communicator()).status, "finished");
+  expect_close(last_frame(one), last_frame(many), s, 1e-12, "pc, 100 fixed steps");
+}
+
+// ARKODE adaptive (Dormand-Prince at rtol 1e-4): its norms reduce over the processes
+// (MPIPlusX), and it takes the same steps with the same error-test outcomes.
+TEST(Mpi, ArkodeTakesTheSameStepsAsOnOneProcess) {
+  const Scene s = coarse_case2(
+      {"integrator.method=arkode-erk", "output.end_time=2e-4", "output.interval=1e-4"});
+  const std::string many = shared_dir("many"), one = shared_dir("one");
+  const RunResult r = run(s, many, world());
+  ASSERT_EQ(r.status, "finished");
+  std::vector<double> counts{static_cast<double>(r.stats.steps),
+                             static_cast<double>(r.stats.error_test_failures)};
+  if (!world().root()) return;
+  const RunResult r1 = run(s, one, Communicator());
+  EXPECT_EQ(r.stats.steps, r1.stats.steps);
+  EXPECT_EQ(r.stats.error_test_failures, r1.stats.error_test_failures);
+  EXPECT_EQ(r.stats.rhs_evals, r1.stats.rhs_evals);
+  // Same steps: the states differ by round-off only (bounded as for pc above).
+  expect_close(last_frame(one), last_frame(many), s, 1e-11, "arkode-erk adaptive");
+}
+
+// Re-partitioning at every output stop (the overshoot test always due) moves particles between
+// processes, resizes the integrator, and changes nothing but round-off.
+TEST(Mpi, MigrationBetweenProcessesKeepsTheAnswer) {
+  for (const std::string method : {"pc", "arkode-erk"}) {
+    const Scene s = coarse_case2(
+        {"integrator.method=" + method, "output.end_time=4e-4", "output.interval=1e-4"});
+    const std::string many = shared_dir("many_" + method), one = shared_dir("one_" + method);
+    const RunResult r = run(s, many, world(), false, -1.0);
+    ASSERT_EQ(r.status, "finished") << method;
+    EXPECT_EQ(r.migrations, 3) << method;  // one at each output stop but the last
+    if (!world().root()) continue;
+    const RunResult r1 = run(s, one, Communicator());
+    EXPECT_EQ(r.stats.steps, r1.stats.steps) << method;
+    expect_close(last_frame(one), last_frame(many), s, 1e-11, "migrating " + method);
+  }
+}
+
+// A run of one process interrupted (here: stopped at half time) and resumed on all of them,
+// and the other way round, ends where the uninterrupted run on one process does.
+TEST(Mpi, ResumesWithAnotherNumberOfProcesses) {
+  const auto scene = [](const std::string& end) {
+    return coarse_case2({"output.end_time=" + end, "output.interval=1e-4"});
+  };
+  const Scene half = scene("2e-4"), whole = scene("4e-4");
+  const std::string a = shared_dir("one_then_many"), b = shared_dir("many_then_one"),
+                    ref = shared_dir("reference");
+  if (world().root()) {
+    EXPECT_EQ(run(half, a, Communicator()).status, "finished");
+  }
+  world().all(true);
+  RunResult r = run(whole, a, world(), true);
+  ASSERT_EQ(r.status, "finished");
+  EXPECT_NEAR(r.resumed_from, 2e-4, 1e-12);
+  ASSERT_EQ(run(half, b, world()).status, "finished");
+  if (!world().root()) return;
+  r = run(whole, b, Communicator(), true);
+  ASSERT_EQ(r.status, "finished");
+  ASSERT_EQ(run(whole, ref, Communicator()).status, "finished");
+  const Frame f = last_frame(ref);
+  EXPECT_NEAR(f.time, 4e-4, 1e-12);
+  expect_close(f, last_frame(a), whole, 1e-11, "resumed from 1 process");
+  expect_close(f, last_frame(b), whole, 1e-11, "resumed on 1 process");
+}
+
+int main(int argc, char** argv) {
+  const MpiSession mpi(argc, argv);
+  ::testing::InitGoogleTest(&argc, argv);
+  // Only the root reports; a failure on any process still fails the job (its exit status).
+  if (!world().root()) {
+    auto& listeners = ::testing::UnitTest::GetInstance()->listeners();
+    delete listeners.Release(listeners.default_result_printer());
+  }
+  return RUN_ALL_TESTS();
+}
