@@ -11,6 +11,7 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
   python3-numpy python3-matplotlib python3-h5py
   python3-distributed python3-pytest
+  openmpi-bin libopenmpi-dev
 )
 if [ "${1:-}" = "--full" ]; then
   PACKAGES+=(clang libclang-rt-14-dev libomp-dev)

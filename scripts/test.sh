@@ -24,7 +24,9 @@ suite() {
   (cd "$1" && OMP_NUM_THREADS=1 ctest -j 2 --output-on-failure) | tee -a "$log"
 }
 
-./scripts/build.sh -DCROWNSPH_WERROR=ON
+# With MPI (CROWNSPH_MPI): the suite then runs the MPI tests too (mpirun -np 2 and 3); the
+# sanitizer build below is built without it, so both builds are tested.
+./scripts/build.sh -DCROWNSPH_WERROR=ON -DCROWNSPH_MPI=ON
 suite build
 # The sweep engine of compare/ (Dask): once, against the release binary in build/.
 /usr/bin/python3 -m pytest -q -p no:cacheprovider tests/python | tee -a "$log"

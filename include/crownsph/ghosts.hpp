@@ -59,6 +59,8 @@ class Ghosts {
   // are more than ever before), copies kind and mass, and gives them their sources' state.
   void select(ParticleArrays& P, double reach, const Extent& own = {}, double halo_reach = 0);
   std::size_t halo_size() const { return nh_; }
+  // The mean halo over the selections so far (docs/performance.md).
+  double mean_halo() const { return selections_ ? halo_total_ / selections_ : 0.0; }
   // Positions of the chosen ghosts from their sources' current positions.
   void place(ParticleArrays& P) const;
   // Copies fields from the sources to the ghosts, with the parity of each under a mirror.
@@ -89,6 +91,7 @@ class Ghosts {
   std::vector<std::vector<std::uint32_t>> halo_send_;
   std::vector<std::size_t> halo_recv_;
   std::size_t nh_ = 0;
+  double halo_total_ = 0, selections_ = 0;
   mutable std::vector<std::vector<double>> send_buf_, recv_buf_;
 };
 

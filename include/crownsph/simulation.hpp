@@ -51,8 +51,14 @@ struct RunResult {
   long list_rebuilds = 0;  // Verlet candidate lists rebuilt (docs/performance.md)
   std::vector<std::pair<std::string, long>> term_counters;  // the terms' own counts, by name
   int max_threads = 1, cores = 1;
+  // Over processes (docs/performance.md, "Over processes"); zero on one.
   int processes = 1;
-  long migrations = 0;                     // re-partitions of a run over processes
+  long migrations = 0;                     // re-partitions
+  double halo_fraction = 0;                // halo particles over fluid particles (mean)
+  double bytes_per_evaluation = 0;         // point-to-point, summed over the processes
+  double exchanges_per_evaluation = 0;     // messages, summed over the processes
+  double collectives_per_evaluation = 0;   // reductions, broadcasts, gathers, per process
+  double gather_seconds = 0;               // gathering the state for frames
   std::vector<double> seconds_at_threads;  // [n]: wall seconds spent on n threads
 };
 

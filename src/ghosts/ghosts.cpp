@@ -54,6 +54,8 @@ void Ghosts::select_halo(ParticleArrays& P, const Extent& own, double r) {
     halo_recv_[q] = static_cast<std::size_t>(all[q * np + static_cast<std::size_t>(comm_.rank())]);
     nh_ += halo_recv_[q];
   }
+  halo_total_ += static_cast<double>(nh_);
+  ++selections_;
   P.ng = nh_;
   if (P.size() > P.x.size()) P.resize(P.size());
   std::vector<double> kind(P.kind.size());

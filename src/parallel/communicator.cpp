@@ -15,8 +15,10 @@ namespace crownsph {
 namespace {
 
 MPI_Comm world_comm = MPI_COMM_WORLD;  // its address is what N_VMake_MPIPlusX takes
+Communicator::Traffic sent;            // only the main thread calls MPI (MPI_THREAD_FUNNELED)
 
 void check(int rc, const char* call) {
+  if (call[4] != 'I' && call[4] != 'W') ++sent.collectives;  // not MPI_Isend, _Irecv, _Waitall
   if (rc != MPI_SUCCESS)
     throw SystemError(std::string(call) + " failed (MPI error " + std::to_string(rc) + ")");
 }
@@ -115,6 +117,12 @@ void Communicator::sum(std::vector<long>& v) const {
                       world_comm),
         "MPI_Allreduce");
 }
+void Communicator::sum(std::vector<double>& v) const {
+  if (alone() || v.empty()) return;
+  check(MPI_Allreduce(MPI_IN_PLACE, v.data(), static_cast<int>(v.size()), MPI_DOUBLE, MPI_SUM,
+                      world_comm),
+        "MPI_Allreduce");
+}
 
 std::string Communicator::first_message(const std::string& message) const {
   if (alone()) return message;
@@ -179,6 +187,8 @@ void Communicator::exchange(const std::vector<std::vector<double>>& send,
     const auto& s = send[static_cast<std::size_t>(q)];
     if (q == rank_ || s.empty()) continue;
     req.emplace_back();
+    ++sent.exchanges;
+    sent.bytes += 8.0 * static_cast<double>(s.size());
     check(
         MPI_Isend(s.data(), static_cast<int>(s.size()), MPI_DOUBLE, q, 0, world_comm, &req.back()),
         "MPI_Isend");
@@ -188,6 +198,10 @@ void Communicator::exchange(const std::vector<std::vector<double>>& send,
 
 void* Communicator::handle() const {
   return mpi_ ? &world_comm : nullptr;
+}
+
+Communicator::Traffic Communicator::traffic() {
+  return sent;
 }
 
 MpiSession::MpiSession(int& argc, char**& argv) {
@@ -226,6 +240,7 @@ bool Communicator::all(bool v) const {
 }
 void Communicator::min(std::vector<double>&) const {}
 void Communicator::sum(std::vector<long>&) const {}
+void Communicator::sum(std::vector<double>&) const {}
 std::vector<double> Communicator::all_gather(const std::vector<double>& v) const {
   return v;
 }
@@ -241,6 +256,9 @@ void Communicator::exchange(const std::vector<std::vector<double>>&,
                             std::vector<std::vector<double>>&) const {}
 std::string Communicator::first_message(const std::string& message) const {
   return message;
+}
+Communicator::Traffic Communicator::traffic() {
+  return {};
 }
 void* Communicator::handle() const {
   return nullptr;

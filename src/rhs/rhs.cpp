@@ -167,15 +167,16 @@ void RightHandSide::wrap_periodic(const double* y) {
 // since they were built (walls are fixed; images and halo move with their sources). NaN:
 // rebuild. Every process rebuilds when one must: the halo is chosen anew.
 bool RightHandSide::lists_valid() const {
-  if (!comm_.all(built_ && outside_built_ == 0)) return false;
   const double limit = 0.25 * skin_ * skin_;
-  double worst = 0.0;
+  double worst = built_ && outside_built_ == 0 ? 0.0 : std::numeric_limits<double>::infinity();
+  if (worst == 0.0) {
 #pragma omp parallel for schedule(static) reduction(max : worst)
-  for (std::size_t i = 0; i < nf_; ++i) {
-    const double dx = P_.x[i] - x_built_[i], dy = P_.y[i] - y_built_[i], d2 = dx * dx + dy * dy;
-    worst = std::max(worst, d2 == d2 ? d2 : std::numeric_limits<double>::infinity());
+    for (std::size_t i = 0; i < nf_; ++i) {
+      const double dx = P_.x[i] - x_built_[i], dy = P_.y[i] - y_built_[i], d2 = dx * dx + dy * dy;
+      worst = std::max(worst, d2 == d2 ? d2 : std::numeric_limits<double>::infinity());
+    }
   }
-  return comm_.all(worst <= limit);
+  return comm_.all(worst <= limit);  // one reduction per evaluation over the processes
 }
 
 // The box of the points this process evaluates neighbourhoods of: its fluid, walls and probes

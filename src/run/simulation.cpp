@@ -150,6 +150,7 @@ class Share {
     rhs_ = std::make_unique<RightHandSide>(scene, local_, comm);
   }
   const Communicator& comm() const { return comm_; }
+  std::size_t global_fluid() const { return global_.fluid.size(); }
   const Layout& layout() const { return rhs_ ? local_ : global_; }
   RightHandSide& rhs() { return rhs_ ? *rhs_ : whole_; }
   // Global numbers of the own fluid particles (null on one process: they are the indices).
@@ -161,9 +162,12 @@ class Share {
   // The global state from every process's part y: on the root (null elsewhere). Collective.
   const double* global(const double* y) {
     if (!rhs_) return y;
+    const double t0 = omp_get_wtime();
     gathered_ = gather_state(y, dec_, comm_);
+    gather_seconds_ += omp_get_wtime() - t0;
     return comm_.root() ? gathered_.data() : nullptr;
   }
+  double gather_seconds() const { return gather_seconds_; }
   // Whether a fluid particle lies more than `limit` [m] outside its slab. Collective.
   bool migration_due(const double* y, double limit) const {
     return rhs_ && comm_.max(slab_overshoot(y, dec_, global_.ghosts, comm_)) > limit;
@@ -190,7 +194,23 @@ class Share {
   Layout local_;
   std::unique_ptr<RightHandSide> rhs_;
   std::vector<double> gathered_;
+  double gather_seconds_ = 0;
 };
+
+// What a run over processes sent (docs/performance.md, "Over processes"), per evaluation of f.
+void record_traffic(RunResult& r, const Communicator::Traffic& t0, Share& share,
+                    const Communicator& comm) {
+  const Communicator::Traffic t = Communicator::traffic();
+  const double evals = std::max(1.0, static_cast<double>(share.rhs().evaluations()));
+  std::vector<double> sums{share.rhs().ghosts().mean_halo(), t.bytes - t0.bytes,
+                           static_cast<double>(t.exchanges - t0.exchanges)};
+  comm.sum(sums);
+  r.halo_fraction = sums[0] / static_cast<double>(share.global_fluid());
+  r.bytes_per_evaluation = sums[1] / evals;
+  r.exchanges_per_evaluation = sums[2] / evals;
+  r.collectives_per_evaluation = static_cast<double>(t.collectives - t0.collectives) / evals;
+  r.gather_seconds = share.gather_seconds();
+}
 
 // One run in progress: what its step hooks and frames need. Simulation::run wires it to an
 // integrator; each hook below is one concern of what happens after an accepted step.
@@ -394,6 +414,7 @@ RunResult Simulation::run(const RunOptions& opt) {
   result.cores = threads.cores();
   const Communicator& comm = opt.comm;
   result.processes = comm.size();
+  const Communicator::Traffic traffic0 = Communicator::traffic();
   std::vector<double> y0(5 * layout_.fluid.size());
   const StartPoint start = start_point(opt, layout_, y0);
   const bool resume = start.t > 0;
@@ -484,6 +505,7 @@ RunResult Simulation::run(const RunOptions& opt) {
   for (std::size_t p = 0; p < ps.seconds.size(); ++p)
     if (p != kPassMls) result.rhs_seconds += ps.seconds[p];
   result.term_counters = f.term_counters();
+  if (!comm.alone()) record_traffic(result, traffic0, share, comm);
   std::vector<long> counts;  // over every process
   for (const auto& [name, n] : result.term_counters) counts.push_back(n);
   comm.sum(counts);
@@ -562,7 +584,11 @@ void write_summary(const std::string& dir, const Scene& s, const Layout& L, cons
     << "},\n  \"integrator\": " << json_str(s.integrator.method)
     << ",\n  \"threads\": " << r.max_threads << ",\n  \"cores\": " << r.cores
     << ",\n  \"processes\": " << r.processes << ",\n  \"migrations\": " << r.migrations
-    << ",\n  \"seconds_on_threads\": {";
+    << ",\n  \"halo_fraction\": " << num(r.halo_fraction)
+    << ",\n  \"halo_bytes_per_evaluation\": " << num(r.bytes_per_evaluation)
+    << ",\n  \"halo_messages_per_evaluation\": " << num(r.exchanges_per_evaluation)
+    << ",\n  \"collectives_per_evaluation\": " << num(r.collectives_per_evaluation)
+    << ",\n  \"gather_time_s\": " << num(r.gather_seconds) << ",\n  \"seconds_on_threads\": {";
   for (std::size_t n = 1; n < r.seconds_at_threads.size(); ++n)
     j << (n > 1 ? ", " : "") << '"' << n << "\": " << num(r.seconds_at_threads[n]);
   j << "},\n  \"steps\": " << st.steps << ",\n  \"rhs_evals\": " << st.rhs_evals

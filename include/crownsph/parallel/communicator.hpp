@@ -30,6 +30,7 @@ class Communicator {
   int max(int v) const;
   void min(std::vector<double>& v) const;  // element-wise, in place
   void sum(std::vector<long>& v) const;    // element-wise, in place
+  void sum(std::vector<double>& v) const;  // element-wise, in place
 
   // Every process's `v`, in rank order, on every process.
   std::vector<double> all_gather(const std::vector<double>& v) const;
@@ -51,6 +52,15 @@ class Communicator {
 
   // The MPI_Comm handle's address (for N_VMake_MPIPlusX); null for a process alone.
   void* handle() const;
+
+  // What this process has sent since it started (docs/performance.md, "Over processes"):
+  // collective calls (reductions, broadcasts, gathers), point-to-point exchanges (one per
+  // exchange() with another process), and the bytes they sent.
+  struct Traffic {
+    long collectives = 0, exchanges = 0;
+    double bytes = 0;
+  };
+  static Traffic traffic();
 
  private:
   int rank_ = 0, size_ = 1;
