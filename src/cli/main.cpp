@@ -447,7 +447,8 @@ int main(int argc, char** argv) {
     return 0;
   }
   if (argc >= 2 && std::strcmp(argv[1], "--version") == 0) {
-    std::printf("crownsph %s (%s)\n", kVersion, kGitCommit);
+    std::printf("crownsph %s (%s)%s\n", kVersion, kGitCommit,
+                Communicator::mpi_built() ? ", with MPI" : "");
     return 0;
   }
   Args a;
