@@ -69,7 +69,8 @@ def strong_scaling(tmp, window, repeats):
         rows.append({"processes": c[0], "threads": c[1], "wall_s": walls[c], "median_s": med,
                      "speedup": base / med, "steps": s["steps"], "rhs_evals": s["rhs_evals"],
                      "rhs_time_s": s["rhs_time_s"], "halo_fraction": s.get("halo_fraction"),
-                     "gather_time_s": s.get("gather_time_s"), "migrations": s.get("migrations")})
+                     "gather_time_s": s.get("gather_time_s"), "migrations": s.get("migrations"),
+                     "collectives_per_evaluation": s.get("collectives_per_evaluation")})
     return rows
 
 
@@ -98,8 +99,11 @@ def model(strong, halos):
     """Time per evaluation of f on N processes: the own particles' share of the one-process
     time, plus each process's messages (latency) and bytes (bandwidth) to its two neighbouring
     slabs, plus the reductions (latency times log2 N). The halo of a slab boundary is measured,
-    and does not change with N (it is the film's depth times the halo width)."""
+    and does not change with N (it is the film's depth times the halo width: the table of halos
+    shows it). Not in the model: the halo's share of the list building, and the imbalance of
+    equal counts (the drop's particles cost more than the film's)."""
     one = next(r for r in strong if r["processes"] == 1 and r["threads"] == 1)
+    two = next(r for r in strong if r["processes"] == 2)
     per_particle = one["rhs_time_s"] / one["rhs_evals"] / 20674  # D/60 fluid count
     out = []
     for per_d in sorted({h["per_d"] for h in halos}):
@@ -108,7 +112,8 @@ def model(strong, halos):
         nf = h2["fluid"]
         bytes_per_boundary = h2["bytes_per_evaluation"]  # both directions
         messages_per_boundary = h2["messages_per_evaluation"]
-        collectives = h2["collectives_per_evaluation"]
+        # Per evaluation over a long run (a few steps' count includes the start's).
+        collectives = two["collectives_per_evaluation"]
         t1 = per_particle * nf
         for n in (1, 2, 4, 8, 16, 32, 64):
             # An interior slab exchanges with two neighbours: twice a boundary's share, one way.

@@ -29,23 +29,34 @@ std::string scene_path(const std::string& name) {
   return std::string(CROWNSPH_SOURCE_DIR) + "/cases/" + name + ".toml";
 }
 
-// A folder every process names alike (the root's pid), fresh.
-std::string shared_dir(const std::string& tag) {
-  std::vector<double> pid{static_cast<double>(::getpid())};
-  world().broadcast(pid);
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const std::string d =
-      (fs::temp_directory_path() /
-       ("crownsph_mpi_" + std::string(info->name()) + "_" + tag + "_" +
-        std::to_string(static_cast<long>(pid[0])) + "_np" + std::to_string(world().size())))
-          .string();
-  if (world().root()) {
-    fs::remove_all(d);
-    fs::create_directories(d);
+// A fresh folder every process names alike (the root's pid), removed at the end of the test.
+class SharedDir {
+ public:
+  explicit SharedDir(const std::string& tag) {
+    std::vector<double> pid{static_cast<double>(::getpid())};
+    world().broadcast(pid);
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    path_ = (fs::temp_directory_path() /
+             ("crownsph_mpi_" + std::string(info->name()) + "_" + tag + "_" +
+              std::to_string(static_cast<long>(pid[0])) + "_np" + std::to_string(world().size())))
+                .string();
+    if (world().root()) {
+      fs::remove_all(path_);
+      fs::create_directories(path_);
+    }
+    world().all(true);  // it exists before anyone writes
   }
-  world().all(true);  // it exists before anyone writes
-  return d;
-}
+  ~SharedDir() {
+    world().all(true);  // nobody reads it any more
+    if (world().root()) fs::remove_all(path_);
+  }
+  SharedDir(const SharedDir&) = delete;
+  SharedDir& operator=(const SharedDir&) = delete;
+  operator const std::string&() const { return path_; }
+
+ private:
+  std::string path_;
+};
 
 RunResult run(const Scene& s, const std::string& dir, const Communicator& comm, bool resume = false,
               double migrate_overshoot = 4.0) {
@@ -128,7 +139,7 @@ TEST(Mpi, PartsGatherBackIntoTheWholeState) {
 TEST(Mpi, PcAtAFixedStepGivesTheOneProcessAnswer) {
   const Scene s =
       coarse_case2({"integrator.dt=5e-7", "output.end_time=5e-5", "output.interval=2.5e-5"});
-  const std::string many = shared_dir("many"), one = shared_dir("one");
+  const SharedDir many("many"), one("one");
   const RunResult r = run(s, many, world());
   EXPECT_EQ(r.status, "finished");
   EXPECT_EQ(r.stats.steps, 100);
@@ -137,23 +148,27 @@ TEST(Mpi, PcAtAFixedStepGivesTheOneProcessAnswer) {
   expect_close(last_frame(one), last_frame(many), s, 1e-12, "pc, 100 fixed steps");
 }
 
-// ARKODE adaptive (Dormand-Prince at rtol 1e-4): its norms reduce over the processes
-// (MPIPlusX), and it takes the same steps with the same error-test outcomes.
+// ARKODE adaptive (Dormand-Prince at rtol 1e-5), its steps set by the error test alone (no
+// stability cap, which would set them all): its norms reduce over the processes (MPIPlusX), and
+// it takes the same steps with the same error-test outcomes.
 TEST(Mpi, ArkodeTakesTheSameStepsAsOnOneProcess) {
-  const Scene s = coarse_case2(
-      {"integrator.method=arkode-erk", "output.end_time=2e-4", "output.interval=1e-4"});
-  const std::string many = shared_dir("many"), one = shared_dir("one");
+  const Scene s = coarse_case2({"integrator.method=arkode-erk", "integrator.rtol=1e-5",
+                                "integrator.stability_limit=false", "output.end_time=3e-4",
+                                "output.interval=1.5e-4"});
+  const SharedDir many("many"), one("one");
   const RunResult r = run(s, many, world());
   ASSERT_EQ(r.status, "finished");
-  std::vector<double> counts{static_cast<double>(r.stats.steps),
-                             static_cast<double>(r.stats.error_test_failures)};
+  EXPECT_EQ(r.stats.stability_limited_steps, 0);
   if (!world().root()) return;
   const RunResult r1 = run(s, one, Communicator());
   EXPECT_EQ(r.stats.steps, r1.stats.steps);
   EXPECT_EQ(r.stats.error_test_failures, r1.stats.error_test_failures);
   EXPECT_EQ(r.stats.rhs_evals, r1.stats.rhs_evals);
-  // Same steps: the states differ by round-off only (bounded as for pc above).
-  expect_close(last_frame(one), last_frame(many), s, 1e-11, "arkode-erk adaptive");
+  // Same steps: the states differ by round-off only, but the impact amplifies it fast at these
+  // steps (3-4 times the acoustic bound): measured 1.3e-11 of the scales at 0.15 ms and 1.1e-10
+  // at 0.3 ms on 3 processes. 1e-9 leaves a decade above that, four below rtol; a halo half as
+  // wide as it must be fails every test here by 7e-5 to 9e-3.
+  expect_close(last_frame(one), last_frame(many), s, 1e-9, "arkode-erk adaptive");
 }
 
 // Re-partitioning at every output stop (the overshoot test always due) moves particles between
@@ -162,7 +177,7 @@ TEST(Mpi, MigrationBetweenProcessesKeepsTheAnswer) {
   for (const std::string method : {"pc", "arkode-erk"}) {
     const Scene s = coarse_case2(
         {"integrator.method=" + method, "output.end_time=4e-4", "output.interval=1e-4"});
-    const std::string many = shared_dir("many_" + method), one = shared_dir("one_" + method);
+    const SharedDir many("many_" + method), one("one_" + method);
     const RunResult r = run(s, many, world(), false, -1.0);
     ASSERT_EQ(r.status, "finished") << method;
     EXPECT_EQ(r.migrations, 3) << method;  // one at each output stop but the last
@@ -180,8 +195,7 @@ TEST(Mpi, ResumesWithAnotherNumberOfProcesses) {
     return coarse_case2({"output.end_time=" + end, "output.interval=1e-4"});
   };
   const Scene half = scene("2e-4"), whole = scene("4e-4");
-  const std::string a = shared_dir("one_then_many"), b = shared_dir("many_then_one"),
-                    ref = shared_dir("reference");
+  const SharedDir a("one_then_many"), b("many_then_one"), ref("reference");
   if (world().root()) {
     EXPECT_EQ(run(half, a, Communicator()).status, "finished");
   }
