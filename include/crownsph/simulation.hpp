@@ -34,9 +34,9 @@ struct RunOptions {
   // The processes the run is split over (parallel/decomposition.hpp); every one calls run()
   // alike. Only the first writes files; all return the same status.
   Communicator comm;
-  // Re-partition when a fluid particle is this far outside its process's slab, in units of
-  // h, or the largest share exceeds the mean by the factor `rebalance` (at step boundaries, where
-  // the integrator allows it: pc and arkode-erk).
+  // Re-partition (at frames, where the integrator can resize: pc and arkode-erk) when a fluid
+  // particle is this far outside its process's slab, in units of h, or when the slabs hold counts
+  // (by the particles' x) of which the largest exceeds the mean by the factor `rebalance`.
   double migrate_overshoot = 4.0, rebalance = 1.2;
 };
 

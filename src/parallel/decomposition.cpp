@@ -12,6 +12,16 @@ double Decomposition::imbalance() const {
          static_cast<double>(nf_global);
 }
 
+namespace {
+
+// The slab of x: the number of interior edges at or below it.
+std::size_t slab_of(const Decomposition& d, double x) {
+  const auto first = d.edges.begin() + 1, last = d.edges.end() - 1;
+  return static_cast<std::size_t>(std::upper_bound(first, last, x) - first);
+}
+
+}  // namespace
+
 Decomposition decompose(const Layout& L, const double* y, const Communicator& comm) {
   const std::size_t nf = L.fluid.size(), np = static_cast<std::size_t>(comm.size());
   constexpr double inf = std::numeric_limits<double>::infinity();
@@ -24,10 +34,7 @@ Decomposition decompose(const Layout& L, const double* y, const Communicator& co
   d.edges.assign(np + 1, inf);
   d.edges[0] = -inf;
   for (std::size_t r = 1; r < np; ++r) d.edges[r] = nf ? sorted[r * nf / np] : 0.0;
-  auto owner = [&d, np](double xv) {  // the slab of x: the last edge at or below it
-    return static_cast<std::size_t>(
-        std::upper_bound(d.edges.begin() + 1, d.edges.begin() + np, xv) - (d.edges.begin() + 1));
-  };
+  auto owner = [&d](double xv) { return slab_of(d, xv); };
   const auto me = static_cast<std::size_t>(comm.rank());
   d.fluid_counts.assign(np, 0);
   for (std::size_t i = 0; i < nf; ++i) {
@@ -96,6 +103,17 @@ std::vector<double> gather_state(const double* y, const Decomposition& d,
       out[c * nf + static_cast<std::size_t>(all_ids[k])] = all[k];
   }
   return out;
+}
+
+double slab_imbalance(const double* y, const Decomposition& d, const GhostSpec& g,
+                      const Communicator& comm) {
+  std::vector<long> counts(static_cast<std::size_t>(comm.size()), 0);
+  for (std::size_t k = 0; k < d.fluid.size(); ++k) ++counts[slab_of(d, g.wrap(0, y[k]))];
+  comm.sum(counts);
+  const long most = *std::max_element(counts.begin(), counts.end());
+  return d.nf_global ? static_cast<double>(most) * static_cast<double>(counts.size()) /
+                           static_cast<double>(d.nf_global)
+                     : 1.0;
 }
 
 double slab_overshoot(const double* y, const Decomposition& d, const GhostSpec& g,

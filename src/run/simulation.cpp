@@ -168,9 +168,13 @@ class Share {
     return comm_.root() ? gathered_.data() : nullptr;
   }
   double gather_seconds() const { return gather_seconds_; }
-  // Whether a fluid particle lies more than `limit` [m] outside its slab. Collective.
-  bool migration_due(const double* y, double limit) const {
-    return rhs_ && comm_.max(slab_overshoot(y, dec_, global_.ghosts, comm_)) > limit;
+  // Whether a fluid particle lies more than `limit` [m] outside its slab, or the slabs now hold
+  // counts (by the particles' x) whose largest exceeds the mean by more than the factor
+  // `imbalance`. Collective.
+  bool migration_due(const double* y, double limit, double imbalance) const {
+    if (!rhs_) return false;
+    return comm_.max(slab_overshoot(y, dec_, global_.ghosts, comm_)) > limit ||
+           slab_imbalance(y, dec_, global_.ghosts, comm_) > imbalance;
   }
   // New slabs of equal counts for the state y (the parts of every process): returns this
   // process's new part. Collective; every process sees the whole state once.
@@ -467,7 +471,8 @@ RunResult Simulation::run(const RunOptions& opt) {
       }
       // Over processes: new slabs at a frame once a particle has drifted far from its own.
       if (stop.output && &stop != &stops.back() && integrator->resizable() &&
-          share.migration_due(integrator->state(), opt.migrate_overshoot * layout_.h)) {
+          share.migration_due(integrator->state(), opt.migrate_overshoot * layout_.h,
+                              opt.rebalance)) {
         y = share.migrate(integrator->state());
         integrator->resize(y.data(), y.size(), semidiscretisation(scene_, share.layout(), f).scale);
         ++result.migrations;

@@ -44,4 +44,10 @@ std::vector<double> gather_state(const double* y_local, const Decomposition& d,
 double slab_overshoot(const double* y_local, const Decomposition& d, const GhostSpec& g,
                       const Communicator& comm);
 
+// The most fluid particles that one slab holds now (by the particles' current x, whichever
+// process owns them), over the mean: what the counts would be if ownership followed the
+// particles (1: balanced). Collective.
+double slab_imbalance(const double* y_local, const Decomposition& d, const GhostSpec& g,
+                      const Communicator& comm);
+
 }  // namespace crownsph
