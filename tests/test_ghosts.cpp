@@ -7,8 +7,10 @@
 #include <map>
 #include <numbers>
 
+#include "crownsph/analysis/state_diff.hpp"
 #include "crownsph/error.hpp"
 #include "crownsph/layout.hpp"
+#include "crownsph/parallel/decomposition.hpp"
 #include "crownsph/rhs.hpp"
 #include "crownsph/scene.hpp"
 
@@ -156,4 +158,39 @@ TEST(Ghosts, BadPeriodicInput) {
             std::string::npos);
   EXPECT_NE(error_of(scene(0, kL, 0, kL, "periodic = [\"z\"]\n")).find("'z' is not one of: x, y"),
             std::string::npos);
+}
+
+// A particle on a periodic side may be written at either side (runs over processes round it
+// differently): `crownsph diff` compares positions by their nearest image.
+TEST(Ghosts, DiffComparesPeriodicPositionsByTheirNearestImage) {
+  Frame a;
+  a.id = {0};
+  a.kind = {0};
+  a.x = {0.0}, a.y = {0.5}, a.u = {0}, a.v = {0}, a.rho = {1000}, a.p = {0};
+  Frame b = a;
+  b.x = {1.0 - 1e-12};  // the same place, one period away
+  const double d0 = 0.01;
+  EXPECT_NEAR(diff_frames(a, b, d0, 1, 1000).position.max, 1.0 / d0, 1e-9);  // no period
+  EXPECT_NEAR(diff_frames(a, b, d0, 1, 1000, 1.0).position.max, 1e-12 / d0, 1e-12);
+  b.y = {0.5 - 1.0 + 2e-12};  // and across a periodic y
+  EXPECT_NEAR(diff_frames(a, b, d0, 1, 1000, 1.0, 1.0).position.max,
+              std::hypot(1e-12, 2e-12) / d0, 1e-12);
+}
+
+// On one process the decomposition is the whole layout: every fluid particle and wall, in order.
+TEST(Ghosts, OneProcessOwnsEverything) {
+  const Scene s = load_scene(std::string(CROWNSPH_SOURCE_DIR) + "/cases/dam_break.toml",
+                             {"resolution.d0=0.05"});
+  const Layout L = make_layout(s);
+  std::vector<double> y(5 * L.fluid.size());
+  pack_initial_state(L.fluid, y.data());
+  const Decomposition d = decompose(L, y.data(), Communicator());
+  ASSERT_EQ(d.fluid.size(), L.fluid.size());
+  ASSERT_EQ(d.walls.size(), L.walls.size());
+  EXPECT_DOUBLE_EQ(d.imbalance(), 1.0);
+  const Layout local = local_layout(L, d, y.data());
+  EXPECT_EQ(local.fluid.x, L.fluid.x);
+  EXPECT_EQ(local.walls.foot, L.walls.foot);
+  EXPECT_EQ(local_part(y.data(), d), y);
+  EXPECT_EQ(slab_overshoot(y.data(), d, L.ghosts, Communicator()), 0.0);
 }

@@ -419,7 +419,7 @@ int cmd_run(const Args& a) {
   progress.finish();
   const auto& st = r.stats;
   std::printf("status     %s\n", r.status.c_str());
-  if (!r.message.empty())
+  if (!r.message.empty() && opt.comm.root())  // every process stopped alike: one says why
     std::fprintf(stderr, "%s: %s\n", r.status == "interrupted" ? "note" : "error",
                  r.message.c_str());
   if (r.resumed_from >= 0) std::printf("resumed    from t = %.6g s\n", r.resumed_from);
@@ -433,6 +433,16 @@ int cmd_run(const Args& a) {
   std::printf("results    %s/particles.h5, particles.xdmf, diagnostics.csv, summary.json\n",
               out.c_str());
   return r.exit_code;
+}
+
+// One line on stderr. Over several processes, bad input is met by every one alike and the
+// first reports it; anything else names the process that met it.
+void report_error(const std::exception& e, bool same_everywhere) {
+  const Communicator world = Communicator::world();
+  if (world.alone() || world.root())
+    std::fprintf(stderr, "error: %s\n", e.what());
+  else if (!same_everywhere)
+    std::fprintf(stderr, "error (process %d): %s\n", world.rank(), e.what());
 }
 
 }  // namespace
@@ -484,13 +494,13 @@ int main(int argc, char** argv) {
     if (a.command == "diff") return cmd_diff(argc, argv);
     return a.command == "run" ? cmd_run(a) : cmd_info(a);
   } catch (const InputError& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
+    report_error(e, true);
     return 2;
   } catch (const RunError& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
+    report_error(e, false);
     return 3;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
+    report_error(e, false);
     return 4;
   }
 }
