@@ -1,6 +1,7 @@
 #include "crownsph/parallel/communicator.hpp"
 
 #include <cstdlib>
+#include <type_traits>
 
 #include "crownsph/error.hpp"
 
@@ -40,6 +41,11 @@ template <>
 MPI_Datatype type_of<std::int64_t>() {
   return MPI_INT64_T;
 }
+static_assert(std::is_same_v<long, std::int64_t>, "long reductions go as MPI_INT64_T");
+template <>
+MPI_Datatype type_of<int>() {
+  return MPI_INT;
+}
 
 template <class T>
 std::vector<T> gather_to_root(const std::vector<T>& v, int rank, int size) {
@@ -75,53 +81,43 @@ Communicator Communicator::world() {
   return c;
 }
 
+// Every reduction: in place over n values of this process, the result on all of them.
+template <class T>
+void allreduce(T* v, std::size_t n, MPI_Op op) {
+  if (n == 0) return;
+  check(MPI_Allreduce(MPI_IN_PLACE, v, static_cast<int>(n), type_of<T>(), op, world_comm),
+        "MPI_Allreduce");
+}
+
 double Communicator::min(double v) const {
-  if (alone()) return v;
-  double r = v;
-  check(MPI_Allreduce(&v, &r, 1, MPI_DOUBLE, MPI_MIN, world_comm), "MPI_Allreduce");
-  return r;
+  if (!alone()) allreduce(&v, 1, MPI_MIN);
+  return v;
 }
 double Communicator::max(double v) const {
-  if (alone()) return v;
-  double r = v;
-  check(MPI_Allreduce(&v, &r, 1, MPI_DOUBLE, MPI_MAX, world_comm), "MPI_Allreduce");
-  return r;
+  if (!alone()) allreduce(&v, 1, MPI_MAX);
+  return v;
 }
 long Communicator::sum(long v) const {
-  if (alone()) return v;
-  long r = v;
-  check(MPI_Allreduce(&v, &r, 1, MPI_LONG, MPI_SUM, world_comm), "MPI_Allreduce");
-  return r;
+  if (!alone()) allreduce(&v, 1, MPI_SUM);
+  return v;
 }
 int Communicator::max(int v) const {
-  if (alone()) return v;
-  int r = v;
-  check(MPI_Allreduce(&v, &r, 1, MPI_INT, MPI_MAX, world_comm), "MPI_Allreduce");
-  return r;
+  if (!alone()) allreduce(&v, 1, MPI_MAX);
+  return v;
 }
 bool Communicator::all(bool v) const {
-  if (alone()) return v;
-  int in = v ? 1 : 0, r = in;
-  check(MPI_Allreduce(&in, &r, 1, MPI_INT, MPI_LAND, world_comm), "MPI_Allreduce");
-  return r != 0;
+  int in = v ? 1 : 0;
+  if (!alone()) allreduce(&in, 1, MPI_LAND);
+  return in != 0;
 }
 void Communicator::min(std::vector<double>& v) const {
-  if (alone() || v.empty()) return;
-  check(MPI_Allreduce(MPI_IN_PLACE, v.data(), static_cast<int>(v.size()), MPI_DOUBLE, MPI_MIN,
-                      world_comm),
-        "MPI_Allreduce");
+  if (!alone()) allreduce(v.data(), v.size(), MPI_MIN);
 }
 void Communicator::sum(std::vector<long>& v) const {
-  if (alone() || v.empty()) return;
-  check(MPI_Allreduce(MPI_IN_PLACE, v.data(), static_cast<int>(v.size()), MPI_LONG, MPI_SUM,
-                      world_comm),
-        "MPI_Allreduce");
+  if (!alone()) allreduce(v.data(), v.size(), MPI_SUM);
 }
 void Communicator::sum(std::vector<double>& v) const {
-  if (alone() || v.empty()) return;
-  check(MPI_Allreduce(MPI_IN_PLACE, v.data(), static_cast<int>(v.size()), MPI_DOUBLE, MPI_SUM,
-                      world_comm),
-        "MPI_Allreduce");
+  if (!alone()) allreduce(v.data(), v.size(), MPI_SUM);
 }
 
 std::string Communicator::first_message(const std::string& message) const {
