@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
-# `mpirun -np 2 crownsph run SCENE` gives the answer of `crownsph run SCENE`: the same steps,
-# and a final state equal to round-off (crownsph diff: RMS position difference below 1e-9 d0;
-# measured 5e-12 d0 at 7 ms, docs/running.md). Usage: mpi_cli.sh CROWNSPH MPIEXEC SCENE
+# `mpirun -np 2 crownsph run SCENE` gives the answer of `crownsph run SCENE` (pc): the same
+# steps, and the same bits in the final state (crownsph diff: every difference 0; so too for the
+# whole scene to 7 ms, docs/running.md). Usage: mpi_cli.sh CROWNSPH MPIEXEC SCENE
 set -euo pipefail
 crownsph=$1 mpiexec=$2 scene=$3
 dir=$(mktemp -d)
@@ -14,4 +14,5 @@ grep -q '"processes": 2' "$dir/two/summary.json" || { echo "not a 2-process run"
 steps() { grep -o '"steps": [0-9]*' "$1/summary.json"; }
 [ "$(steps "$dir/one")" = "$(steps "$dir/two")" ] || { echo "steps differ"; exit 1; }
 "$crownsph" diff "$dir/one" "$dir/two" | tee "$dir/diff.txt"
-awk '$1 == "position" { bad = !($2 < 1e-9) } END { exit bad }' "$dir/diff.txt"
+awk '$1 == "position" || $1 == "velocity" || $1 == "density" { bad = bad || $3 != 0 }
+     END { exit bad }' "$dir/diff.txt"

@@ -88,13 +88,14 @@ double worst_difference(const Frame& a, const Frame& b, const Scene& s) {
   return worst;
 }
 
-// The worst difference (printed: docs/running.md quotes it) is below `bound`.
+// The worst difference (printed: docs/running.md quotes it) is at most `bound` (0: the same
+// bits).
 void expect_close(const Frame& a, const Frame& b, const Scene& s, double bound,
                   const std::string& what) {
   const double d = worst_difference(a, b, s);
   std::printf("[ measured ] %s on %d processes: worst difference %.3g of the scales (bound %.0e)\n",
               what.c_str(), world().size(), d, bound);
-  EXPECT_LT(d, bound) << what;
+  EXPECT_LE(d, bound) << what;
 }
 
 // The coarse case 2 (2 298 fluid particles, walls, symmetry plane, every term of the paper).
@@ -132,10 +133,9 @@ TEST(Mpi, PartsGatherBackIntoTheWholeState) {
   }
 }
 
-// pc at a fixed step, 100 steps of case 2 (the impact: the drop spreads through the film). The
-// sums over a particle's neighbours run in another order on several processes (their lists hold
-// the halo after the own particles), so the answer is the same to round-off, not to the bit:
-// 1e-12 of the state's scales bounds a few hundred ulps after 100 steps (measured: ~2e-14).
+// pc at a fixed step, 100 steps of case 2 (the impact: the drop spreads through the film). Every
+// neighbour list is sorted by the particles' global order (RightHandSide's keys), so every sum
+// runs in the one-process order, and the answer is the same to the bit.
 TEST(Mpi, PcAtAFixedStepGivesTheOneProcessAnswer) {
   const Scene s =
       coarse_case2({"integrator.dt=5e-7", "output.end_time=5e-5", "output.interval=2.5e-5"});
@@ -145,7 +145,7 @@ TEST(Mpi, PcAtAFixedStepGivesTheOneProcessAnswer) {
   EXPECT_EQ(r.stats.steps, 100);
   if (!world().root()) return;
   ASSERT_EQ(run(s, one, Communicator()).status, "finished");
-  expect_close(last_frame(one), last_frame(many), s, 1e-12, "pc, 100 fixed steps");
+  expect_close(last_frame(one), last_frame(many), s, 0.0, "pc, 100 fixed steps");
 }
 
 // ARKODE adaptive (Dormand-Prince at rtol 1e-5), its steps set by the error test alone (no
@@ -164,15 +164,17 @@ TEST(Mpi, ArkodeTakesTheSameStepsAsOnOneProcess) {
   EXPECT_EQ(r.stats.steps, r1.stats.steps);
   EXPECT_EQ(r.stats.error_test_failures, r1.stats.error_test_failures);
   EXPECT_EQ(r.stats.rhs_evals, r1.stats.rhs_evals);
-  // Same steps: the states differ by round-off only, but the impact amplifies it fast at these
-  // steps (3-4 times the acoustic bound): measured 1.3e-11 of the scales at 0.15 ms and 1.1e-10
-  // at 0.3 ms on 3 processes. 1e-9 leaves a decade above that, four below rtol; a halo half as
-  // wide as it must be fails every test here by 7e-5 to 9e-3.
+  // Same steps, but not the same bits: f is the one-process f to the bit, but the norms add
+  // each process's part, then the parts, so the step sizes differ in their last bits, which
+  // the impact amplifies fast at these steps (3-4 times the acoustic bound): measured 1.3e-11 of
+  // the scales at 0.15 ms and 1.1e-10 at 0.3 ms on 3 processes. 1e-9 leaves a decade above
+  // that, four below rtol; a halo half as wide as it must be fails these tests by 7e-5 to 9e-3.
   expect_close(last_frame(one), last_frame(many), s, 1e-9, "arkode-erk adaptive");
 }
 
 // Re-partitioning at every output stop (the overshoot test always due) moves particles between
-// processes, resizes the integrator, and changes nothing but round-off.
+// processes and resizes the integrator, and changes no bit: pc, and ERK with its steps capped
+// by the stability bound (a minimum over the processes, exact), as in production runs.
 TEST(Mpi, MigrationBetweenProcessesKeepsTheAnswer) {
   for (const std::string method : {"pc", "arkode-erk"}) {
     const Scene s = coarse_case2(
@@ -184,12 +186,13 @@ TEST(Mpi, MigrationBetweenProcessesKeepsTheAnswer) {
     if (!world().root()) continue;
     const RunResult r1 = run(s, one, Communicator());
     EXPECT_EQ(r.stats.steps, r1.stats.steps) << method;
-    expect_close(last_frame(one), last_frame(many), s, 1e-11, "migrating " + method);
+    expect_close(last_frame(one), last_frame(many), s, 0.0, "migrating " + method);
   }
 }
 
 // A run of one process interrupted (here: stopped at half time) and resumed on all of them,
-// and the other way round, ends where the uninterrupted run on one process does.
+// and the other way round, ends where the uninterrupted run on one process does, to the bit
+// (pc, like a resume on one process).
 TEST(Mpi, ResumesWithAnotherNumberOfProcesses) {
   const auto scene = [](const std::string& end) {
     return coarse_case2({"output.end_time=" + end, "output.interval=1e-4"});
@@ -210,8 +213,8 @@ TEST(Mpi, ResumesWithAnotherNumberOfProcesses) {
   ASSERT_EQ(run(whole, ref, Communicator()).status, "finished");
   const Frame f = last_frame(ref);
   EXPECT_NEAR(f.time, 4e-4, 1e-12);
-  expect_close(f, last_frame(a), whole, 1e-11, "resumed from 1 process");
-  expect_close(f, last_frame(b), whole, 1e-11, "resumed on 1 process");
+  expect_close(f, last_frame(a), whole, 0.0, "resumed from 1 process");
+  expect_close(f, last_frame(b), whole, 0.0, "resumed on 1 process");
 }
 
 int main(int argc, char** argv) {

@@ -57,7 +57,11 @@ class Ghosts {
   // of it) within `halo_reach` of `own`, then the images of every particle of P (own and halo,
   // fluid and walls) within `reach` of an edge; appends them to P (growing its arrays when there
   // are more than ever before), copies kind and mass, and gives them their sources' state.
-  void select(ParticleArrays& P, double reach, const Extent& own = {}, double halo_reach = 0);
+  // `key` (sized with P): the particles' global order, which the halo brings along and images
+  // extend (image t of source s: period (1 + t) + key[s], after every particle, as on one
+  // process, where the images follow the particles by transform, then by source).
+  void select(ParticleArrays& P, double reach, const Extent& own = {}, double halo_reach = 0,
+              std::vector<double>* key = nullptr, double period = 0);
   std::size_t halo_size() const { return nh_; }
   // The mean halo over the selections so far (docs/performance.md).
   double mean_halo() const { return selections_ ? halo_total_ / selections_ : 0.0; }
@@ -71,7 +75,8 @@ class Ghosts {
   void refresh_state(ParticleArrays& P) const;
 
  private:
-  void select_halo(ParticleArrays& P, const Extent& own, double halo_reach);
+  void select_halo(ParticleArrays& P, const Extent& own, double halo_reach,
+                   std::vector<double>* key);
   void exchange_halo(ParticleArrays& P, const std::vector<std::vector<double>*>& fields) const;
   void refresh_images(ParticleArrays& P, std::initializer_list<Field> fields) const;
   std::size_t image_base(const ParticleArrays& P) const;
@@ -85,6 +90,7 @@ class Ghosts {
   // x and odd fields (+1 or -1), and its shift.
   std::vector<std::uint32_t> source_;
   std::vector<double> sign_, shift_x_, shift_y_;
+  std::vector<double> transform_of_;  // per image: its transform's number (for the keys)
   GhostSpec spec_;
   // The halo: per process, the own particles it is sent and how many of its particles arrive.
   Communicator comm_;

@@ -52,6 +52,10 @@ struct Layout {
   GhostSpec ghosts;  // symmetry plane and periodic axes
   double d0 = 0.0, h = 0.0;
   int wall_rows = 0;  // I-rows behind each wall: ceil(2h/d0)
+  // A process's share of a run (parallel/decomposition.hpp): the global numbers of its fluid
+  // particles and walls, and the whole run's particle count; empty and 0 for a whole run.
+  std::vector<std::size_t> global_fluid, global_walls;
+  std::size_t global_particles = 0;
 };
 
 Layout make_layout(const Scene& scene);

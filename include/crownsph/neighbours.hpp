@@ -89,10 +89,13 @@ class CandidateLists {
  public:
   // Targets are points (tx[i], ty[i]), i < n_targets; a non-finite point gets no candidates.
   // Targets from `fluid_only_from` on take only candidates j of kind[j] == Kind::Fluid (wall
-  // targets whose lists serve only the Shepard interpolation (11) of the fluid).
+  // targets whose lists serve only the Shepard interpolation (11) of the fluid). Each list is
+  // in index order, or in the order of `key` where given (a run over processes: the particles'
+  // global numbers, so that every sum runs in the one-process order).
   void build(const CellList& cells, const double* tx, const double* ty, std::size_t n_targets,
              double reach, const Kind* kind = nullptr,
-             std::size_t fluid_only_from = static_cast<std::size_t>(-1));
+             std::size_t fluid_only_from = static_cast<std::size_t>(-1),
+             const double* key = nullptr);
   // The neighbours within the kernel's support at the current positions, with W and F, of the
   // targets from `begin` on (those before get empty lists).
   void filter(const CubicSpline& kernel, const double* tx, const double* ty, const double* x,

@@ -106,6 +106,10 @@ class RightHandSide {
   ModelParams mp_;
   const Layout& layout_;
   Communicator comm_;
+  // Over processes: each particle's place in the one-process order (own fluid: its global
+  // number; walls after the fluid; halo and images from Ghosts::select), by which every
+  // neighbour list is sorted, so that f gives the one-process bits. Empty on one process.
+  std::vector<double> key_;
   bool walls_anywhere_;  // on any process: the wall pass is collective (its ghosts' refresh)
   std::vector<MadeTerm> terms_;  // the enabled terms, in registry order
   TermNeeds needs_;              // what any of them needs

@@ -26,7 +26,7 @@ std::size_t Ghosts::image_base(const ParticleArrays& P) const {
 // Every other process's box, and the own particles within halo_reach of it (or whose image is:
 // the image is then made on that process); then how many each sends here, and their kind and
 // mass. The state follows in refresh_state.
-void Ghosts::select_halo(ParticleArrays& P, const Extent& own, double r) {
+void Ghosts::select_halo(ParticleArrays& P, const Extent& own, double r, std::vector<double>* key) {
   const std::size_t base = P.nf + P.nw, np = static_cast<std::size_t>(comm_.size());
   const std::vector<double> boxes = comm_.all_gather({own.x_min, own.x_max, own.y_min, own.y_max});
   halo_send_.assign(np, {});
@@ -60,7 +60,12 @@ void Ghosts::select_halo(ParticleArrays& P, const Extent& own, double r) {
   if (P.size() > P.x.size()) P.resize(P.size());
   std::vector<double> kind(P.kind.size());
   for (std::size_t i = 0; i < base; ++i) kind[i] = static_cast<double>(P.kind[i]);
-  exchange_halo(P, {&kind, &P.m, &P.x, &P.y});  // positions: the images of the halo need them
+  if (key) {
+    key->resize(P.x.size());
+    exchange_halo(P, {&kind, &P.m, &P.x, &P.y, key});
+  } else {
+    exchange_halo(P, {&kind, &P.m, &P.x, &P.y});  // positions: the images of the halo need them
+  }
   for (std::size_t k = 0; k < nh_; ++k)
     P.kind[base + k] = static_cast<Kind>(static_cast<int>(kind[base + k]));
 }
@@ -91,10 +96,12 @@ void Ghosts::exchange_halo(ParticleArrays& P,
   }
 }
 
-void Ghosts::select(ParticleArrays& P, double reach, const Extent& own, double halo_reach) {
-  if (!comm_.alone()) select_halo(P, own, halo_reach);
+void Ghosts::select(ParticleArrays& P, double reach, const Extent& own, double halo_reach,
+                    std::vector<double>* key, double period) {
+  if (!comm_.alone()) select_halo(P, own, halo_reach, key);
   const std::size_t base = image_base(P);
   source_.clear();
+  transform_of_.clear();
   sign_.clear();
   shift_x_.clear();
   shift_y_.clear();
@@ -112,6 +119,7 @@ void Ghosts::select(ParticleArrays& P, double reach, const Extent& own, double h
       const double x = (T.mirror ? -P.x[s] : P.x[s]) + T.shift_x, y = P.y[s] + T.shift_y;
       if (near(x, y)) {
         source_.push_back(static_cast<std::uint32_t>(s));
+        transform_of_.push_back(static_cast<double>(t));
         sign_.push_back(T.mirror ? -1.0 : 1.0);
         shift_x_.push_back(T.shift_x);
         shift_y_.push_back(T.shift_y);
@@ -123,6 +131,11 @@ void Ghosts::select(ParticleArrays& P, double reach, const Extent& own, double h
   for (std::size_t g = 0; g < source_.size(); ++g) {
     P.kind[base + g] = P.kind[source_[g]];
     P.m[base + g] = P.m[source_[g]];
+  }
+  if (key) {
+    key->resize(P.x.size());
+    for (std::size_t g = 0; g < source_.size(); ++g)
+      (*key)[base + g] = period * (1.0 + transform_of_[g]) + (*key)[source_[g]];
   }
   refresh_state(P);
 }

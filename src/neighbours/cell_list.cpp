@@ -58,7 +58,7 @@ void build_neighbours(const CellList& cells, const CubicSpline& kernel, const do
 
 void CandidateLists::build(const CellList& cells, const double* tx, const double* ty,
                            std::size_t n_targets, double reach, const Kind* kind,
-                           std::size_t fluid_only_from) {
+                           std::size_t fluid_only_from, const double* key) {
   const double r2max = reach * reach;
   const double* xs = cells.sorted_x();
   const double* ys = cells.sorted_y();
@@ -95,7 +95,10 @@ void CandidateLists::build(const CellList& cells, const double* tx, const double
     each(i, [&](std::uint32_t j) { *e++ = j; });
     // Index order: it makes the filtered lists, and every sum over them, independent of the
     // positions at the build. (std::sort: an insertion sort took 1.5x as long in a run.)
-    std::sort(b, e);
+    if (key)
+      std::sort(b, e, [key](std::uint32_t p, std::uint32_t q) { return key[p] < key[q]; });
+    else
+      std::sort(b, e);
   }
 }
 

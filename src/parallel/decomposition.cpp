@@ -62,6 +62,9 @@ Layout local_layout(const Layout& G, const Decomposition& d, const double* y) {
     f.v.push_back(y[3 * nf + i]);
     f.rho.push_back(y[4 * nf + i]);
   }
+  L.global_fluid = d.fluid;
+  L.global_walls = d.walls;
+  L.global_particles = G.fluid.size() + G.walls.size();
   const WallSet& GW = G.walls;
   WallSet& W = L.walls;
   W = WallSet{};

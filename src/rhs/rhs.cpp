@@ -123,6 +123,13 @@ void RightHandSide::repartition() {
     if (W.kind[k] == Kind::WallI) probe_x_[k] = W.probe_x[k], probe_y_[k] = W.probe_y[k];
   x_built_.assign(nf_, 0.0);
   y_built_.assign(nf_, 0.0);
+  if (!comm_.alone()) {  // the one-process order: the fluid, then the walls (Layout's numbers)
+    const auto fluid_total = static_cast<std::size_t>(comm_.sum(static_cast<long>(nf_)));
+    key_.assign(P_.size(), 0.0);
+    for (std::size_t i = 0; i < nf_; ++i) key_[i] = static_cast<double>(layout_.global_fluid[i]);
+    for (std::size_t k = 0; k < P_.nw; ++k)
+      key_[nf_ + k] = static_cast<double>(fluid_total + layout_.global_walls[k]);
+  }
   // Periodic wraps start from none: the first rebuild (next) finds each particle's own.
   shift_x_.assign(nf_, 0.0);
   shift_y_.assign(nf_, 0.0);
@@ -198,16 +205,18 @@ Extent RightHandSide::own_extent() const {
 void RightHandSide::rebuild_lists(const double* y) {
   const double reach = kernel_.support() + skin_;
   wrap_periodic(y);
-  ghosts_.select(P_, kernel_.support() + 0.5 * skin_, comm_.alone() ? Extent{} : own_extent(),
-                 reach);
+  const bool keyed = !comm_.alone();
+  ghosts_.select(P_, kernel_.support() + 0.5 * skin_, keyed ? own_extent() : Extent{}, reach,
+                 keyed ? &key_ : nullptr, static_cast<double>(layout_.global_particles));
+  const double* key = keyed ? key_.data() : nullptr;
   cells_.build(P_.x.data(), P_.y.data(), P_.size(), layout_.search_box, reach, kCellSplit);
   // The walls' lists serve the Shepard interpolation of the fluid (11), and for a term that
   // needs them (the viscous stress: the walls' velocity gradients) every neighbour.
   candidates_.build(cells_, P_.x.data(), P_.y.data(), P_.targets(), reach, P_.kind.data(),
-                    needs_.wall_lists ? P_.targets() : nf_);
+                    needs_.wall_lists ? P_.targets() : nf_, key);
   if (P_.nw > 0)  // the probes are fixed: the fluid may come skin / 2 nearer
     probe_candidates_.build(cells_, probe_x_.data(), probe_y_.data(), P_.nw,
-                            kernel_.support() + 0.5 * skin_, P_.kind.data(), 0);
+                            kernel_.support() + 0.5 * skin_, P_.kind.data(), 0, key);
   std::copy(P_.x.begin(), P_.x.begin() + static_cast<std::ptrdiff_t>(nf_), x_built_.begin());
   std::copy(P_.y.begin(), P_.y.begin() + static_cast<std::ptrdiff_t>(nf_), y_built_.begin());
   outside_built_ = cells_.outside();
