@@ -1,8 +1,11 @@
 // Integrators behind one interface: convergence orders, tolerances, agreement, step hooks.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
+#include <numeric>
+#include <random>
 
 #include "crownsph/integrators/arkode_erk.hpp"
 #include "crownsph/integrators/cvode_adams.hpp"
@@ -406,4 +409,40 @@ TEST(Integrators, StopScheduleMergesOutputAndMlsTimes) {
   EXPECT_TRUE(resumed[0].mls);
   EXPECT_FALSE(resumed[0].output);
   EXPECT_TRUE(stop_schedule({0.3}, 0.0, 0.0)[0].output);  // no MLS: the outputs alone
+}
+
+// The error tests' WRMS norm (sun::Vector) depends only on the values, not on their order, so
+// that a run over processes, which sums each process's part and then the parts, takes the steps
+// of one process: a shuffled vector gives the same bits. The straightforward sum in index order
+// differs from it within that sum's own bound of rounding, n eps relative.
+TEST(Integrators, TheNormDependsOnlyOnTheValues) {
+  sun::Context ctx;
+  const std::size_t n = 10007;
+  sun::Vector x(n, ctx), w(n, ctx), xs(n, ctx), ws(n, ctx);
+  std::mt19937_64 rng(7);
+  std::lognormal_distribution<double> mag(0.0, 3.0);  // values over many decades
+  for (std::size_t i = 0; i < n; ++i) {
+    x.data()[i] = (i % 2 ? -1.0 : 1.0) * mag(rng);
+    w.data()[i] = mag(rng);
+  }
+  std::vector<std::size_t> order(n);
+  std::iota(order.begin(), order.end(), 0);
+  std::shuffle(order.begin(), order.end(), rng);
+  double naive = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    xs.data()[i] = x.data()[order[i]];
+    ws.data()[i] = w.data()[order[i]];
+    const double t = x.data()[i] * w.data()[i];
+    naive += t * t;
+  }
+  naive = std::sqrt(naive / static_cast<double>(n));
+  const double a = N_VWrmsNorm(x.get(), w.get()), b = N_VWrmsNorm(xs.get(), ws.get());
+  EXPECT_EQ(a, b);  // the same bits
+  EXPECT_NEAR(a, naive, static_cast<double>(n) * 1.2e-16 * naive);
+  N_Vector c = N_VClone(x.get());  // the integrators' clones use it too
+  N_VScale(1.0, x.get(), c);
+  EXPECT_EQ(N_VWrmsNorm(c, w.get()), a);
+  N_VDestroy(c);
+  x.data()[3] = std::nan("");
+  EXPECT_TRUE(std::isnan(N_VWrmsNorm(x.get(), w.get())));  // a failed step stays failed
 }

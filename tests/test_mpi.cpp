@@ -149,27 +149,29 @@ TEST(Mpi, PcAtAFixedStepGivesTheOneProcessAnswer) {
 }
 
 // ARKODE adaptive (Dormand-Prince at rtol 1e-5), its steps set by the error test alone (no
-// stability cap, which would set them all): its norms reduce over the processes (MPIPlusX), and
-// it takes the same steps with the same error-test outcomes.
-TEST(Mpi, ArkodeTakesTheSameStepsAsOnOneProcess) {
-  const Scene s = coarse_case2({"integrator.method=arkode-erk", "integrator.rtol=1e-5",
-                                "integrator.stability_limit=false", "output.end_time=3e-4",
-                                "output.interval=1.5e-4"});
-  const SharedDir many("many"), one("one");
-  const RunResult r = run(s, many, world());
-  ASSERT_EQ(r.status, "finished");
-  EXPECT_EQ(r.stats.stability_limited_steps, 0);
-  if (!world().root()) return;
-  const RunResult r1 = run(s, one, Communicator());
-  EXPECT_EQ(r.stats.steps, r1.stats.steps);
-  EXPECT_EQ(r.stats.error_test_failures, r1.stats.error_test_failures);
-  EXPECT_EQ(r.stats.rhs_evals, r1.stats.rhs_evals);
-  // Same steps, but not the same bits: f is the one-process f to the bit, but the norms add
-  // each process's part, then the parts, so the step sizes differ in their last bits, which
-  // the impact amplifies fast at these steps (3-4 times the acoustic bound): measured 1.3e-11 of
-  // the scales at 0.15 ms and 1.1e-10 at 0.3 ms on 3 processes. 1e-9 leaves a decade above
-  // that, four below rtol; a halo half as wide as it must be fails these tests by 7e-5 to 9e-3.
-  expect_close(last_frame(one), last_frame(many), s, 1e-9, "arkode-erk adaptive");
+// stability cap, which would set them all), and CVODE Adams: f is the one-process f to the bit
+// and the error tests' norm depends only on the values (sun::Vector), so both take the same
+// steps with the same error-test outcomes, and give the same bits. (Before the norm was made
+// so, the MPIPlusX norm's order of summation alone made CVODE take 490-512 steps where one
+// process took 497.)
+TEST(Mpi, AdaptiveIntegratorsTakeTheSameSteps) {
+  for (const std::string method : {"arkode-erk", "cvode-adams"}) {
+    std::vector<std::string> sets{"integrator.method=" + method, "output.end_time=3e-4",
+                                  "output.interval=1.5e-4"};
+    if (method == "arkode-erk") sets.push_back("integrator.stability_limit=false");
+    if (method == "arkode-erk") sets.push_back("integrator.rtol=1e-5");
+    const Scene s = coarse_case2(sets);
+    const SharedDir many("many_" + method), one("one_" + method);
+    const RunResult r = run(s, many, world());
+    ASSERT_EQ(r.status, "finished") << method;
+    EXPECT_EQ(r.stats.stability_limited_steps, 0) << method;
+    if (!world().root()) continue;
+    const RunResult r1 = run(s, one, Communicator());
+    EXPECT_EQ(r.stats.steps, r1.stats.steps) << method;
+    EXPECT_EQ(r.stats.error_test_failures, r1.stats.error_test_failures) << method;
+    EXPECT_EQ(r.stats.rhs_evals, r1.stats.rhs_evals) << method;
+    expect_close(last_frame(one), last_frame(many), s, 0.0, method + " adaptive");
+  }
 }
 
 // Re-partitioning at every output stop (the overshoot test always due) moves particles between

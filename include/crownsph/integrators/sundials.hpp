@@ -28,7 +28,9 @@ class Context {
 // step sizes, independent of the thread count, which the run changes with the machine's load
 // (parallel/thread_governor.hpp). Layout (rhs.hpp): five blocks of nf doubles, x | y | u | v | rho.
 // Over several processes it is an MPIPlusX vector over this process's serial part (n its
-// length): ARKODE's and CVODE's norms and dot products then reduce over all of them.
+// length): ARKODE's and CVODE's vector operations then span all of them. Its WRMS norm (the
+// error tests') is summed reproducibly, so that it depends on the values only, not on their
+// order or their split over processes: any number of processes takes the same steps.
 class Vector {
  public:
   Vector(std::size_t n, const Context& ctx, const Communicator& comm = {});
