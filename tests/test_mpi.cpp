@@ -120,8 +120,8 @@ TEST(Mpi, PartsGatherBackIntoTheWholeState) {
   const Decomposition d = decompose(L, y.data(), world());
   EXPECT_EQ(world().sum(static_cast<long>(d.fluid.size())), static_cast<long>(nf));
   EXPECT_EQ(world().sum(static_cast<long>(d.walls.size())), static_cast<long>(L.walls.size()));
-  // Slabs of equal counts, up to one lattice column (the film is 10 rows deep and the drop 20
-  // across: a column holds at most ~30 particles).
+  // Slabs of equal counts, up to the lattice column that an edge falls on (the film is 10 rows
+  // deep and the drop 20 across: a column holds at most ~30 particles); bound: 3 columns.
   EXPECT_LT(d.imbalance(), 1.0 + 3.0 * 30 * world().size() / static_cast<double>(nf));
   const Layout local = local_layout(L, d, y.data());
   for (std::size_t k = 0; k < local.walls.size(); ++k)  // I-particles go with their foot
