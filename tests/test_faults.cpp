@@ -57,7 +57,10 @@ std::string error_line(const std::string& out) {
 // Every output file that exists holds a complete state: particles.h5 names only complete
 // frames, which read back; diagnostics.csv ends with a whole row and has no more rows than
 // frames; particles.xdmf and summary.json are whole documents.
-void expect_readable(const fs::path& dir) {
+// tmp_left_ok: a file system made read-only between a temporary file's close and its rename
+// leaves it behind, unremovable until the file system is writable again (where the next write
+// of the same file replaces it).
+void expect_readable(const fs::path& dir, bool tmp_left_ok = false) {
   if (fs::exists(dir / "particles.h5")) {
     std::size_t frames = 0;
     ASSERT_NO_THROW(frames = count_frames(dir.string())) << dir;
@@ -85,6 +88,7 @@ void expect_readable(const fs::path& dir) {
     EXPECT_EQ(j.substr(0, 2), "{\n");
     EXPECT_EQ(j.substr(j.size() - 2), "}\n");
   }
+  if (tmp_left_ok) return;
   for (const auto& e : fs::recursive_directory_iterator(dir))
     EXPECT_NE(e.path().extension(), ".tmp") << "left behind: " << e.path();
 }
@@ -183,8 +187,12 @@ TEST(Faults, FullReadOnlyAndRemovedFileSystems) {
   ro.join();
   EXPECT_EQ(r.status, 4) << r.output;
   EXPECT_NE(error_line(r.output).find(": Read-only file system"), std::string::npos) << r.output;
-  expect_readable(out);
+  // The remount may land between a frame file's close and its rename (CI under load, once).
+  expect_readable(out, true);
   EXPECT_EQ(mount("tmpfs", mnt.c_str(), "tmpfs", MS_REMOUNT, "size=40m"), 0);
+  r = sh("OMP_NUM_THREADS=1 " + cmd("run --resume " + out));  // writable again: it finishes,
+  EXPECT_EQ(r.status, 0) << r.output;                         // and leaves nothing behind
+  expect_readable(out);
 
   // The output folder removed once the run has written its second frame.
   fs::remove_all(out);
