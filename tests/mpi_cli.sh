@@ -16,3 +16,16 @@ steps() { grep -o '"steps": [0-9]*' "$1/summary.json"; }
 "$crownsph" diff "$dir/one" "$dir/two" | tee "$dir/diff.txt"
 awk '$1 == "position" || $1 == "velocity" || $1 == "density" { bad = bad || $3 != 0 }
      END { exit bad }' "$dir/diff.txt"
+
+# More processes than slabs that hold fluid (the elliptical drop at d0 = 0.2 m: 80 particles in
+# about 10 lattice columns): bad input, exit 2, one line naming the option, no run started.
+ellipse="$(dirname "$scene")/elliptical_drop.toml"
+set +e
+"$mpiexec" --oversubscribe -np 16 "$crownsph" run "$ellipse" --out "$dir/many" \
+  --set resolution.d0=0.2 --set output.end_time=5e-4 > "$dir/many.log" 2>&1
+status=$?
+set -e
+[ "$status" = 2 ] || { echo "exit $status, not 2"; cat "$dir/many.log"; exit 1; }
+[ "$(grep -c '^error: .*mpirun -np 16: .*run on fewer processes' "$dir/many.log")" = 1 ] ||
+  { echo "not one error line"; cat "$dir/many.log"; exit 1; }
+[ ! -e "$dir/many/summary.json" ] || { echo "a run was started"; exit 1; }

@@ -146,7 +146,13 @@ class Share {
         const double* y_global)
       : comm_(comm), global_(global), whole_(whole) {
     if (comm.alone()) return;
-    partition(y_global);
+    dec_ = decompose(global_, y_global, comm_);
+    if (*std::min_element(dec_.fluid_counts.begin(), dec_.fluid_counts.end()) == 0)
+      throw InputError(scene.file, 0, "mpirun -np " + std::to_string(comm.size()),
+                       "the fluid's lattice columns give fewer than " +
+                           std::to_string(comm.size()) +
+                           " slabs that hold particles: run on fewer processes");
+    local_ = local_layout(global_, dec_, y_global);
     rhs_ = std::make_unique<RightHandSide>(scene, local_, comm);
   }
   const Communicator& comm() const { return comm_; }
@@ -176,21 +182,21 @@ class Share {
     return comm_.max(slab_overshoot(y, dec_, global_.ghosts, comm_)) > limit ||
            slab_imbalance(y, dec_, global_.ghosts, comm_) > imbalance;
   }
-  // New slabs of equal counts for the state y (the parts of every process): returns this
-  // process's new part. Collective; every process sees the whole state once.
-  std::vector<double> migrate(const double* y) {
+  // New slabs of equal counts for the state y (the parts of every process): this process's
+  // new part, or nothing where the new slabs would leave a process without fluid (ties of x:
+  // the slabs stay). Collective; every process sees the whole state once.
+  std::optional<std::vector<double>> migrate(const double* y) {
     std::vector<double> g = gather_state(y, dec_, comm_);
     comm_.broadcast(g);
-    partition(g.data());
+    Decomposition d = decompose(global_, g.data(), comm_);
+    if (*std::min_element(d.fluid_counts.begin(), d.fluid_counts.end()) == 0) return {};
+    dec_ = std::move(d);
+    local_ = local_layout(global_, dec_, g.data());  // in place: rhs_ keeps referring to it
     rhs_->repartition();
     return local_part(g.data(), dec_);
   }
 
  private:
-  void partition(const double* y_global) {
-    dec_ = decompose(global_, y_global, comm_);
-    local_ = local_layout(global_, dec_, y_global);  // in place: rhs_ keeps referring to it
-  }
   Communicator comm_;
   const Layout& global_;
   RightHandSide& whole_;
@@ -424,7 +430,8 @@ RunResult Simulation::run(const RunOptions& opt) {
   const bool resume = start.t > 0;
   if (resume) result.resumed_from = start.t;
   if (!resume) pack_initial_state(layout_.fluid, y0.data());
-  std::optional<OutputWriter> out;  // the root writes every file
+  Share share(scene_, layout_, *rhs_, comm, y0.data());  // before anything is written
+  std::optional<OutputWriter> out;                       // the root writes every file
   if (comm.root()) {
     if (!resume) write_file_atomically(opt.out_dir + "/scene.toml", scene_.source);
     write_summary(opt.out_dir, scene_, layout_, result);
@@ -435,7 +442,6 @@ RunResult Simulation::run(const RunOptions& opt) {
       [this](const double* y, double t, long step, double dt) {
         return make_frame(y, t, step, dt);
       };
-  Share share(scene_, layout_, *rhs_, comm, y0.data());
   RightHandSide& f = share.rhs();
   RunInProgress run(scene_, layout_, share, opt, result, out ? &*out : nullptr, t_start, frame_of);
 
@@ -473,9 +479,12 @@ RunResult Simulation::run(const RunOptions& opt) {
       if (stop.output && &stop != &stops.back() && integrator->resizable() &&
           share.migration_due(integrator->state(), opt.migrate_overshoot * layout_.h,
                               opt.rebalance)) {
-        y = share.migrate(integrator->state());
-        integrator->resize(y.data(), y.size(), semidiscretisation(scene_, share.layout(), f).scale);
-        ++result.migrations;
+        if (auto part = share.migrate(integrator->state())) {
+          y = std::move(*part);
+          integrator->resize(y.data(), y.size(),
+                             semidiscretisation(scene_, share.layout(), f).scale);
+          ++result.migrations;
+        }
       }
     }
     result.status = "finished";
