@@ -17,6 +17,7 @@
 #include <utility>
 #include <vector>
 
+#include "crownsph/box.hpp"
 #include "crownsph/parallel/communicator.hpp"
 
 namespace crownsph {
@@ -41,12 +42,6 @@ struct GhostSpec {
   double wrap(int axis, double v) const;
 };
 
-// The box [m] of the points whose neighbourhoods a process evaluates (its particles and wall
-// probes): other processes send it their particles within the halo reach of it.
-struct Extent {
-  double x_min, x_max, y_min, y_max;
-};
-
 class Ghosts {
  public:
   explicit Ghosts(const GhostSpec& spec, const Communicator& comm = {});
@@ -54,13 +49,14 @@ class Ghosts {
   bool any() const { return spec_.mirror_x0 || spec_.periodic_x || spec_.periodic_y; }
 
   // Collective over the processes. Chooses the halo, every other process's particle (or an image
-  // of it) within `halo_reach` of `own`, then the images of every particle of P (own and halo,
-  // fluid and walls) within `reach` of an edge; appends them to P (growing its arrays when there
-  // are more than ever before), copies kind and mass, and gives them their sources' state.
+  // of it) within `halo_reach` of `own` (the box of the points whose neighbourhoods this process
+  // evaluates: its particles and wall probes), then the images of every particle of P (own and
+  // halo, fluid and walls) within `reach` of an edge; appends them to P (growing its arrays when
+  // there are more than ever before), copies kind and mass, and gives them their sources' state.
   // `key` (sized with P): the particles' global order, which the halo brings along and images
   // extend (image t of source s: period (1 + t) + key[s], after every particle, as on one
   // process, where the images follow the particles by transform, then by source).
-  void select(ParticleArrays& P, double reach, const Extent& own = {}, double halo_reach = 0,
+  void select(ParticleArrays& P, double reach, const Box& own = {}, double halo_reach = 0,
               std::vector<double>* key = nullptr, double period = 0);
   std::size_t halo_size() const { return nh_; }
   // The mean halo over the selections so far (docs/performance.md).
@@ -75,8 +71,7 @@ class Ghosts {
   void refresh_state(ParticleArrays& P) const;
 
  private:
-  void select_halo(ParticleArrays& P, const Extent& own, double halo_reach,
-                   std::vector<double>* key);
+  void select_halo(ParticleArrays& P, const Box& own, double halo_reach, std::vector<double>* key);
   void exchange_halo(ParticleArrays& P, const std::vector<std::vector<double>*>& fields) const;
   void refresh_images(ParticleArrays& P, std::initializer_list<Field> fields) const;
   std::size_t image_base(const ParticleArrays& P) const;

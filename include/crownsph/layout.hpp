@@ -4,19 +4,13 @@
 #include <cstdint>
 #include <vector>
 
+#include "crownsph/box.hpp"
 #include "crownsph/ghosts.hpp"
 #include "crownsph/scene.hpp"
 
 namespace crownsph {
 
 enum class Kind : std::uint8_t { Fluid = 0, WallR = 1, WallI = 2 };
-
-struct Box {
-  double x_min, x_max, y_min, y_max;
-  bool contains(double x, double y) const {
-    return x >= x_min && x <= x_max && y >= y_min && y <= y_max;
-  }
-};
 
 // Initial fluid state, structure of arrays. Mass per particle m = rho0 d0^2 (per unit depth).
 struct FluidSet {

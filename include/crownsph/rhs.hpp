@@ -101,7 +101,7 @@ class RightHandSide {
   void wrap_periodic(const double* y);
   bool lists_valid() const;
   void rebuild_lists(const double* y);
-  Extent own_extent() const;
+  Box own_extent() const;
 
   ModelParams mp_;
   const Layout& layout_;

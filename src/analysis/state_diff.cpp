@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <optional>
 
 #include "crownsph/error.hpp"
 #include "crownsph/io/hdf5.hpp"
@@ -56,18 +57,26 @@ std::size_t frame_near(const std::string& dir, double t) {
   return best;
 }
 
-double run_attribute(const std::string& dir, const std::string& name, double fallback) {
-  const std::string path = std::filesystem::is_directory(dir) ? dir + "/particles.h5" : dir;
+namespace {
+// The attribute, or nothing where the run's particles.h5 has none; `path` names the file read.
+std::optional<double> find_attribute(const std::string& dir, const std::string& name,
+                                     std::string& path) {
+  path = std::filesystem::is_directory(dir) ? dir + "/particles.h5" : dir;
   h5::Handle f = h5::open_file(path, false);
-  return H5Aexists(f.get(), name.c_str()) > 0 ? h5::read_attr_double(f.get(), name) : fallback;
+  if (H5Aexists(f.get(), name.c_str()) <= 0) return {};
+  return h5::read_attr_double(f.get(), name);
+}
+}  // namespace
+
+double run_attribute(const std::string& dir, const std::string& name, double fallback) {
+  std::string path;
+  return find_attribute(dir, name, path).value_or(fallback);
 }
 
 double run_attribute(const std::string& dir, const std::string& name) {
-  const std::string path = std::filesystem::is_directory(dir) ? dir + "/particles.h5" : dir;
-  h5::Handle f = h5::open_file(path, false);
-  if (H5Aexists(f.get(), name.c_str()) <= 0)
-    throw SystemError(path + ": no attribute '" + name + "'");
-  return h5::read_attr_double(f.get(), name);
+  std::string path;
+  if (const auto v = find_attribute(dir, name, path)) return *v;
+  throw SystemError(path + ": no attribute '" + name + "'");
 }
 
 }  // namespace crownsph

@@ -26,21 +26,19 @@ std::size_t Ghosts::image_base(const ParticleArrays& P) const {
 // Every other process's box, and the own particles within halo_reach of it (or whose image is:
 // the image is then made on that process); then how many each sends here, and their kind and
 // mass. The state follows in refresh_state.
-void Ghosts::select_halo(ParticleArrays& P, const Extent& own, double r, std::vector<double>* key) {
+void Ghosts::select_halo(ParticleArrays& P, const Box& own, double r, std::vector<double>* key) {
   const std::size_t base = P.nf + P.nw, np = static_cast<std::size_t>(comm_.size());
   const std::vector<double> boxes = comm_.all_gather({own.x_min, own.x_max, own.y_min, own.y_max});
   halo_send_.assign(np, {});
   for (std::size_t q = 0; q < np; ++q) {
     if (static_cast<int>(q) == comm_.rank()) continue;
     const double* b = &boxes[4 * q];
-    auto inside = [&](double x, double y) {
-      return x >= b[0] - r && x <= b[1] + r && y >= b[2] - r && y <= b[3] + r;
-    };
+    const Box near_q = Box{b[0], b[1], b[2], b[3]}.grown(r);
     for (std::size_t s = 0; s < base; ++s) {
-      bool near = inside(P.x[s], P.y[s]);
+      bool near = near_q.contains(P.x[s], P.y[s]);
       for (std::size_t t = 0; t < transforms_.size() && !near; ++t) {
         const Transform& T = transforms_[t];
-        near = inside((T.mirror ? -P.x[s] : P.x[s]) + T.shift_x, P.y[s] + T.shift_y);
+        near = near_q.contains((T.mirror ? -P.x[s] : P.x[s]) + T.shift_x, P.y[s] + T.shift_y);
       }
       if (near) halo_send_[q].push_back(static_cast<std::uint32_t>(s));
     }
@@ -96,7 +94,7 @@ void Ghosts::exchange_halo(ParticleArrays& P,
   }
 }
 
-void Ghosts::select(ParticleArrays& P, double reach, const Extent& own, double halo_reach,
+void Ghosts::select(ParticleArrays& P, double reach, const Box& own, double halo_reach,
                     std::vector<double>* key, double period) {
   if (!comm_.alone()) select_halo(P, own, halo_reach, key);
   const std::size_t base = image_base(P);

@@ -19,9 +19,14 @@ MPI_Comm world_comm = MPI_COMM_WORLD;  // its address is what N_VMake_MPIPlusX t
 Communicator::Traffic sent;            // only the main thread calls MPI (MPI_THREAD_FUNNELED)
 
 void check(int rc, const char* call) {
-  if (call[4] != 'I' && call[4] != 'W') ++sent.collectives;  // not MPI_Isend, _Irecv, _Waitall
   if (rc != MPI_SUCCESS)
     throw SystemError(std::string(call) + " failed (MPI error " + std::to_string(rc) + ")");
+}
+
+// A collective call (counted in traffic()): reduction, broadcast, gather.
+void collective(int rc, const char* call) {
+  ++sent.collectives;
+  check(rc, call);
 }
 
 // Started by a launcher: Open MPI's mpirun, or any PMI/PMIx one (Slurm's srun, MPICH's Hydra).
@@ -51,16 +56,16 @@ template <class T>
 std::vector<T> gather_to_root(const std::vector<T>& v, int rank, int size) {
   const int n = static_cast<int>(v.size());
   std::vector<int> counts(static_cast<std::size_t>(size)), offsets(counts.size());
-  check(MPI_Gather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, world_comm), "MPI_Gather");
+  collective(MPI_Gather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, world_comm), "MPI_Gather");
   std::vector<T> out;
   if (rank == 0) {
     int total = 0;
     for (std::size_t q = 0; q < counts.size(); ++q) offsets[q] = total, total += counts[q];
     out.resize(static_cast<std::size_t>(total));
   }
-  check(MPI_Gatherv(v.data(), n, type_of<T>(), out.data(), counts.data(), offsets.data(),
-                    type_of<T>(), 0, world_comm),
-        "MPI_Gatherv");
+  collective(MPI_Gatherv(v.data(), n, type_of<T>(), out.data(), counts.data(), offsets.data(),
+                         type_of<T>(), 0, world_comm),
+             "MPI_Gatherv");
   return out;
 }
 
@@ -85,25 +90,26 @@ Communicator Communicator::world() {
 template <class T>
 void allreduce(T* v, std::size_t n, MPI_Op op) {
   if (n == 0) return;
-  check(MPI_Allreduce(MPI_IN_PLACE, v, static_cast<int>(n), type_of<T>(), op, world_comm),
-        "MPI_Allreduce");
+  collective(MPI_Allreduce(MPI_IN_PLACE, v, static_cast<int>(n), type_of<T>(), op, world_comm),
+             "MPI_Allreduce");
+}
+template <class T>
+T reduced(T v, MPI_Op op, bool alone) {
+  if (!alone) allreduce(&v, 1, op);
+  return v;
 }
 
 double Communicator::min(double v) const {
-  if (!alone()) allreduce(&v, 1, MPI_MIN);
-  return v;
+  return reduced(v, MPI_MIN, alone());
 }
 double Communicator::max(double v) const {
-  if (!alone()) allreduce(&v, 1, MPI_MAX);
-  return v;
+  return reduced(v, MPI_MAX, alone());
 }
 long Communicator::sum(long v) const {
-  if (!alone()) allreduce(&v, 1, MPI_SUM);
-  return v;
+  return reduced(v, MPI_SUM, alone());
 }
 int Communicator::max(int v) const {
-  if (!alone()) allreduce(&v, 1, MPI_MAX);
-  return v;
+  return reduced(v, MPI_MAX, alone());
 }
 bool Communicator::all(bool v) const {
   int in = v ? 1 : 0;
@@ -133,30 +139,30 @@ std::vector<double> Communicator::all_gather(const std::vector<double>& v) const
   if (alone()) return v;
   const int n = static_cast<int>(v.size());
   std::vector<int> counts(static_cast<std::size_t>(size_)), offsets(counts.size());
-  check(MPI_Allgather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, world_comm), "MPI_Allgather");
+  collective(MPI_Allgather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, world_comm), "MPI_Allgather");
   int total = 0;
   for (std::size_t q = 0; q < counts.size(); ++q) offsets[q] = total, total += counts[q];
   std::vector<double> out(static_cast<std::size_t>(total));
-  check(MPI_Allgatherv(v.data(), n, MPI_DOUBLE, out.data(), counts.data(), offsets.data(),
-                       MPI_DOUBLE, world_comm),
-        "MPI_Allgatherv");
+  collective(MPI_Allgatherv(v.data(), n, MPI_DOUBLE, out.data(), counts.data(), offsets.data(),
+                            MPI_DOUBLE, world_comm),
+             "MPI_Allgatherv");
   return out;
 }
 
 void Communicator::broadcast(std::vector<double>& v, int from) const {
   if (alone()) return;
   long n = static_cast<long>(v.size());
-  check(MPI_Bcast(&n, 1, MPI_LONG, from, world_comm), "MPI_Bcast");
+  collective(MPI_Bcast(&n, 1, MPI_LONG, from, world_comm), "MPI_Bcast");
   v.resize(static_cast<std::size_t>(n));
-  check(MPI_Bcast(v.data(), static_cast<int>(n), MPI_DOUBLE, from, world_comm), "MPI_Bcast");
+  collective(MPI_Bcast(v.data(), static_cast<int>(n), MPI_DOUBLE, from, world_comm), "MPI_Bcast");
 }
 
 void Communicator::broadcast(std::string& s, int from) const {
   if (alone()) return;
   long n = static_cast<long>(s.size());
-  check(MPI_Bcast(&n, 1, MPI_LONG, from, world_comm), "MPI_Bcast");
+  collective(MPI_Bcast(&n, 1, MPI_LONG, from, world_comm), "MPI_Bcast");
   s.resize(static_cast<std::size_t>(n));
-  check(MPI_Bcast(s.data(), static_cast<int>(n), MPI_CHAR, from, world_comm), "MPI_Bcast");
+  collective(MPI_Bcast(s.data(), static_cast<int>(n), MPI_CHAR, from, world_comm), "MPI_Bcast");
 }
 
 std::vector<double> Communicator::gather(const std::vector<double>& v) const {

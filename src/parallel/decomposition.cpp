@@ -22,6 +22,10 @@ std::size_t slab_of(const Decomposition& d, double x) {
 
 }  // namespace
 
+bool Decomposition::every_slab_holds_fluid() const {
+  return std::find(fluid_counts.begin(), fluid_counts.end(), 0) == fluid_counts.end();
+}
+
 Decomposition decompose(const Layout& L, const double* y, const Communicator& comm) {
   const std::size_t nf = L.fluid.size(), np = static_cast<std::size_t>(comm.size());
   constexpr double inf = std::numeric_limits<double>::infinity();

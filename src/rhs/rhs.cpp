@@ -188,9 +188,9 @@ bool RightHandSide::lists_valid() const {
 
 // The box of the points this process evaluates neighbourhoods of: its fluid, walls and probes
 // (empty, min > max, when it holds none).
-Extent RightHandSide::own_extent() const {
+Box RightHandSide::own_extent() const {
   constexpr double inf = std::numeric_limits<double>::infinity();
-  Extent e{inf, -inf, inf, -inf};
+  Box e{inf, -inf, inf, -inf};
   auto add = [&e](double x, double y) {
     e = {std::min(e.x_min, x), std::max(e.x_max, x), std::min(e.y_min, y), std::max(e.y_max, y)};
   };
@@ -206,7 +206,7 @@ void RightHandSide::rebuild_lists(const double* y) {
   const double reach = kernel_.support() + skin_;
   wrap_periodic(y);
   const bool keyed = !comm_.alone();
-  ghosts_.select(P_, kernel_.support() + 0.5 * skin_, keyed ? own_extent() : Extent{}, reach,
+  ghosts_.select(P_, kernel_.support() + 0.5 * skin_, keyed ? own_extent() : Box{}, reach,
                  keyed ? &key_ : nullptr, static_cast<double>(layout_.global_particles));
   const double* key = keyed ? key_.data() : nullptr;
   cells_.build(P_.x.data(), P_.y.data(), P_.size(), layout_.search_box, reach, kCellSplit);

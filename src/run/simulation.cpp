@@ -147,7 +147,7 @@ class Share {
       : comm_(comm), global_(global), whole_(whole) {
     if (comm.alone()) return;
     dec_ = decompose(global_, y_global, comm_);
-    if (*std::min_element(dec_.fluid_counts.begin(), dec_.fluid_counts.end()) == 0)
+    if (!dec_.every_slab_holds_fluid())
       throw InputError(scene.file, 0, "mpirun -np " + std::to_string(comm.size()),
                        "the fluid's lattice columns give fewer than " +
                            std::to_string(comm.size()) +
@@ -189,7 +189,7 @@ class Share {
     std::vector<double> g = gather_state(y, dec_, comm_);
     comm_.broadcast(g);
     Decomposition d = decompose(global_, g.data(), comm_);
-    if (*std::min_element(d.fluid_counts.begin(), d.fluid_counts.end()) == 0) return {};
+    if (!d.every_slab_holds_fluid()) return {};
     dec_ = std::move(d);
     local_ = local_layout(global_, dec_, g.data());  // in place: rhs_ keeps referring to it
     rhs_->repartition();

@@ -24,6 +24,8 @@ struct Decomposition {
   std::size_t nf_global = 0;
   // The most fluid particles on one process over the mean (1: balanced).
   double imbalance() const;
+  // False where ties of x (a lattice column is one x) leave a process without fluid.
+  bool every_slab_holds_fluid() const;
 };
 
 // Slabs of (nearly) equal fluid counts, from the fluid's x in the global state y (5 nf, rhs.hpp;
