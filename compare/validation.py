@@ -8,7 +8,7 @@ usage: /usr/bin/python3 compare/validation.py [--quick] [--force] [--only SCENE 
   --force   rerun what the cache holds (runs are cached by content: compare/sweep.py)
   --scheduler, --workers  where the runs go (default: a LocalCluster of one worker per core)
   --only    these scenes only (hydrostatic_tank dam_break elliptical_drop square_drop poiseuille
-            couette taylor_green taylor_culick); their entries in validation.json are replaced, the others kept
+            couette taylor_green taylor_culick laplace_disc); their entries in validation.json are replaced, the others kept
 """
 import argparse
 import json
@@ -151,6 +151,21 @@ def elliptical(eng, quick):
     return out
 
 
+def inside_pressure(path, R):
+    """Times [s], the mean pressure over r < R/2 about the centroid [Pa], the rms speed [m/s] and
+    the largest distance from the centroid [m] of each frame of a run."""
+    r = Run(os.path.join(path, "particles.h5"))
+    p_in, rms, rmax = [], [], []
+    for i in range(len(r.times)):
+        f = r.frame(i)
+        x, y = f["x"] - f["x"].mean(), f["y"] - f["y"].mean()
+        c = np.hypot(x, y) < 0.5 * R
+        p_in.append(f["p"][c].mean() if c.any() else np.nan)
+        rms.append(float(np.sqrt(np.mean(f["u"] ** 2 + f["v"] ** 2))))
+        rmax.append(float(np.hypot(x, y).max()))
+    return np.asarray(r.times), np.asarray(p_in), np.asarray(rms), np.asarray(rmax)
+
+
 def square(eng, quick):
     """Laplace pressure: cases/square_drop.toml at L/20, L/40, L/80 (the test runs L/20), and the
     stress form of MODEL.md as written at L/40 for comparison. Reports the time mean of the
@@ -170,16 +185,7 @@ def square(eng, quick):
                                        for label, sets in variants})
     for label, sets in variants:
         s, path = done[label]
-        r = Run(os.path.join(path, "particles.h5"))
-        p_in, rms = [], []
-        for i in range(len(r.times)):
-            f = r.frame(i)
-            x, y = f["x"] - f["x"].mean(), f["y"] - f["y"].mean()
-            c = np.hypot(x, y) < 0.5 * R
-            p_in.append(f["p"][c].mean() if c.any() else np.nan)
-            rms.append(float(np.sqrt(np.mean(f["u"] ** 2 + f["v"] ** 2))))
-        t = np.asarray(r.times)
-        p_in, rms = np.asarray(p_in), np.asarray(rms)
+        t, p_in, rms, _ = inside_pressure(path, R)
         res = {"status": s["status"], "message": s["message"], "t_end": float(t[-1]), "laplace": laplace}
         for a, b in windows:
             w = (t >= a - 1e-9) & (t <= b + 1e-9)
@@ -202,6 +208,52 @@ def square(eng, quick):
     axs[1].set_ylabel("rms speed [mm/s]")
     axs[1].set_title("Square drop: rms speed")
     common.save_figure(fig, os.path.join(common.figures_dir(), "validation_square_drop.png"), dpi=120)
+    return out
+
+
+def laplace_disc(eng, quick):
+    """The pairwise form (physics.surface_form = "pairwise") on the Laplace tests: the disc at rest
+    (cases/laplace_disc.toml) at R/d0 = 11, 23, 45, beside the stress form (7) with the interface
+    delta at R/d0 = 23; and the square drop (cases/square_drop.toml with the pairwise form and the
+    disc's c = 20 m/s) at L/20, L/40, L/80. Reports the time mean of the inside pressure over
+    30-60 ms, the rms speed and the largest radius there."""
+    R = 2.2568e-3 / 2
+    laplace = 0.0728 / R
+    d0s = [1e-4] if quick else [1e-4, 5e-5, 2.5e-5]
+    pair_sq = ["physics.surface_form=pairwise", "physics.surface_delta=interface", "physics.normal_threshold=0.01",
+               "physics.curvature_smoothing=0", "fluid.c=20"]
+    disc = {f"disc, pairwise, R/d0 = {R / d0:.0f}": (f"disc_pairwise_{round(R / d0)}", [f"resolution.d0={d0}"])
+            for d0 in d0s}
+    if not quick:
+        disc["disc, stress form (7) + interface delta, R/d0 = 23"] = (
+            "disc_stress_interface_23", ["physics.surface_form=stress", "physics.surface_delta=interface"])
+    square_runs = {f"square, pairwise, L/{round(2e-3 / d0)}": (f"square_pairwise_{round(2e-3 / d0)}",
+                                                             [f"resolution.d0={d0}"] + pair_sq) for d0 in d0s}
+    done = series(eng, "laplace_disc", disc)
+    done.update(series(eng, "square_drop", square_runs))
+    out = {}
+    fig, axs = plt.subplots(1, 2, figsize=(11, 4))
+    for label, (s, path) in done.items():
+        if not os.path.exists(os.path.join(path, "particles.h5")):  # failed before its first frame
+            out[label] = {"status": s.get("status"), "message": s.get("message")}
+            continue
+        t, p_in, rms, rmax = inside_pressure(path, R)
+        late = t >= 0.03 - 1e-9
+        res = {"status": s["status"], "message": s["message"], "t_end [s]": float(t[-1])}
+        if late.sum() > 1:
+            res.update({"30-60 ms: p_inside / (sigma/R)": float(np.nanmean(p_in[late]) / laplace),
+                        "30-60 ms: frame std / (sigma/R)": float(np.nanstd(p_in[late]) / laplace),
+                        "30-60 ms: rms speed max [m/s]": float(rms[late].max()),
+                        "30-60 ms: largest radius / R": float(rmax[late].max() / R)})
+        out[label] = res
+        ls = "-" if label.startswith("disc") else ":"
+        axs[0].plot(t * 1e3, p_in / laplace, ls, label=label)
+        axs[1].semilogy(t * 1e3, np.maximum(rms, 1e-6) * 1e3, ls, label=label)
+    axs[0].axhline(1.0, color="k", ls="--")
+    common.finish_axes(axs[0], "t [ms]", r"inside pressure / ($\sigma/R$)", "Laplace: the pairwise form", 6)
+    axs[0].set_ylim(0, 2)
+    common.finish_axes(axs[1], "t [ms]", "rms speed [mm/s]", "rms speed", 6)
+    common.save_figure(fig, os.path.join(common.figures_dir(), "validation_laplace_disc.png"), dpi=120)
     return out
 
 
@@ -365,7 +417,8 @@ def taylor_culick(eng, quick):
              "(7), flat delta": ["physics.surface_delta=flat"],
              "(7), interface delta": ["physics.surface_delta=interface"],
              "csf (square drop's)": ["physics.surface_form=csf", "physics.surface_delta=flat",
-                                     "physics.normal_threshold=0.03", "physics.curvature_smoothing=6"]}
+                                     "physics.normal_threshold=0.03", "physics.curvature_smoothing=6"],
+             "pairwise": ["physics.surface_form=pairwise"]}
     thick = [6] if quick else [4, 6, 10]
     variants = {(f, e, D0_TC): (f"tc_{re.sub(r'[^A-Za-z0-9]+', '_', f).strip('_')}_e{e}",
                                 [sheet_block(e * D0_TC), f"output.end_time={T}"] + sets)
@@ -419,7 +472,7 @@ def main():
     sweep.add_arguments(ap)
     scenes = {"hydrostatic_tank": hydrostatic, "dam_break": dam_break, "elliptical_drop": elliptical,
               "square_drop": square, "poiseuille": poiseuille, "couette": couette,
-              "taylor_green": taylor_green, "taylor_culick": taylor_culick}
+              "taylor_green": taylor_green, "taylor_culick": taylor_culick, "laplace_disc": laplace_disc}
     ap.add_argument("--only", nargs="+", choices=sorted(scenes))
     a = ap.parse_args()
     os.makedirs(RUNS, exist_ok=True)

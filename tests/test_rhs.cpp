@@ -3,6 +3,7 @@
 #include <omp.h>
 
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <numbers>
 #include <random>
@@ -162,7 +163,8 @@ static FirstEvaluation first_evaluation(const Scene& s) {
 // A free flat sheet `rows` lattice rows thick and 3 mm long, half of it beside a symmetry plane.
 // The only force on the half-sheet is the other half's pull across the plane: its x-momentum
 // changes at minus the sheet's tension, 2 sigma if each face carries sigma.
-static double half_sheet_tension(int rows, const std::string& delta) {
+static double half_sheet_tension(int rows, const std::string& delta,
+                                 const std::string& form = "stress") {
   const double d0 = 5e-5, e = rows * d0;
   const std::string text = R"([fluid]
 rho0 = 1000.0
@@ -187,6 +189,7 @@ d0 = 5.0e-5
 gravity = false
 surface_delta = ")" + delta +
                            R"("
+surface_form = ")" + form + R"("
 [output]
 end_time = 1e-3
 )";
@@ -229,6 +232,63 @@ TEST(Rhs, InterfaceDeltaPullsADiscInWithItsLaplaceForce) {
   };
   EXPECT_NEAR(radial("interface"), 1.0, 0.05);
   EXPECT_NEAR(radial("none"), 0.21, 0.02);
+}
+
+TEST(Rhs, PairwiseSurfaceTensionConservesMomentumAndAngularMomentum) {
+  // surface_form = "pairwise" is a central force of each pair, equal and opposite: with every
+  // term on, the momentum balance of ConservesMomentumWithEveryTermOn holds to rounding; and with
+  // only the central forces (pressure and this one: no viscosity), so does the angular momentum,
+  // |sum m r x a| / sum m |r| |a| (measured 7e-18). The stress form's pair forces are not
+  // central (measured 1.1e-5 here), so this check fails it.
+  const auto [x, y] = momentum_imbalance({"physics.surface_form=pairwise"}, 3);
+  EXPECT_LT(x, 1e-13);
+  EXPECT_LT(y, 1e-13);
+  auto torque = [](const std::string& form, const std::string& delta) {
+    const Scene s =
+        load_scene_text(kFreeDrop, "drop.toml",
+                        {"physics.surface_form=" + form, "physics.surface_delta=" + delta,
+                         "physics.viscosity=false", "physics.artificial_viscosity=false"});
+    const Layout L = make_layout(s);
+    RightHandSide f(s, L);
+    const std::size_t n = L.fluid.size();
+    const auto y = disordered_state(L, 4);
+    std::vector<double> yd(5 * n);
+    f.evaluate(0, y.data(), yd.data());
+    double lz = 0, scale = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double ax = yd[2 * n + i], ay = yd[3 * n + i];
+      lz += y[i] * ay - y[n + i] * ax;
+      scale += std::hypot(y[i], y[n + i]) * std::hypot(ax, ay);
+    }
+    return std::abs(lz) / scale;
+  };
+  const double pairwise = torque("pairwise", "interface"), stress = torque("stress", "interface");
+  std::printf("angular momentum imbalance: pairwise %.2e, stress %.2e\n", pairwise, stress);
+  EXPECT_LT(pairwise, 1e-13);
+  EXPECT_GT(stress, 1e-6);
+}
+
+TEST(Rhs, PairwiseTensionIsTheSameOnACurvedLatticeSurface) {
+  // A string under a uniform tension T pulls a circle in with 2 pi T, whatever its radius. So the
+  // pull of the pairwise form on the lattice disc of the free drop (R = 10 d0, a staircase) over
+  // 2 pi times the tension a flat 10-row sheet carries per face (both at the first evaluation,
+  // before the pressure answers) is 1 if a curved, stepped surface carries the flat face's
+  // tension. Measured 0.976 (0.99 at R = 22.6 d0) with the renormalisation lambda_i; without it
+  // 1.13 at R = 22.6 d0, because the attraction's profile is sampled at other distances on a
+  // stepped face than on a flat one.
+  const FirstEvaluation e = first_evaluation(load_scene_text(
+      kFreeDrop, "drop.toml",
+      {"physics.surface_form=pairwise", "fluid.mu=0", "physics.artificial_viscosity=false"}));
+  const std::size_t n = e.n;
+  double fr = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double r = std::hypot(e.y[i], e.y[n + i]);
+    if (r > 0) fr += e.mass * (e.ydot[2 * n + i] * e.y[i] + e.ydot[3 * n + i] * e.y[n + i]) / r;
+  }
+  const double pull = -fr / (2 * std::numbers::pi * 0.07);  // kFreeDrop's sigma
+  const double flat = half_sheet_tension(10, "interface", "pairwise");
+  std::printf("disc pull %.4f sigma, flat face %.4f sigma: ratio %.4f\n", pull, flat, pull / flat);
+  EXPECT_NEAR(pull / flat, 1.0, 0.03);
 }
 
 TEST(Rhs, SwitchedOffTermsDoNotRun) {

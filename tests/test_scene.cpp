@@ -90,6 +90,13 @@ TEST(Scene, ImpossibleValues) {
   EXPECT_EQ(
       error_of(kBase + "[physics]\ncurvature_smoothing = 2\n"),
       "t.toml:20: physics.curvature_smoothing: not used by physics.surface_form = \"stress\"");
+  EXPECT_EQ(error_of(kBase + "[physics]\nsurface_form = \"pairwise\"\ncurvature_smoothing = 2\n"),
+            "t.toml:21: physics.curvature_smoothing: not used by physics.surface_form = "
+            "\"pairwise\"");
+  // The pairwise form weighs its pairs by the per-interface delta; another delta is refused.
+  EXPECT_EQ(error_of(kBase + "[physics]\nsurface_form = \"pairwise\"\nsurface_delta = \"flat\"\n"),
+            "t.toml:21: physics.surface_delta: physics.surface_form = \"pairwise\" weighs its "
+            "pairs by the per-interface delta: must be \"interface\" (or left out)");
   EXPECT_EQ(error_of(kBase + "[physics]\nnormal_threshold = 0.0\n"),
             "t.toml:20: physics.normal_threshold: must be a positive number, got 0");
 }

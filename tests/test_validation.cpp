@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <numeric>
 #include <vector>
@@ -265,6 +266,74 @@ TEST(Validation, SquareDropRelaxesToTheLaplacePressure) {
   }
   ASSERT_GT(frames, 10);
   EXPECT_NEAR(p_sum / frames / laplace, 1.0, 0.2);
+}
+
+TEST(Validation, PairwiseSurfaceTensionHoldsADiscAtTheLaplacePressure) {
+  // cases/laplace_disc.toml at R/d0 = 11 (d0 = 100 um), 24 ms: a disc at rest must stay round and
+  // at rest, with no particle flung out, and hold p_inside = sigma/R. The stress form (7) with the
+  // interface delta grows radial spikes here from 1 ms and stops at 11 ms (R/d0 = 22.6,
+  // docs/validation.md section 10).
+  const auto c = run_case("laplace_disc", {"resolution.d0=1e-4", "output.end_time=0.024"});
+  ASSERT_EQ(c.result.status, "finished") << c.result.message;
+  const double R = 2.2568e-3 / 2, laplace = 0.0728 / R, d0 = c.scene.d0;
+  const Frame& last = c.frames.back();
+  double rmax = 0, rms = 0;
+  for (auto i : fluid_where(last, [](std::size_t) { return true; })) {
+    rmax = std::max(rmax, std::hypot(last.x[i], last.y[i]));
+    rms += last.u[i] * last.u[i] + last.v[i] * last.v[i];
+  }
+  rms = std::sqrt(rms / static_cast<double>(count_fluid(last)));
+  // Round: no particle beyond R + d0 (the lattice disc's outermost centres lie at 0.98 R;
+  // measured 0.97 R at 24 ms); a spike or a flung particle would stand out by several d0.
+  EXPECT_LT(rmax, R + d0);
+  // At rest: under 2 mm/s (measured 1.1 mm/s at 24 ms; sigma/mu = 1.5 m/s, the spikes of the
+  // stress form reach 40 mm/s within 1 ms).
+  EXPECT_LT(rms, 2e-3);
+  // Laplace: the mean pressure over r < R/2, averaged over the frames from 10 ms on, against
+  // sigma/R = 64.5 Pa. Single frames ring by +-10 % (an acoustic-capillary mode, 10 ms period);
+  // measured +6.2 % averaged here, +1.7 % at R/d0 = 22.6 over 30-60 ms (the tension acts on the
+  // band's centres, a couple of d0 inside the surface). Bound 12 %.
+  double p_sum = 0;
+  int frames = 0;
+  for (const auto& f : c.frames) {
+    if (f.time < 0.01) continue;
+    double p = 0;
+    const auto in =
+        fluid_where(f, [&](std::size_t i) { return std::hypot(f.x[i], f.y[i]) < 0.5 * R; });
+    for (auto i : in) p += f.p[i];
+    p_sum += p / static_cast<double>(in.size());
+    ++frames;
+  }
+  ASSERT_GT(frames, 5);
+  std::printf("p_in / (sigma/R) = %.4f over %d frames; rms speed %.2e m/s; r_max / R = %.4f\n",
+              p_sum / frames / laplace, frames, rms, rmax / R);
+  EXPECT_NEAR(p_sum / frames / laplace, 1.0, 0.12);
+}
+
+TEST(Validation, PairwiseSheetPullsWithTwiceSigma) {
+  // A free sheet 4 rows thick (cases/taylor_culick.toml, 2 mm of half-length) with the pairwise
+  // form: the only force on the half-sheet is the pull of the other half across the symmetry
+  // plane, the sheet's tension, 2 sigma if each face carries sigma. Its x-momentum, fitted over
+  // 0.4 ms (the pressure in the bands answers within 10 us), falls at 0.95 x 2 sigma (measured:
+  // 0.94-0.95 at 4, 6 and 10 rows; the lattice calibration assumes that the band's pressure
+  // takes up the normal virial exactly). Bound 10 %: a rim within 10 % of Taylor-Culick's speed
+  // needs the tension within 20 %.
+  const auto c =
+      run_case("taylor_culick",
+               {"physics.surface_form=pairwise", "output.end_time=4e-4", "output.interval=5e-5",
+                "block=[{corner=[0.0, -1.0e-4], size=[2.0e-3, 2.0e-4], hydrostatic=false}]"});
+  ASSERT_EQ(c.result.status, "finished") << c.result.message;
+  const double m = c.scene.fluid.rho0 * c.scene.d0 * c.scene.d0;
+  double st = 0, sp = 0, stt = 0, stp = 0, n = 0;
+  for (const auto& f : c.frames) {
+    double px = 0;
+    for (auto i : fluid_where(f, [](std::size_t) { return true; })) px += m * f.u[i];
+    st += f.time, sp += px, stt += f.time * f.time, stp += f.time * px, ++n;
+  }
+  const double slope = (n * stp - st * sp) / (n * stt - st * st);
+  const double tension = -slope / (2 * 0.0728);
+  std::printf("tension / (2 sigma) = %.4f\n", tension);
+  EXPECT_NEAR(tension, 1.0, 0.1);
 }
 
 TEST(Validation, DropImpactCoarse) {

@@ -1,6 +1,7 @@
 // Surface tension (MODEL.md (7), Morris 2000): smoothed colour, normals, and either the surface
 // stress phi = sigma |n| (I - n^ n^) in the momentum equation (8) ("stress", the model as
-// written) or Morris' curvature force sigma kappa n ("csf").
+// written), Morris' curvature force sigma kappa n ("csf"), or a central pair tension between the
+// particles of the surface band ("pairwise", which conserves momentum and holds on thin sheets).
 // Keys: physics.surface_tension (on/off), surface_form, surface_delta ("none", "flat" or the
 // per-interface "interface"), normal_threshold, curvature_smoothing. Step bound: capillary
 // (MODEL.md section 4).
@@ -58,11 +59,12 @@ double flat_surface_band_integral(double h_over_d0, double normal_threshold) {
 // over fewer rows), so that delta integrates to C across every face. C is set on the flat lattice
 // surface so that the tension the discrete momentum equation (8) transmits across a cut normal to
 // it, the sum over pairs astride the cut of V_i V_j (phi_i + phi_j) . grad W_ij, is sigma.
-double interface_delta_constant(double h_over_d0, double normal_threshold) {
+// The interface delta of each row of the flat lattice surface of flat_surface_band, with C = 1.
+std::vector<double> interface_delta_rows(double h_over_d0, double normal_threshold) {
   const CubicSpline k(h_over_d0);
   const std::vector<double> band = flat_surface_band(h_over_d0, normal_threshold);
   const int rows = static_cast<int>(band.size()), w = static_cast<int>(std::ceil(2 * h_over_d0));
-  std::vector<double> delta(band.size(), 0.0);  // C = 1
+  std::vector<double> delta(band.size(), 0.0);
   for (int row = 0; row < rows; ++row) {
     if (band[row] == 0.0) continue;
     double J = 0;
@@ -74,6 +76,13 @@ double interface_delta_constant(double h_over_d0, double normal_threshold) {
       }
     delta[row] = band[row] / J;
   }
+  return delta;
+}
+
+double interface_delta_constant(double h_over_d0, double normal_threshold) {
+  const CubicSpline k(h_over_d0);
+  const std::vector<double> delta = interface_delta_rows(h_over_d0, normal_threshold);
+  const int rows = static_cast<int>(delta.size()), w = static_cast<int>(std::ceil(2 * h_over_d0));
   // The cut between columns 0 and 1: i in columns >= 1, j in columns <= 0, phi_xx = delta.
   double tension = 0;
   for (int ri = 0; ri < rows; ++ri)
@@ -86,11 +95,78 @@ double interface_delta_constant(double h_over_d0, double normal_threshold) {
   return 1.0 / tension;
 }
 
+// surface_form = "pairwise" (docs/model.md): a central force between every two particles of a
+// surface band whose normals face the same way, F_ij = sigma k (lambda_i + lambda_j)/2 w_ij r^_ij
+// (attraction), plus a repulsive core below d0. Central and antisymmetric, it conserves linear
+// and angular momentum; a protruding particle is pulled back towards its neighbours, as a string
+// under tension pulls in where it bends. lambda_i = a_i / tau_i renormalises each particle's pairs
+// so that it carries the tension sigma over its share a_i of the surface, whatever the arrangement
+// of its neighbours (tau_i: the Kirkwood-Buff tension its pairs carry per unit weight); without it
+// the tension depended on the lattice's orientation, and a lattice disc held 1.3 sigma/R. It is
+// kept within [kLambdaLow, kLambdaHigh] times a flat face's, so that a corner or a lone particle,
+// whose tau is small, is not given an outsized pull.
+constexpr double kLambdaLow = 0.5, kLambdaHigh = 1.5;
+// The core: sigma kCore (a_i a_j)^(2/3) (d0/h)^2 ((W_ij/W(d0))^4 - 1) where W_ij > W(d0), as
+// Monaghan's artificial stress grows; without it pairs of band particles close to nothing within
+// 1 ms on a disc at rest.
+constexpr double kCore = 1.0;
+
+// surface_form = "pairwise": the attraction of a pair of band particles, in units of sigma:
+// (a_i a_j)^(2/3) t^4 g(q) (d0/h)^2 with a = V delta / d0 (each one's share of the surface, in d0),
+// t^2 = 1 - (m^.r^)^2 its tangentiality about the pair's mean normal m^, and g(q) = q^3 (2 - q),
+// q = r/h, which grows up to q = 1.5 so that the first and second neighbours along a surface
+// (q = 2/3, 4/3) hold each other apart rather than clump.
+double pair_attraction(double ai, double aj, double t2, double q, double d0_over_h) {
+  return std::cbrt(ai * aj * ai * aj) * t2 * t2 * q * q * q * (2 - q) * d0_over_h * d0_over_h;
+}
+
+// The pair's share of the surface's Kirkwood-Buff tension (tangential minus normal virial), in
+// units of sigma d0, per unit weight: r (2 t^2 - 1) / 2.
+double pair_virial(double r_over_d0, double t2) {
+  return 0.5 * r_over_d0 * (2 * t2 - 1);
+}
+
+// On the flat lattice surface: lambda_flat, the face's mean a / tau (tau_i = sum_j w_ij virial_ij,
+// renormalisation below), and the constant k that makes the face carry sigma once every pair is
+// weighed by (lambda_i + lambda_j) / 2.
+struct PairCalibration {
+  double k, lambda_flat;
+};
+PairCalibration pair_calibration(double h_over_d0, double normal_threshold) {
+  const std::vector<double> a = interface_delta_rows(h_over_d0, normal_threshold);
+  const double C = interface_delta_constant(h_over_d0, normal_threshold);
+  const int rows = static_cast<int>(a.size()), w = static_cast<int>(std::ceil(2 * h_over_d0));
+  std::vector<double> tau(a.size(), 0.0), lambda(a.size(), 0.0);
+  auto each_pair = [&](auto&& visit) {
+    for (int ri = 0; ri < rows; ++ri)
+      for (int rj = 0; rj < rows; ++rj)
+        for (int c = -w; c <= w; ++c) {
+          const double r = std::hypot(c, ri - rj), q = r / h_over_d0;
+          if (a[ri] == 0.0 || a[rj] == 0.0 || r == 0.0 || !(q < 2.0)) continue;
+          const double t2 = c * c / (r * r);
+          visit(ri, rj,
+                pair_attraction(C * a[ri], C * a[rj], t2, q, 1.0 / h_over_d0) * pair_virial(r, t2));
+        }
+  };
+  each_pair([&](int ri, int, double wv) { tau[ri] += wv; });
+  double sa = 0, st = 0;
+  for (int r = 0; r < rows; ++r) {
+    if (a[r] == 0.0) continue;
+    lambda[r] = C * a[r] / tau[r];
+    sa += C * a[r];
+    st += tau[r];
+  }
+  double T = 0;  // per unit length: one particle per row in a column of width d0
+  each_pair([&](int ri, int rj, double wv) { T += 0.5 * (lambda[ri] + lambda[rj]) * wv; });
+  return {1.0 / T, sa / st};
+}
+
 namespace {
 
 struct Settings : TermSettings {
   bool on = true;
   bool csf = false;         // the curvature form instead of the stress form (7)
+  bool pairs = false;       // "pairwise": a central pair tension between band particles
   std::string delta;        // "none" | "flat" | "interface" (docs/model.md)
   double threshold = 0.01;  // zeta h: a particle has a normal where |n| > zeta (MODEL.md: 0.01)
   int smoothing = 0;        // csf: Shepard passes over the curvature
@@ -105,18 +181,20 @@ class SurfaceTension final : public Term {
         scale_(s.delta == "flat" ? 1.0 / flat_surface_band_integral(scene.h_over_d0, s.threshold)
                                  : 1.0),
         delta_lattice_(interface_ ? interface_delta_constant(scene.h_over_d0, s.threshold) : 0.0),
+        pairs_(s.pairs ? pair_calibration(scene.h_over_d0, s.threshold) : PairCalibration{}),
         colour_(P.add_field("colour")) {
     if (!stored_) return;
     nx_ = P.add_field("normal_x");
     ny_ = P.add_field("normal_y");
     nmag_ = P.add_field("normal_magnitude");
     if (interface_) delta_ = P.add_field("surface_delta");
+    if (s.pairs) lambda_ = P.add_field("surface_lambda");
     if (!s.csf) return;
     kappa_ = P.add_field("curvature");
     kappa_prev_ = P.add_field("curvature_before_smoothing");
   }
 
-  TermNeeds needs() const override { return {.fluid_lists = true, .stress = !s_.csf}; }
+  TermNeeds needs() const override { return {.fluid_lists = true, .stress = !s_.csf && !s_.pairs}; }
 
   void fields(TermContext& c) override {
     colour(c);
@@ -127,6 +205,11 @@ class SurfaceTension final : public Term {
                            {&c.P.field(ny_), Parity::Even},
                            {&c.P.field(nmag_), Parity::Even}});
     if (interface_) interface_delta(c);
+    if (s_.pairs) {
+      c.ghosts.refresh(c.P, {{&c.P.field(delta_), Parity::Even}});
+      pair_lambda(c);
+      return c.ghosts.refresh(c.P, {{&c.P.field(lambda_), Parity::Even}});
+    }
     if (!s_.csf) return add_stress(c);
     curvature(c);
     for (int k = 0; k < s_.smoothing; ++k) {
@@ -137,6 +220,7 @@ class SurfaceTension final : public Term {
 
   // csf: a_i += sigma kappa_i n_i / rho_i, per particle.
   void rates(TermContext& c, double* ydot) override {
+    if (s_.pairs) return pair_rates(c, ydot);
     if (!s_.csf) return;
     const ParticleArrays& P = c.P;
     const std::size_t nf = P.nf;
@@ -257,6 +341,86 @@ class SurfaceTension final : public Term {
     }
   }
 
+  // The attraction of band pair (i, j) in units of sigma (pair_attraction) and its tangentiality
+  // t^2; 0 unless their normals face the same way.
+  double pair_w(const ParticleArrays& P, const double* nx, const double* ny, const double* delta,
+                const ModelParams& mp, std::size_t i, std::uint32_t j, double dx, double dy,
+                double r, double& t2) const {
+    const double dot = nx[i] * nx[j] + ny[i] * ny[j];
+    if (!(dot > 0)) return 0.0;
+    const double mx = nx[i] + nx[j], my = ny[i] + ny[j];
+    const double cn = (mx * dx + my * dy) / (std::hypot(mx, my) * r);
+    t2 = 1.0 - cn * cn;
+    return pair_attraction(P.vol[i] * delta[i] / mp.d0, P.vol[j] * delta[j] / mp.d0, t2, r / mp.h,
+                           mp.d0 / mp.h);
+  }
+
+  void pair_lambda(TermContext& c) const {
+    ParticleArrays& P = c.P;
+    const NeighbourList& nl = c.nl;
+    const std::size_t nf = P.nf;
+    const double* nx = P.field(nx_).data();
+    const double* ny = P.field(ny_).data();
+    const double* delta = P.field(delta_).data();
+    double* lam = P.field(lambda_).data();
+    const double lo = kLambdaLow * pairs_.lambda_flat, hi = kLambdaHigh * pairs_.lambda_flat;
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < nf; ++i) {
+      if (delta[i] == 0.0) {
+        lam[i] = 0.0;
+        continue;
+      }
+      double tau = 0;
+      for (std::uint32_t q = nl.first[i]; q < nl.last[i]; ++q) {
+        const std::uint32_t j = nl.j[q];
+        if (j == i || (j >= nf && j < nf + P.nw) || delta[j] == 0.0) continue;
+        const double dx = P.x[j] - P.x[i], dy = P.y[j] - P.y[i], r = std::hypot(dx, dy);
+        double t2 = 0;
+        const double w = pair_w(P, nx, ny, delta, c.mp, i, j, dx, dy, r, t2);
+        tau += w * pair_virial(r / c.mp.d0, t2);
+      }
+      const double a = P.vol[i] * delta[i] / c.mp.d0;
+      lam[i] = tau * hi > a ? std::max(lo, a / tau) : hi;
+    }
+  }
+
+  void pair_rates(TermContext& c, double* ydot) const {
+    const ParticleArrays& P = c.P;
+    const NeighbourList& nl = c.nl;
+    const std::size_t nf = P.nf;
+    const double* nx = P.field(nx_).data();
+    const double* ny = P.field(ny_).data();
+    const double* delta = P.field(delta_).data();
+    const double* lam = P.field(lambda_).data();
+    const double K = pairs_.k * c.mp.sigma, d0h = c.mp.d0 / c.mp.h;
+    const double core = kCore * c.mp.sigma * d0h * d0h;
+    const double inv_w0 = 1.0 / CubicSpline(c.mp.h).w(c.mp.d0);
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < nf; ++i) {
+      if (delta[i] == 0.0) continue;
+      double fx = 0, fy = 0;
+      for (std::uint32_t q = nl.first[i]; q < nl.last[i]; ++q) {
+        const std::uint32_t j = nl.j[q];
+        if (j == i || (j >= nf && j < nf + P.nw) || delta[j] == 0.0) continue;
+        const double dx = P.x[j] - P.x[i], dy = P.y[j] - P.y[i], r = std::hypot(dx, dy);
+        const double fr = nl.w[q] * inv_w0, f4 = fr * fr * fr * fr;
+        if (f4 > 1) {  // closer than d0: the core
+          const double ai = P.vol[i] * delta[i] / c.mp.d0, aj = P.vol[j] * delta[j] / c.mp.d0;
+          const double rep = -core * std::cbrt(ai * aj * ai * aj) * (f4 - 1) / r;
+          fx += rep * dx;
+          fy += rep * dy;
+        }
+        double t2 = 0;
+        const double w = pair_w(P, nx, ny, delta, c.mp, i, j, dx, dy, r, t2);
+        const double f = K * w * 0.5 * (lam[i] + lam[j]) / r;
+        fx += f * dx;
+        fy += f * dy;
+      }
+      ydot[2 * nf + i] += fx / P.m[i];
+      ydot[3 * nf + i] += fy / P.m[i];
+    }
+  }
+
   // csf: kappa_i = -sum_j V_j (n^_j - n^_i).grad W_ij / sum_j V_j W_ij over the particles j that
   // have a normal (Morris 2000's correction for the truncated support near the surface).
   void curvature(TermContext& c) const {
@@ -315,20 +479,28 @@ class SurfaceTension final : public Term {
   bool stored_;           // the normals are stored (csf or interface) rather than used at once
   double scale_;          // multiplies |n|: 1, or 1 / (band integral) with surface_delta = "flat"
   double delta_lattice_;  // interface: C of interface_delta_constant
+  PairCalibration pairs_{};
   ParticleArrays::FieldId colour_, nx_ = 0, ny_ = 0, nmag_ = 0, delta_ = 0, kappa_ = 0,
-                                   kappa_prev_ = 0;
+                                   kappa_prev_ = 0, lambda_ = 0;
 };
 
 std::shared_ptr<const TermSettings> read(KeyReader& k) {
   auto s = std::make_shared<Settings>();
   s->on = k.boolean("surface_tension", true);
-  s->csf = k.choice("surface_form", "stress", {"stress", "csf"}) == "csf";
-  s->delta = k.choice("surface_delta", "none", {"none", "flat", "interface"});
+  const std::string form = k.choice("surface_form", "stress", {"stress", "csf", "pairwise"});
+  s->csf = form == "csf";
+  s->pairs = form == "pairwise";
+  s->delta =
+      k.choice("surface_delta", s->pairs ? "interface" : "none", {"none", "flat", "interface"});
+  if (s->pairs && s->delta != "interface")
+    k.fail("surface_delta",
+           "physics.surface_form = \"pairwise\" weighs its pairs by the "
+           "per-interface delta: must be \"interface\" (or left out)");
   s->threshold = k.positive("normal_threshold", s->threshold);
   s->smoothing = k.integer("curvature_smoothing", 0);
   if (s->smoothing < 0) k.fail("curvature_smoothing", "must be >= 0");
   if (k.has("curvature_smoothing") && !s->csf)
-    k.fail("curvature_smoothing", "not used by physics.surface_form = \"stress\"");
+    k.fail("curvature_smoothing", "not used by physics.surface_form = \"" + form + "\"");
   return s;
 }
 
