@@ -112,12 +112,12 @@ constexpr double kLambdaLow = 0.5, kLambdaHigh = 1.5;
 constexpr double kCore = 1.0;
 
 // surface_form = "pairwise": the attraction of a pair of band particles, in units of sigma:
-// (a_i a_j)^(2/3) t^4 g(q) (d0/h)^2 with a = V delta / d0 (each one's share of the surface, in d0),
-// t^2 = 1 - (m^.r^)^2 its tangentiality about the pair's mean normal m^, and g(q) = q^3 (2 - q),
-// q = r/h, which grows up to q = 1.5 so that the first and second neighbours along a surface
-// (q = 2/3, 4/3) hold each other apart rather than clump.
-double pair_attraction(double ai, double aj, double t2, double q, double d0_over_h) {
-  return std::cbrt(ai * aj * ai * aj) * t2 * t2 * q * q * q * (2 - q) * d0_over_h * d0_over_h;
+// bb t^4 g(q) (d0/h)^2, bb = (a_i a_j)^(2/3) with a = V delta / d0 (each one's share of the
+// surface, in d0), t^2 = 1 - (m^.r^)^2 its tangentiality about the pair's mean normal m^, and g(q)
+// = q^3 (2 - q), q = r/h, which grows up to q = 1.5 so that the first and second neighbours along a
+// surface (q = 2/3, 4/3) hold each other apart rather than clump.
+double pair_attraction(double bb, double t2, double q, double d0_over_h) {
+  return bb * t2 * t2 * q * q * q * (2 - q) * d0_over_h * d0_over_h;
 }
 
 // The pair's share of the surface's Kirkwood-Buff tension (tangential minus normal virial), in
@@ -145,7 +145,9 @@ PairCalibration pair_calibration(double h_over_d0, double normal_threshold) {
           if (a[ri] == 0.0 || a[rj] == 0.0 || r == 0.0 || !(q < 2.0)) continue;
           const double t2 = c * c / (r * r);
           visit(ri, rj,
-                pair_attraction(C * a[ri], C * a[rj], t2, q, 1.0 / h_over_d0) * pair_virial(r, t2));
+                pair_attraction(std::cbrt(C * a[ri] * C * a[rj] * C * a[ri] * C * a[rj]), t2, q,
+                                1.0 / h_over_d0) *
+                    pair_virial(r, t2));
         }
   };
   each_pair([&](int ri, int, double wv) { tau[ri] += wv; });
@@ -188,7 +190,10 @@ class SurfaceTension final : public Term {
     ny_ = P.add_field("normal_y");
     nmag_ = P.add_field("normal_magnitude");
     if (interface_) delta_ = P.add_field("surface_delta");
-    if (s.pairs) lambda_ = P.add_field("surface_lambda");
+    if (s.pairs) {
+      share_ = P.add_field("surface_share");
+      lambda_ = P.add_field("surface_lambda");
+    }
     if (!s.csf) return;
     kappa_ = P.add_field("curvature");
     kappa_prev_ = P.add_field("curvature_before_smoothing");
@@ -206,7 +211,9 @@ class SurfaceTension final : public Term {
                            {&c.P.field(nmag_), Parity::Even}});
     if (interface_) interface_delta(c);
     if (s_.pairs) {
-      c.ghosts.refresh(c.P, {{&c.P.field(delta_), Parity::Even}});
+      pair_shares(c);
+      c.ghosts.refresh(c.P,
+                       {{&c.P.field(delta_), Parity::Even}, {&c.P.field(share_), Parity::Even}});
       pair_lambda(c);
       return c.ghosts.refresh(c.P, {{&c.P.field(lambda_), Parity::Even}});
     }
@@ -341,58 +348,67 @@ class SurfaceTension final : public Term {
     }
   }
 
-  // The attraction of band pair (i, j) in units of sigma (pair_attraction) and its tangentiality
-  // t^2; 0 unless their normals face the same way.
-  double pair_w(const ParticleArrays& P, const double* nx, const double* ny, const double* delta,
-                const ModelParams& mp, std::size_t i, std::uint32_t j, double dx, double dy,
-                double r, double& t2) const {
-    const double dot = nx[i] * nx[j] + ny[i] * ny[j];
-    if (!(dot > 0)) return 0.0;
-    const double mx = nx[i] + nx[j], my = ny[i] + ny[j];
-    const double cn = (mx * dx + my * dy) / (std::hypot(mx, my) * r);
-    t2 = 1.0 - cn * cn;
-    return pair_attraction(P.vol[i] * delta[i] / mp.d0, P.vol[j] * delta[j] / mp.d0, t2, r / mp.h,
-                           mp.d0 / mp.h);
+  // pairwise: each band particle's b_i = a_i^(2/3), a_i = V_i delta_i / d0; needs the ghosts'
+  // delta next, with b.
+  void pair_shares(TermContext& c) const {
+    ParticleArrays& P = c.P;
+    const double* delta = P.field(delta_).data();
+    double* b = P.field(share_).data();
+    const double inv_d0 = 1.0 / c.mp.d0;
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < P.nf; ++i) {
+      const double a = P.vol[i] * delta[i] * inv_d0;
+      b[i] = std::cbrt(a * a);
+    }
   }
 
-  void pair_lambda(TermContext& c) const {
+  // pairwise: tau_i and lambda_i (the renormalisation, pair_calibration), keeping each pair's
+  // attraction over r in pair_w_ for pair_rates; 0 for a pair that does not attract (a neighbour
+  // outside the band, a wall, i itself, or normals that face apart).
+  void pair_lambda(TermContext& c) {
     ParticleArrays& P = c.P;
     const NeighbourList& nl = c.nl;
     const std::size_t nf = P.nf;
     const double* nx = P.field(nx_).data();
     const double* ny = P.field(ny_).data();
     const double* delta = P.field(delta_).data();
+    const double* b = P.field(share_).data();
     double* lam = P.field(lambda_).data();
+    pair_w_.assign(nl.j.size(), 0.0);
+    double* wr = pair_w_.data();
     const double lo = kLambdaLow * pairs_.lambda_flat, hi = kLambdaHigh * pairs_.lambda_flat;
+    const double inv_h = 1.0 / c.mp.h, inv_d0 = 1.0 / c.mp.d0, d0h = c.mp.d0 * inv_h;
 #pragma omp parallel for schedule(static)
     for (std::size_t i = 0; i < nf; ++i) {
-      if (delta[i] == 0.0) {
-        lam[i] = 0.0;
-        continue;
-      }
+      lam[i] = 0.0;
+      if (delta[i] == 0.0) continue;
       double tau = 0;
       for (std::uint32_t q = nl.first[i]; q < nl.last[i]; ++q) {
         const std::uint32_t j = nl.j[q];
         if (j == i || (j >= nf && j < nf + P.nw) || delta[j] == 0.0) continue;
+        if (!(nx[i] * nx[j] + ny[i] * ny[j] > 0)) continue;
         const double dx = P.x[j] - P.x[i], dy = P.y[j] - P.y[i], r = std::hypot(dx, dy);
-        double t2 = 0;
-        const double w = pair_w(P, nx, ny, delta, c.mp, i, j, dx, dy, r, t2);
-        tau += w * pair_virial(r / c.mp.d0, t2);
+        const double mx = nx[i] + nx[j], my = ny[i] + ny[j];
+        const double cn = (mx * dx + my * dy) / (std::hypot(mx, my) * r), t2 = 1.0 - cn * cn;
+        const double w = pair_attraction(b[i] * b[j], t2, r * inv_h, d0h);
+        wr[q] = w / r;
+        tau += w * pair_virial(r * inv_d0, t2);
       }
-      const double a = P.vol[i] * delta[i] / c.mp.d0;
+      const double a = P.vol[i] * delta[i] * inv_d0;
       lam[i] = tau * hi > a ? std::max(lo, a / tau) : hi;
     }
   }
 
+  // pairwise: a_i += sum_j F_ij / m_i, the attraction (pair_w_) and the core.
   void pair_rates(TermContext& c, double* ydot) const {
     const ParticleArrays& P = c.P;
     const NeighbourList& nl = c.nl;
     const std::size_t nf = P.nf;
-    const double* nx = P.field(nx_).data();
-    const double* ny = P.field(ny_).data();
     const double* delta = P.field(delta_).data();
+    const double* b = P.field(share_).data();
     const double* lam = P.field(lambda_).data();
-    const double K = pairs_.k * c.mp.sigma, d0h = c.mp.d0 / c.mp.h;
+    const double* wr = pair_w_.data();
+    const double K = 0.5 * pairs_.k * c.mp.sigma, d0h = c.mp.d0 / c.mp.h;
     const double core = kCore * c.mp.sigma * d0h * d0h;
     const double inv_w0 = 1.0 / CubicSpline(c.mp.h).w(c.mp.d0);
 #pragma omp parallel for schedule(static)
@@ -402,17 +418,10 @@ class SurfaceTension final : public Term {
       for (std::uint32_t q = nl.first[i]; q < nl.last[i]; ++q) {
         const std::uint32_t j = nl.j[q];
         if (j == i || (j >= nf && j < nf + P.nw) || delta[j] == 0.0) continue;
-        const double dx = P.x[j] - P.x[i], dy = P.y[j] - P.y[i], r = std::hypot(dx, dy);
+        const double dx = P.x[j] - P.x[i], dy = P.y[j] - P.y[i];
+        double f = K * wr[q] * (lam[i] + lam[j]);  // attraction / r
         const double fr = nl.w[q] * inv_w0, f4 = fr * fr * fr * fr;
-        if (f4 > 1) {  // closer than d0: the core
-          const double ai = P.vol[i] * delta[i] / c.mp.d0, aj = P.vol[j] * delta[j] / c.mp.d0;
-          const double rep = -core * std::cbrt(ai * aj * ai * aj) * (f4 - 1) / r;
-          fx += rep * dx;
-          fy += rep * dy;
-        }
-        double t2 = 0;
-        const double w = pair_w(P, nx, ny, delta, c.mp, i, j, dx, dy, r, t2);
-        const double f = K * w * 0.5 * (lam[i] + lam[j]) / r;
+        if (f4 > 1) f -= core * b[i] * b[j] * (f4 - 1) / std::hypot(dx, dy);  // closer than d0
         fx += f * dx;
         fy += f * dy;
       }
@@ -480,8 +489,9 @@ class SurfaceTension final : public Term {
   double scale_;          // multiplies |n|: 1, or 1 / (band integral) with surface_delta = "flat"
   double delta_lattice_;  // interface: C of interface_delta_constant
   PairCalibration pairs_{};
+  std::vector<double> pair_w_;  // pairwise: each pair's attraction over r, by list entry
   ParticleArrays::FieldId colour_, nx_ = 0, ny_ = 0, nmag_ = 0, delta_ = 0, kappa_ = 0,
-                                   kappa_prev_ = 0, lambda_ = 0;
+                                   kappa_prev_ = 0, share_ = 0, lambda_ = 0;
 };
 
 std::shared_ptr<const TermSettings> read(KeyReader& k) {
@@ -499,8 +509,9 @@ std::shared_ptr<const TermSettings> read(KeyReader& k) {
   s->threshold = k.positive("normal_threshold", s->threshold);
   s->smoothing = k.integer("curvature_smoothing", 0);
   if (s->smoothing < 0) k.fail("curvature_smoothing", "must be >= 0");
-  if (k.has("curvature_smoothing") && !s->csf)
-    k.fail("curvature_smoothing", "not used by physics.surface_form = \"" + form + "\"");
+  // With --set surface_form over a file's csf scene, its curvature_smoothing is only a warning.
+  k.unused("curvature_smoothing", s->csf, "surface_form",
+           "physics.surface_form = \"" + form + "\"");
   return s;
 }
 
