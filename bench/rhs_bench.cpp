@@ -241,6 +241,12 @@ void register_all() {
                    {"physics.surface_delta=interface"},
                    false,
                    2.5e-4});
+  // ... and the pairwise form (its own pair pass over the band).
+  cases.push_back({"paper_case2_all_terms_pairwise",
+                   "paper_case2",
+                   {"physics.surface_form=pairwise"},
+                   false,
+                   2.5e-4});
   for (const auto& c : cases) {
     for (int threads : {1, 2}) {
       const std::string suffix = "/threads:" + std::to_string(threads);

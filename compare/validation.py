@@ -30,9 +30,15 @@ RUNS = os.path.join(common.ROOT, "runs", "validation")
 
 def series(eng, scene, variants):
     """{label: (folder name, overrides)} -> {label: (summary, run folder)}, all run at once."""
-    runs = {label: sweep.Run(scene, tuple(sets), os.path.join(RUNS, name)) for label, (name, sets) in variants.items()}
-    res = eng.map({f"{scene} {label}": r for label, r in runs.items()})
-    return {label: (res[f"{scene} {label}"], r.out) for label, r in runs.items()}
+    return series_of(eng, {label: (scene, name, sets) for label, (name, sets) in variants.items()})
+
+
+def series_of(eng, variants):
+    """{label: (scene, folder name, overrides)} -> {label: (summary, run folder)}, all at once."""
+    runs = {label: sweep.Run(scene, tuple(sets), os.path.join(RUNS, name))
+            for label, (scene, name, sets) in variants.items()}
+    res = eng.map({f"{r.scene} {label}": r for label, r in runs.items()})
+    return {label: (res[f"{r.scene} {label}"], r.out) for label, r in runs.items()}
 
 
 def hydrostatic(eng, quick):
@@ -221,16 +227,17 @@ def laplace_disc(eng, quick):
     laplace = 0.0728 / R
     d0s = [1e-4] if quick else [1e-4, 5e-5, 2.5e-5]
     pair_sq = ["physics.surface_form=pairwise", "physics.surface_delta=interface", "physics.normal_threshold=0.01",
-               "physics.curvature_smoothing=0", "fluid.c=20"]
-    disc = {f"disc, pairwise, R/d0 = {R / d0:.0f}": (f"disc_pairwise_{round(R / d0)}", [f"resolution.d0={d0}"])
-            for d0 in d0s}
+               "fluid.c=20"]
+    runs = {}  # the longest first, so that two workers finish together
+    for d0 in sorted(d0s):
+        runs[f"square, pairwise, L/{round(2e-3 / d0)}"] = ("square_drop", f"square_pairwise_{round(2e-3 / d0)}",
+                                                          [f"resolution.d0={d0}"] + pair_sq)
+        runs[f"disc, pairwise, R/d0 = {R / d0:.0f}"] = ("laplace_disc", f"disc_pairwise_{round(R / d0)}",
+                                                      [f"resolution.d0={d0}"])
     if not quick:
-        disc["disc, stress form (7) + interface delta, R/d0 = 23"] = (
-            "disc_stress_interface_23", ["physics.surface_form=stress", "physics.surface_delta=interface"])
-    square_runs = {f"square, pairwise, L/{round(2e-3 / d0)}": (f"square_pairwise_{round(2e-3 / d0)}",
-                                                             [f"resolution.d0={d0}"] + pair_sq) for d0 in d0s}
-    done = series(eng, "laplace_disc", disc)
-    done.update(series(eng, "square_drop", square_runs))
+        runs["disc, stress form (7) + interface delta, R/d0 = 23"] = (
+            "laplace_disc", "disc_stress_interface_23", ["physics.surface_form=stress", "physics.surface_delta=interface"])
+    done = series_of(eng, runs)
     out = {}
     fig, axs = plt.subplots(1, 2, figsize=(11, 4))
     for label, (s, path) in done.items():
