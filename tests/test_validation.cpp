@@ -194,6 +194,23 @@ TEST(Validation, EllipticalDrop) {
   EXPECT_NEAR(mean_p / mean_p_exact, 1.0, 0.15);
 }
 
+// The mean pressure over r < R/2 (about the origin, where the drops stay), averaged over the
+// frames from `from` [s] on, and how many frames that is.
+static std::pair<double, int> inside_pressure(const CaseRun& c, double R, double from) {
+  double p_sum = 0;
+  int frames = 0;
+  for (const auto& f : c.frames) {
+    if (f.time < from) continue;
+    double p = 0;
+    const auto in =
+        fluid_where(f, [&](std::size_t i) { return std::hypot(f.x[i], f.y[i]) < 0.5 * R; });
+    for (auto i : in) p += f.p[i];
+    p_sum += p / static_cast<double>(in.size());
+    ++frames;
+  }
+  return {frames ? p_sum / frames : 0.0, frames};
+}
+
 TEST(Validation, SquareDropRelaxesToTheLaplacePressure) {
   // A 2 mm square under surface tension (cases/square_drop.toml: csf form, |n| rescaled by the
   // flat band integral, smoothed curvature) at L/20, 60 ms. It must become a circle of the same
@@ -253,19 +270,9 @@ TEST(Validation, SquareDropRelaxesToTheLaplacePressure) {
   // compiler's last bits take the run along another trajectory, so the bound is 20 %. It still
   // fails the stress form of MODEL.md as written (0.11 sigma/R) and csf without the
   // rescaling (0.23 sigma/R).
-  double p_sum = 0;
-  int frames = 0;
-  for (const auto& f : c.frames) {
-    if (f.time < 0.03) continue;
-    double p = 0;
-    const auto in =
-        fluid_where(f, [&](std::size_t i) { return std::hypot(f.x[i], f.y[i]) < 0.5 * R; });
-    for (auto i : in) p += f.p[i];
-    p_sum += p / static_cast<double>(in.size());
-    ++frames;
-  }
+  const auto [p_in, frames] = inside_pressure(c, R, 0.03);
   ASSERT_GT(frames, 10);
-  EXPECT_NEAR(p_sum / frames / laplace, 1.0, 0.2);
+  EXPECT_NEAR(p_in / laplace, 1.0, 0.2);
 }
 
 TEST(Validation, PairwiseSurfaceTensionHoldsADiscAtTheLaplacePressure) {
@@ -293,21 +300,11 @@ TEST(Validation, PairwiseSurfaceTensionHoldsADiscAtTheLaplacePressure) {
   // sigma/R = 64.5 Pa. Single frames ring by +-10 % (an acoustic-capillary mode, 10 ms period);
   // measured +6.2 % averaged here, +1.7 % at R/d0 = 22.6 over 30-60 ms (the tension acts on the
   // band's centres, a couple of d0 inside the surface). Bound 12 %.
-  double p_sum = 0;
-  int frames = 0;
-  for (const auto& f : c.frames) {
-    if (f.time < 0.01) continue;
-    double p = 0;
-    const auto in =
-        fluid_where(f, [&](std::size_t i) { return std::hypot(f.x[i], f.y[i]) < 0.5 * R; });
-    for (auto i : in) p += f.p[i];
-    p_sum += p / static_cast<double>(in.size());
-    ++frames;
-  }
+  const auto [p_in, frames] = inside_pressure(c, R, 0.01);
   ASSERT_GT(frames, 5);
   std::printf("p_in / (sigma/R) = %.4f over %d frames; rms speed %.2e m/s; r_max / R = %.4f\n",
-              p_sum / frames / laplace, frames, rms, rmax / R);
-  EXPECT_NEAR(p_sum / frames / laplace, 1.0, 0.12);
+              p_in / laplace, frames, rms, rmax / R);
+  EXPECT_NEAR(p_in / laplace, 1.0, 0.12);
 }
 
 TEST(Validation, PairwiseSheetPullsWithTwiceSigma) {
