@@ -298,7 +298,7 @@ TEST(Validation, PairwiseSurfaceTensionHoldsADiscAtTheLaplacePressure) {
   EXPECT_LT(rms, 2e-3);
   // Laplace: the mean pressure over r < R/2, averaged over the frames from 10 ms on, against
   // sigma/R = 64.5 Pa. Single frames ring by +-10 % (an acoustic-capillary mode, 10 ms period);
-  // measured +6.2 % averaged here, +1.7 % at R/d0 = 22.6 over 30-60 ms (the tension acts on the
+  // measured +6.2 % averaged here, +1.9 % at R/d0 = 22.6 over 30-60 ms (the tension acts on the
   // band's centres, a couple of d0 inside the surface). Bound 12 %.
   const auto [p_in, frames] = inside_pressure(c, R, 0.01);
   ASSERT_GT(frames, 5);
@@ -311,10 +311,10 @@ TEST(Validation, PairwiseSheetPullsWithTwiceSigma) {
   // A free sheet 4 rows thick (cases/taylor_culick.toml, 2 mm of half-length) with the pairwise
   // form: the only force on the half-sheet is the pull of the other half across the symmetry
   // plane, the sheet's tension, 2 sigma if each face carries sigma. Its x-momentum, fitted over
-  // 0.4 ms (the pressure in the bands answers within 10 us), falls at 0.95 x 2 sigma (measured:
-  // 0.94-0.95 at 4, 6 and 10 rows; the lattice calibration assumes that the band's pressure
-  // takes up the normal virial exactly). Bound 10 %: a rim within 10 % of Taylor-Culick's speed
-  // needs the tension within 20 %.
+  // 0.4 ms (the pressure in the bands answers within 10 us), falls at 0.942 x 2 sigma here
+  // (0.94-0.96 at 4, 6 and 10 rows over 6 ms; the lattice calibration assumes that the band's
+  // pressure takes up the normal virial exactly). Bound 10 %: a rim within 10 % of Taylor-Culick's
+  // speed needs the tension within 20 %.
   const auto c =
       run_case("taylor_culick",
                {"physics.surface_form=pairwise", "output.end_time=4e-4", "output.interval=5e-5",

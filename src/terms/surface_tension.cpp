@@ -489,7 +489,8 @@ class SurfaceTension final : public Term {
   double scale_;          // multiplies |n|: 1, or 1 / (band integral) with surface_delta = "flat"
   double delta_lattice_;  // interface: C of interface_delta_constant
   PairCalibration pairs_{};
-  std::vector<double> pair_w_;  // pairwise: each pair's attraction over r, by list entry
+  std::vector<double> pair_w_;  // pairwise: each pair's attraction over r, by list entry, from
+                                // fields to rates of one evaluation
   ParticleArrays::FieldId colour_, nx_ = 0, ny_ = 0, nmag_ = 0, delta_ = 0, kappa_ = 0,
                                    kappa_prev_ = 0, share_ = 0, lambda_ = 0;
 };
