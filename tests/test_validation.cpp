@@ -194,6 +194,17 @@ TEST(Validation, EllipticalDrop) {
   EXPECT_NEAR(mean_p / mean_p_exact, 1.0, 0.15);
 }
 
+// The least-squares slope of y against x.
+static double least_squares_slope(const std::vector<double>& x, const std::vector<double>& y) {
+  const double n = static_cast<double>(x.size());
+  const double mx = std::accumulate(x.begin(), x.end(), 0.0) / n;
+  const double my = std::accumulate(y.begin(), y.end(), 0.0) / n;
+  double sxy = 0, sxx = 0;
+  for (std::size_t k = 0; k < x.size(); ++k)
+    sxy += (x[k] - mx) * (y[k] - my), sxx += (x[k] - mx) * (x[k] - mx);
+  return sxy / sxx;
+}
+
 // The mean pressure over r < R/2 (about the origin, where the drops stay), averaged over the
 // frames from `from` [s] on, and how many frames that is.
 static std::pair<double, int> inside_pressure(const CaseRun& c, double R, double from) {
@@ -321,14 +332,14 @@ TEST(Validation, PairwiseSheetPullsWithTwiceSigma) {
                 "block=[{corner=[0.0, -1.0e-4], size=[2.0e-3, 2.0e-4], hydrostatic=false}]"});
   ASSERT_EQ(c.result.status, "finished") << c.result.message;
   const double m = c.scene.fluid.rho0 * c.scene.d0 * c.scene.d0;
-  double st = 0, sp = 0, stt = 0, stp = 0, n = 0;
+  std::vector<double> t, px;
   for (const auto& f : c.frames) {
-    double px = 0;
-    for (auto i : fluid_where(f, [](std::size_t) { return true; })) px += m * f.u[i];
-    st += f.time, sp += px, stt += f.time * f.time, stp += f.time * px, ++n;
+    double p = 0;
+    for (auto i : fluid_where(f, [](std::size_t) { return true; })) p += m * f.u[i];
+    t.push_back(f.time);
+    px.push_back(p);
   }
-  const double slope = (n * stp - st * sp) / (n * stt - st * st);
-  const double tension = -slope / (2 * 0.0728);
+  const double tension = -least_squares_slope(t, px) / (2 * 0.0728);
   std::printf("tension / (2 sigma) = %.4f\n", tension);
   EXPECT_NEAR(tension, 1.0, 0.1);
 }
@@ -477,14 +488,7 @@ TEST(Validation, TaylorGreenVortexDecaysAtTheViscousRate) {
     log_ke.push_back(std::log(ke));
   }
   ASSERT_EQ(t.size(), 11u);
-  // Least-squares slope of log KE against t.
-  const double n = static_cast<double>(t.size());
-  const double mt = std::accumulate(t.begin(), t.end(), 0.0) / n;
-  const double ml = std::accumulate(log_ke.begin(), log_ke.end(), 0.0) / n;
-  double sxy = 0, sxx = 0;
-  for (std::size_t k = 0; k < t.size(); ++k)
-    sxy += (t[k] - mt) * (log_ke[k] - ml), sxx += (t[k] - mt) * (t[k] - mt);
-  EXPECT_NEAR(-sxy / sxx / rate, 1.0, 0.02);
+  EXPECT_NEAR(-least_squares_slope(t, log_ke) / rate, 1.0, 0.02);
 }
 
 // MLS at fixed times runs with every method: applied at t = 50, 100 and 150 us (not at the

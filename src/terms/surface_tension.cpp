@@ -59,6 +59,7 @@ double flat_surface_band_integral(double h_over_d0, double normal_threshold) {
 // over fewer rows), so that delta integrates to C across every face. C is set on the flat lattice
 // surface so that the tension the discrete momentum equation (8) transmits across a cut normal to
 // it, the sum over pairs astride the cut of V_i V_j (phi_i + phi_j) . grad W_ij, is sigma.
+
 // The interface delta of each row of the flat lattice surface of flat_surface_band, with C = 1.
 std::vector<double> interface_delta_rows(double h_over_d0, double normal_threshold) {
   const CubicSpline k(h_over_d0);
@@ -79,9 +80,9 @@ std::vector<double> interface_delta_rows(double h_over_d0, double normal_thresho
   return delta;
 }
 
-double interface_delta_constant(double h_over_d0, double normal_threshold) {
+// C for the rows of interface_delta_rows.
+double interface_delta_constant(const std::vector<double>& delta, double h_over_d0) {
   const CubicSpline k(h_over_d0);
-  const std::vector<double> delta = interface_delta_rows(h_over_d0, normal_threshold);
   const int rows = static_cast<int>(delta.size()), w = static_cast<int>(std::ceil(2 * h_over_d0));
   // The cut between columns 0 and 1: i in columns >= 1, j in columns <= 0, phi_xx = delta.
   double tension = 0;
@@ -93,6 +94,10 @@ double interface_delta_constant(double h_over_d0, double normal_threshold) {
           tension -= (delta[ri] + delta[rj]) * k.f(r) * dx;
         }
   return 1.0 / tension;
+}
+
+double interface_delta_constant(double h_over_d0, double normal_threshold) {
+  return interface_delta_constant(interface_delta_rows(h_over_d0, normal_threshold), h_over_d0);
 }
 
 // surface_form = "pairwise" (docs/model.md): a central force between every two particles of a
@@ -134,7 +139,7 @@ struct PairCalibration {
 };
 PairCalibration pair_calibration(double h_over_d0, double normal_threshold) {
   const std::vector<double> a = interface_delta_rows(h_over_d0, normal_threshold);
-  const double C = interface_delta_constant(h_over_d0, normal_threshold);
+  const double C = interface_delta_constant(a, h_over_d0);
   const int rows = static_cast<int>(a.size()), w = static_cast<int>(std::ceil(2 * h_over_d0));
   std::vector<double> tau(a.size(), 0.0), lambda(a.size(), 0.0);
   auto each_pair = [&](auto&& visit) {
@@ -165,10 +170,11 @@ PairCalibration pair_calibration(double h_over_d0, double normal_threshold) {
 
 namespace {
 
+enum class Form { Stress, Csf, Pairwise };  // (7), Morris' curvature force, the pair tension
+
 struct Settings : TermSettings {
   bool on = true;
-  bool csf = false;         // the curvature form instead of the stress form (7)
-  bool pairs = false;       // "pairwise": a central pair tension between band particles
+  Form form = Form::Stress;
   std::string delta;        // "none" | "flat" | "interface" (docs/model.md)
   double threshold = 0.01;  // zeta h: a particle has a normal where |n| > zeta (MODEL.md: 0.01)
   int smoothing = 0;        // csf: Shepard passes over the curvature
@@ -179,27 +185,30 @@ class SurfaceTension final : public Term {
   SurfaceTension(const Settings& s, const Scene& scene, ParticleArrays& P)
       : s_(s),
         interface_(s.delta == "interface"),
-        stored_(s.csf || interface_),
+        stored_(s.form == Form::Csf || interface_),
         scale_(s.delta == "flat" ? 1.0 / flat_surface_band_integral(scene.h_over_d0, s.threshold)
                                  : 1.0),
         delta_lattice_(interface_ ? interface_delta_constant(scene.h_over_d0, s.threshold) : 0.0),
-        pairs_(s.pairs ? pair_calibration(scene.h_over_d0, s.threshold) : PairCalibration{}),
+        pairs_(s.form == Form::Pairwise ? pair_calibration(scene.h_over_d0, s.threshold)
+                                        : PairCalibration{}),
         colour_(P.add_field("colour")) {
     if (!stored_) return;
     nx_ = P.add_field("normal_x");
     ny_ = P.add_field("normal_y");
     nmag_ = P.add_field("normal_magnitude");
     if (interface_) delta_ = P.add_field("surface_delta");
-    if (s.pairs) {
+    if (s.form == Form::Pairwise) {
       share_ = P.add_field("surface_share");
       lambda_ = P.add_field("surface_lambda");
     }
-    if (!s.csf) return;
+    if (s.form != Form::Csf) return;
     kappa_ = P.add_field("curvature");
     kappa_prev_ = P.add_field("curvature_before_smoothing");
   }
 
-  TermNeeds needs() const override { return {.fluid_lists = true, .stress = !s_.csf && !s_.pairs}; }
+  TermNeeds needs() const override {
+    return {.fluid_lists = true, .stress = s_.form == Form::Stress};
+  }
 
   void fields(TermContext& c) override {
     colour(c);
@@ -210,14 +219,14 @@ class SurfaceTension final : public Term {
                            {&c.P.field(ny_), Parity::Even},
                            {&c.P.field(nmag_), Parity::Even}});
     if (interface_) interface_delta(c);
-    if (s_.pairs) {
+    if (s_.form == Form::Pairwise) {
       pair_shares(c);
       c.ghosts.refresh(c.P,
                        {{&c.P.field(delta_), Parity::Even}, {&c.P.field(share_), Parity::Even}});
       pair_lambda(c);
       return c.ghosts.refresh(c.P, {{&c.P.field(lambda_), Parity::Even}});
     }
-    if (!s_.csf) return add_stress(c);
+    if (s_.form == Form::Stress) return add_stress(c);
     curvature(c);
     for (int k = 0; k < s_.smoothing; ++k) {
       c.ghosts.refresh(c.P, {{&c.P.field(kappa_), Parity::Even}});
@@ -227,8 +236,8 @@ class SurfaceTension final : public Term {
 
   // csf: a_i += sigma kappa_i n_i / rho_i, per particle.
   void rates(TermContext& c, double* ydot) override {
-    if (s_.pairs) return pair_rates(c, ydot);
-    if (!s_.csf) return;
+    if (s_.form == Form::Pairwise) return pair_rates(c, ydot);
+    if (s_.form != Form::Csf) return;
     const ParticleArrays& P = c.P;
     const std::size_t nf = P.nf;
     const double* nx = P.field(nx_).data();
@@ -348,6 +357,12 @@ class SurfaceTension final : public Term {
     }
   }
 
+  // pairwise: j is in the band, not i, and not a wall.
+  static bool band_pair(const ParticleArrays& P, const double* delta, std::size_t i,
+                        std::uint32_t j) {
+    return j != i && !(j >= P.nf && j < P.nf + P.nw) && delta[j] != 0.0;
+  }
+
   // pairwise: each band particle's b_i = a_i^(2/3), a_i = V_i delta_i / d0; needs the ghosts'
   // delta next, with b.
   void pair_shares(TermContext& c) const {
@@ -385,7 +400,7 @@ class SurfaceTension final : public Term {
       double tau = 0;
       for (std::uint32_t q = nl.first[i]; q < nl.last[i]; ++q) {
         const std::uint32_t j = nl.j[q];
-        if (j == i || (j >= nf && j < nf + P.nw) || delta[j] == 0.0) continue;
+        if (!band_pair(P, delta, i, j)) continue;
         if (!(nx[i] * nx[j] + ny[i] * ny[j] > 0)) continue;
         const double dx = P.x[j] - P.x[i], dy = P.y[j] - P.y[i], r = std::hypot(dx, dy);
         const double mx = nx[i] + nx[j], my = ny[i] + ny[j];
@@ -417,7 +432,7 @@ class SurfaceTension final : public Term {
       double fx = 0, fy = 0;
       for (std::uint32_t q = nl.first[i]; q < nl.last[i]; ++q) {
         const std::uint32_t j = nl.j[q];
-        if (j == i || (j >= nf && j < nf + P.nw) || delta[j] == 0.0) continue;
+        if (!band_pair(P, delta, i, j)) continue;
         const double dx = P.x[j] - P.x[i], dy = P.y[j] - P.y[i];
         double f = K * wr[q] * (lam[i] + lam[j]);  // attraction / r
         const double fr = nl.w[q] * inv_w0, f4 = fr * fr * fr * fr;
@@ -499,11 +514,11 @@ std::shared_ptr<const TermSettings> read(KeyReader& k) {
   auto s = std::make_shared<Settings>();
   s->on = k.boolean("surface_tension", true);
   const std::string form = k.choice("surface_form", "stress", {"stress", "csf", "pairwise"});
-  s->csf = form == "csf";
-  s->pairs = form == "pairwise";
+  s->form = form == "csf" ? Form::Csf : form == "pairwise" ? Form::Pairwise : Form::Stress;
+  const bool pairwise = s->form == Form::Pairwise;
   s->delta =
-      k.choice("surface_delta", s->pairs ? "interface" : "none", {"none", "flat", "interface"});
-  if (s->pairs && s->delta != "interface")
+      k.choice("surface_delta", pairwise ? "interface" : "none", {"none", "flat", "interface"});
+  if (pairwise && s->delta != "interface")
     k.fail("surface_delta",
            "physics.surface_form = \"pairwise\" weighs its pairs by the "
            "per-interface delta: must be \"interface\" (or left out)");
@@ -511,7 +526,7 @@ std::shared_ptr<const TermSettings> read(KeyReader& k) {
   s->smoothing = k.integer("curvature_smoothing", 0);
   if (s->smoothing < 0) k.fail("curvature_smoothing", "must be >= 0");
   // With --set surface_form over a file's csf scene, its curvature_smoothing is only a warning.
-  k.unused("curvature_smoothing", s->csf, "surface_form",
+  k.unused("curvature_smoothing", s->form == Form::Csf, "surface_form",
            "physics.surface_form = \"" + form + "\"");
   return s;
 }
