@@ -4,6 +4,7 @@ and the droplet counts, runs the sensitivity study of case 2 and writes the numb
 docs/reproduction.md.
 
 usage: /usr/bin/python3 compare/reproduce.py [--quick] [--force] [--skip-sensitivity]
+                        [--variants | --surface] [--resolutions 40,60]
                         [--scheduler tcp://HOST:PORT | --workers N]
   --quick   the coarse scenes (D/20 for case 2, H/4 for case 1) and a smaller sensitivity study:
             a few minutes on 2 cores
@@ -13,6 +14,9 @@ usage: /usr/bin/python3 compare/reproduce.py [--quick] [--force] [--skip-sensiti
   --variants  only case 2 at D/40 and D/60 with MLS every 20 steps, MLS at fixed times and
             delta-SPH (the last shared with compare/convergence.py): repro_variants.png and
             reproduction_variants.{json,md}
+  --surface  only case 2 with MODEL.md's stress form (7) and with the pair tension (issue 18) at
+            d0 = D/n for n in --resolutions (default 40,60): droplets, their sizes, the rim's
+            thickness and the half-width, repro_surface.png and reproduction_surface.{json,md}
 
 Runs go to runs/paper/ (runs/paper_quick/ with --quick), figures to docs/figures/repro_*.png
 (repro_quick_* with --quick), numbers to docs/figures/reproduction[_quick].json.
@@ -38,6 +42,8 @@ CASE2_TIMES = sorted(set(FIG2 + [0.3e-3] + [k * 0.25e-3 for k in range(1, 29)]))
 # Case 2's density re-initialisation at fixed times (issue 17): every 5 us, close to the paper's
 # 20 steps at D/60 (20 x 0.29 us), the same physical interval at every resolution.
 MLS_INTERVAL = 5e-6  # [s]
+RIM_TIMES = (1e-3, 2e-3, 3e-3, 4e-3, 5e-3, 6e-3, 7e-3)  # [s] the rim's thickness (rim_thickness)
+RIM_TIMES_MS = [f"{t * 1e3:g}" for t in RIM_TIMES]
 
 
 def output_times(times):
@@ -56,6 +62,32 @@ def model_variants(n):
                                    os.path.join(root, f"D{n}_mls_interval")),
             "delta-SPH (fourtakas)": (convergence.SCENE, convergence.run_sets(n, convergence.RTOLS[0]),
                                       convergence.run_dir(n, convergence.RTOLS[0]))}
+
+
+def surface_variants(n):
+    """Case 2 at d0 = D/n with MODEL.md's stress form (7) (the production model, the same run as
+    model_variants' first) and with the pair tension (issue 18, cases/paper_case2_coarse_st.toml)."""
+    seven = model_variants(n)["MLS every 20 steps"]
+    return {"stress (7)": seven,
+            "pairwise": ("paper_case2_coarse_st", seven[1],
+                         os.path.join(common.ROOT, "runs", "paper", "variants", f"D{n}_pairwise"))}
+
+
+def rim_thickness(fr, d0, film):
+    """The crown rim's thickness [m] on the side x > 0: the widest horizontal extent of the liquid
+    in bands 2 d0 high over the top quarter of the crown wall above the film (the wall from 3 d0
+    above the film to its highest particle; droplets count when they lie in a band, as the rim
+    is where they form). None before the crown stands 8 d0 above the film."""
+    f = fr["kind"] == 0
+    x, y = fr["x"][f], fr["y"][f]
+    wall = (y > film + 3 * d0) & (x > 0)
+    if wall.sum() < 10 or y[wall].max() < film + 8 * d0:
+        return None
+    xs, ys = x[wall], y[wall]
+    top = ys.max()
+    widths = [np.ptp(xs[(ys >= b) & (ys < b + 2 * d0)]) + d0
+              for b in np.arange(top - 0.25 * (top - film), top, 2 * d0) if ((ys >= b) & (ys < b + 2 * d0)).any()]
+    return float(max(widths)) if widths else None
 
 
 def fit_with_uncertainty(t, x, resamples=200, seed=1):
@@ -278,12 +310,13 @@ def tables_markdown(result):
     return "\n".join(lines) + "\n"
 
 
-def variants(eng, resolutions=(40, 60)):
+def variants(eng, resolutions=(40, 60), models=model_variants):
     """Case 2 at D/40 and D/60 with MLS every 20 steps, MLS at fixed times and delta-SPH
-    (docs/reproduction.md, "What the full model changes"): runs them through the engine on one
-    thread each, and returns {"D/n": {label: numbers}} with the half-width fit, the pressure
-    peak, the closest approach to the bottom wall, the density deviation and the droplets."""
-    plan = [(n, label, spec) for n in resolutions for label, spec in model_variants(n).items()]
+    (docs/reproduction.md, "What the full model changes"), or the models of `models`: runs them
+    through the engine on one thread each, and returns {"D/n": {label: numbers}} with the
+    half-width fit, the pressure peak, the closest approach to the bottom wall, the density
+    deviation, the droplets and the rim's thickness."""
+    plan = [(n, label, spec) for n in resolutions for label, spec in models(n).items()]
     eng.map({f"D/{n} {label}": sweep.Run(scene, tuple(sets), out) for n, label, (scene, sets, out) in plan})
     res = {}
     for n, label, (_, _, out) in plan:
@@ -301,6 +334,9 @@ def variants(eng, resolutions=(40, 60)):
             "max_density_deviation": float(np.nanmax(d["max_density_deviation [-]"][contact])),
             "droplets_end": float(d["droplets"][-1]),
             "droplets_end_10": sum(1 for k in d["droplet_sizes [particles]"][-1] if k >= 10),
+            "droplet_sizes_end": [int(k) for k in d["droplet_sizes [particles]"][-1]],
+            "rim_thickness_mm": {ms: (lambda w: None if w is None else w * MM)(
+                rim_thickness(run.frame(time=t), d0, s["derived"]["film_thickness [m]"])) for ms, t in zip(RIM_TIMES_MS, RIM_TIMES)},
             "half_width_3ms_mm": float(d["crown_half_width [m]"][np.argmin(abs(d["t [s]"] - 3e-3))] * MM),
             "half_width_5ms_mm": float(d["crown_half_width [m]"][np.argmin(abs(d["t [s]"] - 5e-3))] * MM)}
     return res
@@ -320,17 +356,17 @@ def variants_markdown(res):
     return "\n".join(lines) + "\n"
 
 
-def variant_figure(res, path):
+def variant_figure(res, path, models=model_variants, what="three density models"):
     fig, axes = plt.subplots(1, len(res), figsize=(6.2 * len(res), 4.2), squeeze=False)
     for ax, (res_name, by) in zip(axes[0], res.items()):
         n = int(res_name[2:])
-        for label, (_, _, out) in model_variants(n).items():
+        for label, (_, _, out) in models(n).items():
             d = diagnostics(out)
             ax.plot(d["t [s]"] * 1e3, d["crown_half_width [m]"] * MM, "o-", ms=2.5, lw=0.8,
                     label=f"{label}: c = {by[label]['half_width_fit']['c']:.4f}")
         tt = np.linspace(0.3, 7, 200)
         ax.plot(tt, half_width_law(tt * 1e-3) * MM, "k--", label="paper 0.0075 (t − 0.3)$^{1/2}$")
-        common.finish_axes(ax, "t [ms]", "crown half-width [mm]", f"case 2 at {res_name}: three density models")
+        common.finish_axes(ax, "t [ms]", "crown half-width [mm]", f"case 2 at {res_name}: {what}")
     common.save_figure(fig, path)
 
 
@@ -353,13 +389,40 @@ def main():
     ap.add_argument("--skip-sensitivity", action="store_true")
     ap.add_argument("--variants", action="store_true",
                     help="only the three density models at D/40 and D/60 (docs/reproduction.md)")
-    ap.add_argument("--resolutions", default="40,60", help="--variants at d0 = D/n for these n (default 40,60)")
+    ap.add_argument("--surface", action="store_true",
+                    help="only case 2 with (7) and with the pair tension (issue 18) at --resolutions")
+    ap.add_argument("--resolutions", default="40,60",
+                    help="--variants or --surface at d0 = D/n for these n (default 40,60)")
     a = ap.parse_args()
     with sweep.Engine.from_args(a) as eng:
         reproduce(a, eng)
 
 
+def surface_markdown(res):
+    """The droplets and the rim of --surface."""
+    lines = ["| resolution | surface model | wall time [s] | c (half-width) | half-width at 3 / 5 ms [mm] | droplets at 7 ms "
+             "(≥ 10 particles) | droplet sizes at 7 ms [particles] | rim thickness at " +
+             " / ".join(RIM_TIMES_MS) + " ms [mm] |", "|" + "---|" * 8]
+    for res_name, by in res.items():
+        for label, e in by.items():
+            rim = " / ".join("–" if e["rim_thickness_mm"][t] is None else f"{e['rim_thickness_mm'][t]:.2f}" for t in RIM_TIMES_MS)
+            lines.append(f"| {res_name} | {label} | {e['wall_time_s']:.0f} | {e['half_width_fit']['c']:.4f} ± "
+                         f"{e['half_width_fit']['c_std']:.4f} | {e['half_width_3ms_mm']:.2f} / {e['half_width_5ms_mm']:.2f} | "
+                         f"{e['droplets_end']:.0f} ({e['droplets_end_10']}) | {sorted(e['droplet_sizes_end'], reverse=True)} | {rim} |")
+    return "\n".join(lines) + "\n"
+
+
 def reproduce(a, eng):
+    if a.surface:
+        res = variants(eng, tuple(int(n) for n in a.resolutions.split(",")), surface_variants)
+        figs = common.figures_dir()
+        variant_figure(res, os.path.join(figs, "repro_surface.png"), surface_variants, "two surface models")
+        with open(os.path.join(figs, "reproduction_surface.json"), "w") as f:
+            json.dump(res, f, indent=1)
+        with open(os.path.join(figs, "reproduction_surface.md"), "w") as f:
+            f.write(f"Generated by `compare/reproduce.py --surface --resolutions {a.resolutions}`.\n\n" + surface_markdown(res))
+        print(surface_markdown(res))
+        return
     if a.variants:
         res = variants(eng, tuple(int(n) for n in a.resolutions.split(",")))
         figs = common.figures_dir()

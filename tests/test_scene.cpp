@@ -1,7 +1,10 @@
 // Scene reading: every class of bad input gives one line naming file, line and key.
 #include <gtest/gtest.h>
 
+#include <fstream>
 #include <regex>
+#include <set>
+#include <sstream>
 
 #include "crownsph/error.hpp"
 #include "crownsph/scene.hpp"
@@ -358,4 +361,26 @@ TEST(Scene, CanonicalFormIsTheContentOnly) {
   // An override lands in the merged text that the canonical form is taken of.
   const Scene s = load_scene_text(kBase, "base", {"fluid.c=60"});
   EXPECT_NE(canonical_scene(s.source).find("fluid.c = 60"), std::string::npos);
+}
+
+// Issue 18: each paper scene ships beside a copy with the pair surface tension; the copy must stay
+// the same scene in every other key, so that the two compare one model (docs/reproduction.md).
+TEST(Scene, PairTensionPaperScenesDifferOnlyInTheSurfaceForm) {
+  auto lines = [](const std::string& name) {
+    std::ifstream in(std::string(CROWNSPH_SOURCE_DIR) + "/cases/" + name + ".toml");
+    std::stringstream text;
+    text << in.rdbuf();
+    std::set<std::string> out;
+    std::istringstream canon(canonical_scene(text.str()));
+    for (std::string l; std::getline(canon, l);)
+      if (l.rfind("title = ", 0) != 0) out.insert(l);
+    return out;
+  };
+  for (const std::string base :
+       {"paper_case1", "paper_case1_coarse", "paper_case2", "paper_case2_coarse"}) {
+    std::set<std::string> st = lines(base + "_st");
+    ASSERT_EQ(st.erase("physics.surface_form = \"pairwise\""), 1u) << base;
+    EXPECT_EQ(st, lines(base)) << base;
+    EXPECT_FALSE(lines(base).empty()) << base;
+  }
 }

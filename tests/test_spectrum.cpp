@@ -2,13 +2,19 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <numbers>
 
 #include "crownsph/analysis/spectrum.hpp"
 #include "crownsph/integrators/erk_tables.hpp"
 #include "crownsph/rhs.hpp"
 #include "crownsph/semidiscretisation.hpp"
+#include "crownsph/simulation.hpp"
+#include "run_case.hpp"
 
 using namespace crownsph;
+using crownsph::testing::case_path;
+using crownsph::testing::run_case;
 
 TEST(Spectrum, ArnoldiFindsTheDenseJacobiansLargestEigenvalues) {
   // The elliptical drop at d0 = 0.2 (80 particles, 400 unknowns), every term of its scene on:
@@ -58,4 +64,35 @@ TEST(Spectrum, LargestStableStepOfKnownCases) {
   const double y = 1000 * dt;
   EXPECT_NEAR((T / dt) * 0.5 * std::log(1 + y * y * y * y / 4), 1.0, 1e-6);
   EXPECT_GT(dt, largest_stable_step(pc, {{0.0, 1000.0}}));
+}
+
+TEST(Spectrum, PairwiseTensionsStiffestModeIsWithinItsStepBound) {
+  // cases/laplace_disc.toml at d0 = 200 um (80 particles), relaxed for 5 ms (the lattice's
+  // staircase puts particles on the normal threshold, where f jumps), then sigma 1e4 times
+  // water's, so that capillarity, not sound, sets the spectrum's radius (sigma / h = 2.4 MPa
+  // against rho c^2 = 0.4 MPa): the pair tension's stiffest mode, |lambda| = 3.07 sqrt(sigma /
+  // (rho h^3)) here, 3.53 at d0 = 100 um (docs/integrators.md, "The capillary bound"). The form's
+  // bound, kPairStep = 0.5 times MODEL.md's k sqrt(rho h^3 / (2 pi sigma)) at k = 0.25, must keep
+  // pc's growth over 10 ms under 1e4 on these eigenvalues (crownsph spectrum --horizon's test).
+  const auto c = run_case("laplace_disc", {"resolution.d0=2e-4", "output.end_time=0.005"});
+  ASSERT_EQ(c.result.status, "finished") << c.result.message;
+  const Scene s = load_scene(case_path("laplace_disc"), {"resolution.d0=2e-4", "fluid.sigma=728"});
+  const Layout L = make_layout(s);
+  RightHandSide rhs(s, L);
+  std::vector<double> y(rhs.state_size());
+  fluid_state_from_frame(c.frames.back(), L, c.dir, y.data());
+  OdeProblem pb = semidiscretisation(s, L, rhs);
+  const Rhs f = [&](const double* a, double* b) { pb.rhs(c.frames.back().time, a, b); };
+  const Spectrum sp = jacobian_spectrum(f, y, pb.scale, 8, 40);
+  ASSERT_TRUE(sp.converged);
+  const double h = s.derived.h, rho = s.fluid.rho0, sigma = s.fluid.sigma;
+  const double radius = std::abs(sp.eigenvalues.front()) / std::sqrt(sigma / (rho * h * h * h));
+  // Capillary, not acoustic (c/h is 0.13 of this radius); within 30 % of 3.07 (measured).
+  std::printf("|lambda|max = %.3f sqrt(sigma / (rho h^3))\n", radius);
+  EXPECT_NEAR(radius, 3.07, 0.9);
+  const double bound = 0.5 * 0.25 * std::sqrt(rho * h * h * h / (2 * std::numbers::pi * sigma));
+  const double stable =
+      largest_stable_step(stability_polynomial(pc_table()), sp.eigenvalues, 0.01, 1e4);
+  std::printf("pc stable to %.3g s; the pairwise bound %.3g s\n", stable, bound);
+  EXPECT_GT(stable, bound);
 }

@@ -309,13 +309,38 @@ TEST(Validation, PairwiseSurfaceTensionHoldsADiscAtTheLaplacePressure) {
   EXPECT_LT(rms, 2e-3);
   // Laplace: the mean pressure over r < R/2, averaged over the frames from 10 ms on, against
   // sigma/R = 64.5 Pa. Single frames ring by +-10 % (an acoustic-capillary mode, 10 ms period);
-  // measured +6.2 % averaged here, +1.9 % at R/d0 = 22.6 over 30-60 ms (the tension acts on the
-  // band's centres, a couple of d0 inside the surface). Bound 12 %.
+  // measured +3.2 % averaged here (the tension acts on the band's centres, a couple of d0 inside
+  // the surface: R/d0 = 11 is coarse). Bound 12 %.
   const auto [p_in, frames] = inside_pressure(c, R, 0.01);
   ASSERT_GT(frames, 5);
   std::printf("p_in / (sigma/R) = %.4f over %d frames; rms speed %.2e m/s; r_max / R = %.4f\n",
               p_in / laplace, frames, rms, rmax / R);
   EXPECT_NEAR(p_in / laplace, 1.0, 0.12);
+}
+
+TEST(Validation, PairwiseSquareDropRelaxesToTheLaplacePressure) {
+  // cases/laplace_square.toml at L/20 (d0 = 100 um, R/d0 = 11), 40 ms: the square of liquid must
+  // round up with no particle flung out and hold sigma/R. The start is violent (the corners are
+  // pulled in at 0.3 m/s) and leaves the band disordered, where the core pushes pairs apart: the
+  // renormalisation counts the core's virial, without which this scene held 0.91 sigma/R at L/40.
+  const auto c = run_case("laplace_square", {"resolution.d0=1e-4", "output.end_time=0.04"});
+  ASSERT_EQ(c.result.status, "finished") << c.result.message;
+  const double R = 2e-3 / std::sqrt(std::numbers::pi), laplace = 0.0728 / R, d0 = c.scene.d0;
+  const Frame& last = c.frames.back();
+  double rmax = 0;
+  for (auto i : fluid_where(last, [](std::size_t) { return true; }))
+    rmax = std::max(rmax, std::hypot(last.x[i], last.y[i]));
+  // Round: the square's corners stood out at 1.25 R; measured 1.07 R at 40 ms (a corner particle
+  // that stays a little proud); a flung particle would stand out by many d0.
+  EXPECT_LT(rmax, R + d0);
+  // Laplace: the mean pressure over r < R/2 from 20 ms (round and rung down) to 40 ms: measured
+  // +5.1 % here, +0.0 % at L/40 over 8-60 ms. Bound 15 % at this coarse resolution (the disc at
+  // rest holds +3 % to +10 % at R/d0 = 11).
+  const auto [p_in, frames] = inside_pressure(c, R, 0.02);
+  ASSERT_GT(frames, 5);
+  std::printf("p_in / (sigma/R) = %.4f over %d frames; r_max / R = %.4f\n", p_in / laplace, frames,
+              rmax / R);
+  EXPECT_NEAR(p_in / laplace, 1.0, 0.15);
 }
 
 TEST(Validation, PairwiseSheetPullsWithTwiceSigma) {

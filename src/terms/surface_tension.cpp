@@ -109,12 +109,23 @@ double interface_delta_constant(double h_over_d0, double normal_threshold) {
 // of its neighbours (tau_i: the Kirkwood-Buff tension its pairs carry per unit weight); without it
 // the tension depended on the lattice's orientation, and a lattice disc held 1.3 sigma/R. It is
 // kept within [kLambdaLow, kLambdaHigh] times a flat face's, so that a corner or a lone particle,
-// whose tau is small, is not given an outsized pull.
+// whose tau is small, is not given an outsized pull. The core's virial kappa_i counts too: where
+// pairs are pressed closer than d0 (a disordered band, after the square drop's start) the core
+// pushes them apart along the surface and takes tension away, which lambda_i = (a_i + kappa_i / k)
+// / tau_i gives back (without it the square drop held 0.91 sigma/R at L/40, with it 1.00; a core 3x
+// as strong, 0.78: docs/validation.md). On the lattice at rest the core is idle: kappa = 0.
 constexpr double kLambdaLow = 0.5, kLambdaHigh = 1.5;
 // The core: sigma kCore (a_i a_j)^(2/3) (d0/h)^2 ((W_ij/W(d0))^4 - 1) where W_ij > W(d0), as
 // Monaghan's artificial stress grows; without it pairs of band particles close to nothing within
 // 1 ms on a disc at rest.
 constexpr double kCore = 1.0;
+
+// The core's repulsion of a pair in units of sigma, (kCore (d0/h)^2 times) bb ((W_ij/W(d0))^4 - 1)
+// when W_ij > W(d0) (closer than d0), else 0; w_ratio = W_ij / W(d0).
+double pair_core(double bb, double w_ratio, double d0_over_h) {
+  const double f2 = w_ratio * w_ratio, f4 = f2 * f2;
+  return f4 > 1 ? kCore * bb * (f4 - 1) * d0_over_h * d0_over_h : 0.0;
+}
 
 // surface_form = "pairwise": the attraction of a pair of band particles, in units of sigma:
 // bb t^4 g(q) (d0/h)^2, bb = (a_i a_j)^(2/3) with a = V delta / d0 (each one's share of the
@@ -167,6 +178,15 @@ PairCalibration pair_calibration(double h_over_d0, double normal_threshold) {
   each_pair([&](int ri, int rj, double wv) { T += 0.5 * (lambda[ri] + lambda[rj]) * wv; });
   return {1.0 / T, sa / st};
 }
+
+// The pairwise form's stiffest mode, where capillarity dominates the spectrum (sigma x 1e4 and x
+// 1e5 on a disc at rest, crownsph spectrum), is |lambda| = 3.53 sqrt(sigma / (rho h^3)), nearly
+// undamped: pc keeps its growth over 10 ms under 1e4 up to |lambda| dt = 0.31 and 0.20. MODEL.md's
+// bound at the default k = 0.25 allows |lambda| dt = 0.35; times kPairStep, 0.18. It binds only
+// where sigma / h nears rho c^2: the acoustic bound at cfl = 0.3 is smaller by (0.125 / 0.3)
+// sqrt(rho c^2 h / (2 pi sigma)), 3.4 on laplace_disc, 24 on paper_case2 (docs/integrators.md,
+// "The capillary bound").
+constexpr double kPairStep = 0.5;
 
 namespace {
 
@@ -253,9 +273,11 @@ class SurfaceTension final : public Term {
     }
   }
 
+  // MODEL.md's capillary bound dt <= k sqrt(rho0 h^3 / (2 pi sigma)), k = capillary_coeff; the
+  // pairwise form's times kPairStep (docs/integrators.md, "The capillary bound").
   double step_bound(const ModelParams& mp, const IntegratorSpec& ig) const override {
-    const double h = mp.h;
-    return ig.capillary_coeff *
+    const double h = mp.h, k = s_.form == Form::Pairwise ? kPairStep : 1.0;
+    return k * ig.capillary_coeff *
            std::sqrt(mp.rho0 * h * h * h / (2.0 * std::numbers::pi * mp.sigma));
   }
 
@@ -393,11 +415,12 @@ class SurfaceTension final : public Term {
     double* wr = pair_w_.data();
     const double lo = kLambdaLow * pairs_.lambda_flat, hi = kLambdaHigh * pairs_.lambda_flat;
     const double inv_h = 1.0 / c.mp.h, inv_d0 = 1.0 / c.mp.d0, d0h = c.mp.d0 * inv_h;
+    const double inv_w0 = 1.0 / CubicSpline(c.mp.h).w(c.mp.d0), inv_k = 1.0 / pairs_.k;
 #pragma omp parallel for schedule(static)
     for (std::size_t i = 0; i < nf; ++i) {
       lam[i] = 0.0;
       if (delta[i] == 0.0) continue;
-      double tau = 0;
+      double tau = 0, kappa = 0;  // the attraction's virial per unit lambda, the core's
       for (std::uint32_t q = nl.first[i]; q < nl.last[i]; ++q) {
         const std::uint32_t j = nl.j[q];
         if (!band_pair(P, delta, i, j)) continue;
@@ -405,11 +428,13 @@ class SurfaceTension final : public Term {
         const double dx = P.x[j] - P.x[i], dy = P.y[j] - P.y[i], r = std::hypot(dx, dy);
         const double mx = nx[i] + nx[j], my = ny[i] + ny[j];
         const double cn = (mx * dx + my * dy) / (std::hypot(mx, my) * r), t2 = 1.0 - cn * cn;
-        const double w = pair_attraction(b[i] * b[j], t2, r * inv_h, d0h);
+        const double w = pair_attraction(b[i] * b[j], t2, r * inv_h, d0h),
+                     v = pair_virial(r * inv_d0, t2);
         wr[q] = w / r;
-        tau += w * pair_virial(r * inv_d0, t2);
+        tau += w * v;
+        kappa += pair_core(b[i] * b[j], nl.w[q] * inv_w0, d0h) * v;
       }
-      const double a = P.vol[i] * delta[i] * inv_d0;
+      const double a = P.vol[i] * delta[i] * inv_d0 + kappa * inv_k;
       lam[i] = tau * hi > a ? std::max(lo, a / tau) : hi;
     }
   }
@@ -423,8 +448,7 @@ class SurfaceTension final : public Term {
     const double* b = P.field(share_).data();
     const double* lam = P.field(lambda_).data();
     const double* wr = pair_w_.data();
-    const double K = 0.5 * pairs_.k * c.mp.sigma, d0h = c.mp.d0 / c.mp.h;
-    const double core = kCore * c.mp.sigma * d0h * d0h;
+    const double K = 0.5 * pairs_.k * c.mp.sigma, d0h = c.mp.d0 / c.mp.h, sigma = c.mp.sigma;
     const double inv_w0 = 1.0 / CubicSpline(c.mp.h).w(c.mp.d0);
 #pragma omp parallel for schedule(static)
     for (std::size_t i = 0; i < nf; ++i) {
@@ -435,8 +459,8 @@ class SurfaceTension final : public Term {
         if (!band_pair(P, delta, i, j)) continue;
         const double dx = P.x[j] - P.x[i], dy = P.y[j] - P.y[i];
         double f = K * wr[q] * (lam[i] + lam[j]);  // attraction / r
-        const double fr = nl.w[q] * inv_w0, f4 = fr * fr * fr * fr;
-        if (f4 > 1) f -= core * b[i] * b[j] * (f4 - 1) / std::hypot(dx, dy);  // closer than d0
+        const double core = pair_core(b[i] * b[j], nl.w[q] * inv_w0, d0h);
+        if (core > 0) f -= sigma * core / std::hypot(dx, dy);  // closer than d0
         fx += f * dx;
         fy += f * dy;
       }
