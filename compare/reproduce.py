@@ -310,14 +310,16 @@ def tables_markdown(result):
     return "\n".join(lines) + "\n"
 
 
-def variants(eng, resolutions=(40, 60), models=model_variants):
+def variants(eng, resolutions=(40, 60), models=model_variants, also=None):
     """Case 2 at D/40 and D/60 with MLS every 20 steps, MLS at fixed times and delta-SPH
     (docs/reproduction.md, "What the full model changes"), or the models of `models`: runs them
     through the engine on one thread each, and returns {"D/n": {label: numbers}} with the
     half-width fit, the pressure peak, the closest approach to the bottom wall, the density
-    deviation, the droplets and the rim's thickness."""
+    deviation, the droplets and the rim's thickness. `also`: more runs {name: sweep.Run} that share
+    the engine with these (read by the caller)."""
     plan = [(n, label, spec) for n in resolutions for label, spec in models(n).items()]
-    eng.map({f"D/{n} {label}": sweep.Run(scene, tuple(sets), out) for n, label, (scene, sets, out) in plan})
+    eng.map({**(also or {}),  # first: the longest
+             **{f"D/{n} {label}": sweep.Run(scene, tuple(sets), out) for n, label, (scene, sets, out) in plan}})
     res = {}
     for n, label, (_, _, out) in plan:
         s, run, d = json.load(open(os.path.join(out, "summary.json"))), Run(out), diagnostics(out)
@@ -357,6 +359,7 @@ def variants_markdown(res):
 
 
 def variant_figure(res, path, models=model_variants, what="three density models"):
+    res = {k: v for k, v in res.items() if k.startswith("D/")}
     fig, axes = plt.subplots(1, len(res), figsize=(6.2 * len(res), 4.2), squeeze=False)
     for ax, (res_name, by) in zip(axes[0], res.items()):
         n = int(res_name[2:])
@@ -391,6 +394,7 @@ def main():
                     help="only the three density models at D/40 and D/60 (docs/reproduction.md)")
     ap.add_argument("--surface", action="store_true",
                     help="only case 2 with (7) and with the pair tension (issue 18) at --resolutions")
+    ap.add_argument("--skip-case1", action="store_true", help="--surface without case 1 (an hour of one core)")
     ap.add_argument("--resolutions", default="40,60",
                     help="--variants or --surface at d0 = D/n for these n (default 40,60)")
     a = ap.parse_args()
@@ -404,6 +408,8 @@ def surface_markdown(res):
              "(≥ 10 particles) | droplet sizes at 7 ms [particles] | rim thickness at " +
              " / ".join(RIM_TIMES_MS) + " ms [mm] |", "|" + "---|" * 8]
     for res_name, by in res.items():
+        if not res_name.startswith("D/"):
+            continue
         for label, e in by.items():
             rim = " / ".join("–" if e["rim_thickness_mm"][t] is None else f"{e['rim_thickness_mm'][t]:.2f}" for t in RIM_TIMES_MS)
             lines.append(f"| {res_name} | {label} | {e['wall_time_s']:.0f} | {e['half_width_fit']['c']:.4f} ± "
@@ -412,15 +418,53 @@ def surface_markdown(res):
     return "\n".join(lines) + "\n"
 
 
+CASE1_ST = os.path.join(common.ROOT, "runs", "paper", "paper_case1_st")
+
+
+def case1_surface():
+    """Case 1 at its production resolution with the pair tension (cases/paper_case1_st.toml)
+    beside the model as written, whose numbers come from docs/figures/reproduction.json (the
+    production run of this script): droplets, their sizes, the half-width fit, the rim."""
+    run, d, s = Run(CASE1_ST), diagnostics(CASE1_ST), json.load(open(os.path.join(CASE1_ST, "summary.json")))
+    d0, film = float(run.attrs["d0 [m]"]), s["derived"]["film_thickness [m]"]
+    fits, _ = crown_fits(CASE1_ST, 0.5e-3, d)
+    seven = json.load(open(os.path.join(common.figures_dir(), "reproduction.json")))
+    return {"pairwise": {"status": s["status"], "wall_time_s": s["wall_time_s"], "threads": s["threads"],
+                         "half_width_fit": fits["half_width"], "droplets_end": float(d["droplets"][-1]),
+                         "droplet_sizes_end": [int(k) for k in d["droplet_sizes [particles]"][-1]],
+                         "crown_height_end_mm": float(d["crown_height [m]"][-1] * MM),
+                         "rim_thickness_mm": {f"{t * 1e3:g}": (lambda w: None if w is None else w * MM)(
+                             rim_thickness(run.frame(time=t), d0, film)) for t in (2e-3, 4e-3, 6e-3, 7e-3)}},
+            "stress (7), from reproduction.json": {
+                "half_width_fit": seven["fits"]["case 1"]["half_width"],
+                **{k: seven["case 1"][k] for k in ("status", "wall_time_s", "threads", "droplets_end",
+                                                   "droplet_sizes_end", "crown_height_end_mm")}}}
+
+
+def case1_markdown(res):
+    lines = ["| case 1, H/8 | wall time [s] (threads) | c (half-width) | droplets at 7.5 ms (≥ 10 particles) | "
+             "largest droplets [particles] | crown height at 7.5 ms [mm] |", "|" + "---|" * 6]
+    for label, e in res.items():
+        sizes = sorted(e["droplet_sizes_end"], reverse=True)
+        lines.append(f"| {label} | {e['wall_time_s']:.0f} ({e['threads']}) | {e['half_width_fit']['c']:.4f} ± "
+                     f"{e['half_width_fit']['c_std']:.4f} | {e['droplets_end']:.0f} ({sum(1 for k in sizes if k >= 10)}) | "
+                     f"{sizes[:8]} | {e['crown_height_end_mm']:.2f} |")
+    return "\n".join(lines) + "\n"
+
+
 def reproduce(a, eng):
     if a.surface:
-        res = variants(eng, tuple(int(n) for n in a.resolutions.split(",")), surface_variants)
+        also = {} if a.skip_case1 else {"case 1 pairwise": sweep.Run("paper_case1_st", (), CASE1_ST, common.usable_cores())}
+        res = variants(eng, tuple(int(n) for n in a.resolutions.split(",")), surface_variants, also)
+        if not a.skip_case1:
+            res["case 1"] = case1_surface()
         figs = common.figures_dir()
         variant_figure(res, os.path.join(figs, "repro_surface.png"), surface_variants, "two surface models")
         with open(os.path.join(figs, "reproduction_surface.json"), "w") as f:
             json.dump(res, f, indent=1)
         with open(os.path.join(figs, "reproduction_surface.md"), "w") as f:
-            f.write(f"Generated by `compare/reproduce.py --surface --resolutions {a.resolutions}`.\n\n" + surface_markdown(res))
+            f.write(f"Generated by `compare/reproduce.py --surface --resolutions {a.resolutions}`.\n\n" + surface_markdown(res) +
+                    ("" if a.skip_case1 else "\n" + case1_markdown(res["case 1"])))
         print(surface_markdown(res))
         return
     if a.variants:

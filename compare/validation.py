@@ -158,10 +158,11 @@ def elliptical(eng, quick):
 
 
 def inside_pressure(path, R):
-    """Times [s], the mean pressure over r < R/2 about the centroid [Pa], the rms speed [m/s] and
-    the largest distance from the centroid [m] of each frame of a run."""
+    """Times [s], the mean pressure over r < R/2 about the centroid [Pa], the rms speed [m/s],
+    the largest distance from the centroid [m] and the median speed [m/s] of each frame of a run
+    (the rms is a few fast particles' where the median is far below it)."""
     r = Run(os.path.join(path, "particles.h5"))
-    p_in, rms, rmax = [], [], []
+    p_in, rms, rmax, median = [], [], [], []
     for i in range(len(r.times)):
         f = r.frame(i)
         x, y = f["x"] - f["x"].mean(), f["y"] - f["y"].mean()
@@ -169,7 +170,8 @@ def inside_pressure(path, R):
         p_in.append(f["p"][c].mean() if c.any() else np.nan)
         rms.append(float(np.sqrt(np.mean(f["u"] ** 2 + f["v"] ** 2))))
         rmax.append(float(np.hypot(x, y).max()))
-    return np.asarray(r.times), np.asarray(p_in), np.asarray(rms), np.asarray(rmax)
+        median.append(float(np.median(np.hypot(f["u"], f["v"]))))
+    return tuple(np.asarray(a) for a in (r.times, p_in, rms, rmax, median))
 
 
 def square(eng, quick):
@@ -191,7 +193,7 @@ def square(eng, quick):
                                        for label, sets in variants})
     for label, sets in variants:
         s, path = done[label]
-        t, p_in, rms, _ = inside_pressure(path, R)
+        t, p_in, rms, _, _ = inside_pressure(path, R)
         res = {"status": s["status"], "message": s["message"], "t_end": float(t[-1]), "laplace": laplace}
         for a, b in windows:
             w = (t >= a - 1e-9) & (t <= b + 1e-9)
@@ -220,21 +222,24 @@ def square(eng, quick):
 def laplace_disc(eng, quick):
     """The pairwise form (physics.surface_form = "pairwise") on the Laplace tests: the disc at rest
     (cases/laplace_disc.toml) at R/d0 = 11, 23, 45, beside the stress form (7) with the interface
-    delta at R/d0 = 23; and the square drop (cases/square_drop.toml with the pairwise form and the
-    disc's c = 20 m/s) at L/20, L/40, L/80. Reports the time mean of the inside pressure over
-    30-60 ms, the rms speed and the largest radius there."""
+    delta at R/d0 = 23; and the square drop (cases/laplace_square.toml, the pairwise form at
+    c = 20 m/s) at L/20, L/40, L/80, at L/40 also to 200 ms and at the csf scene's c = 5 m/s.
+    Reports the time mean of the inside pressure over 30-60 ms (and 30-200 ms), the rms speed
+    and the largest radius there."""
     R = 2.2568e-3 / 2
     laplace = 0.0728 / R
     d0s = [1e-4] if quick else [1e-4, 5e-5, 2.5e-5]
-    pair_sq = ["physics.surface_form=pairwise", "physics.surface_delta=interface", "physics.normal_threshold=0.01",
-               "fluid.c=20"]
     runs = {}  # the longest first, so that two workers finish together
     for d0 in sorted(d0s):
-        runs[f"square, pairwise, L/{round(2e-3 / d0)}"] = ("square_drop", f"square_pairwise_{round(2e-3 / d0)}",
-                                                          [f"resolution.d0={d0}"] + pair_sq)
+        runs[f"square, pairwise, L/{round(2e-3 / d0)}"] = ("laplace_square", f"square_pairwise_{round(2e-3 / d0)}",
+                                                          [f"resolution.d0={d0}"])
+        if d0 == 2.5e-5:
+            runs["square, pairwise, L/40, to 200 ms"] = ("laplace_square", "square_pairwise_40_long",
+                                                        ["output.end_time=0.2", "output.interval=0.004"])
         runs[f"disc, pairwise, R/d0 = {R / d0:.0f}"] = ("laplace_disc", f"disc_pairwise_{round(R / d0)}",
                                                       [f"resolution.d0={d0}"])
     if not quick:
+        runs["square, pairwise, L/40, c = 5 m/s"] = ("laplace_square", "square_pairwise_40_c5", ["fluid.c=5"])
         runs["disc, stress form (7) + interface delta, R/d0 = 23"] = (
             "laplace_disc", "disc_stress_interface_23", ["physics.surface_form=stress", "physics.surface_delta=interface"])
     done = series_of(eng, runs)
@@ -244,14 +249,21 @@ def laplace_disc(eng, quick):
         if not os.path.exists(os.path.join(path, "particles.h5")):  # failed before its first frame
             out[label] = {"status": s.get("status"), "message": s.get("message")}
             continue
-        t, p_in, rms, rmax = inside_pressure(path, R)
+        t, p_in, rms, rmax, median = inside_pressure(path, R)
         late = t >= 0.03 - 1e-9
+        window = late & (t <= 0.06 + 1e-9)
         res = {"status": s["status"], "message": s["message"], "t_end [s]": float(t[-1])}
         if late.sum() > 1:
-            res.update({"30-60 ms: p_inside / (sigma/R)": float(np.nanmean(p_in[late]) / laplace),
-                        "30-60 ms: frame std / (sigma/R)": float(np.nanstd(p_in[late]) / laplace),
-                        "30-60 ms: rms speed max [m/s]": float(rms[late].max()),
-                        "30-60 ms: largest radius / R": float(rmax[late].max() / R)})
+            res.update({"30-60 ms: p_inside / (sigma/R)": float(np.nanmean(p_in[window]) / laplace),
+                        "30-60 ms: frame std / (sigma/R)": float(np.nanstd(p_in[window]) / laplace),
+                        "30-60 ms: rms speed max [m/s]": float(rms[window].max()),
+                        "30-60 ms: median particle speed, largest frame [m/s]": float(median[window].max()),
+                        "30-60 ms: largest radius / R": float(rmax[window].max() / R)})
+        if t[-1] > 0.1:
+            res.update({"30-200 ms: p_inside / (sigma/R)": float(np.nanmean(p_in[late]) / laplace),
+                        "30-200 ms: rms speed max [m/s]": float(rms[late].max()),
+                        "30-200 ms: median particle speed, largest frame [m/s]": float(median[late].max()),
+                        "150-200 ms: p_inside / (sigma/R)": float(np.nanmean(p_in[t >= 0.15]) / laplace)})
         out[label] = res
         ls = "-" if label.startswith("disc") else ":"
         axs[0].plot(t * 1e3, p_in / laplace, ls, label=label)
