@@ -73,21 +73,25 @@ def surface_variants(n):
                          os.path.join(common.ROOT, "runs", "paper", "variants", f"D{n}_pairwise"))}
 
 
-def rim_thickness(fr, d0, film):
-    """The crown rim's thickness [m] on the side x > 0: the widest horizontal extent of the liquid
-    in bands 2 d0 high over the top quarter of the crown wall above the film (the wall from 3 d0
-    above the film to its highest particle; droplets count when they lie in a band, as the rim
-    is where they form). None before the crown stands 8 d0 above the film."""
-    f = fr["kind"] == 0
-    x, y = fr["x"][f], fr["y"][f]
-    wall = (y > film + 3 * d0) & (x > 0)
-    if wall.sum() < 10 or y[wall].max() < film + 8 * d0:
+def rim_thickness(fr, d0, film, height):
+    """The crown rim's thickness [m] on the side x > 0: over the top quarter of the main body
+    above the film (`height`: diagnostics.csv's crown_height, its highest particle above the
+    film, so that droplets above it do not count), in bands 2 d0 high, the widest run of liquid
+    along x (particles less than 1.5 d0 apart, the clusters' rule of docs/crown-metrics.md).
+    None before the crown stands 8 d0 above the film."""
+    if not height > 8 * d0:
         return None
-    xs, ys = x[wall], y[wall]
-    top = ys.max()
-    widths = [np.ptp(xs[(ys >= b) & (ys < b + 2 * d0)]) + d0
-              for b in np.arange(top - 0.25 * (top - film), top, 2 * d0) if ((ys >= b) & (ys < b + 2 * d0)).any()]
-    return float(max(widths)) if widths else None
+    f = (fr["kind"] == 0) & (fr["x"] > 0)
+    x, y = fr["x"][f], fr["y"][f]
+    widest = 0.0
+    for b in np.arange(film + 0.75 * height, film + height, 2 * d0):
+        xs = np.sort(x[(y >= b) & (y < b + 2 * d0)])
+        if xs.size == 0:
+            continue
+        cuts = np.flatnonzero(np.diff(xs) > 1.5 * d0)  # runs between gaps
+        starts, ends = np.r_[0, cuts + 1], np.r_[cuts, xs.size - 1]
+        widest = max(widest, float((xs[ends] - xs[starts]).max()) + d0)
+    return widest or None
 
 
 def fit_with_uncertainty(t, x, resamples=200, seed=1):
@@ -337,8 +341,7 @@ def variants(eng, resolutions=(40, 60), models=model_variants, also=None):
             "droplets_end": float(d["droplets"][-1]),
             "droplets_end_10": sum(1 for k in d["droplet_sizes [particles]"][-1] if k >= 10),
             "droplet_sizes_end": [int(k) for k in d["droplet_sizes [particles]"][-1]],
-            "rim_thickness_mm": {ms: (lambda w: None if w is None else w * MM)(
-                rim_thickness(run.frame(time=t), d0, s["derived"]["film_thickness [m]"])) for ms, t in zip(RIM_TIMES_MS, RIM_TIMES)},
+            "rim_thickness_mm": rims(run, d, d0, s["derived"]["film_thickness [m]"], RIM_TIMES),
             "half_width_3ms_mm": float(d["crown_half_width [m]"][np.argmin(abs(d["t [s]"] - 3e-3))] * MM),
             "half_width_5ms_mm": float(d["crown_half_width [m]"][np.argmin(abs(d["t [s]"] - 5e-3))] * MM)}
     return res
@@ -421,6 +424,17 @@ def surface_markdown(res):
 CASE1_ST = os.path.join(common.ROOT, "runs", "paper", "paper_case1_st")
 
 
+def rims(run, d, d0, film, times):
+    """{"t in ms": the rim's thickness [mm] or None} at `times` [s] (rim_thickness), with the crown
+    height of the diagnostics row nearest each."""
+    out = {}
+    for t in times:
+        height = float(d["crown_height [m]"][np.argmin(abs(d["t [s]"] - t))])
+        w = rim_thickness(run.frame(time=t), d0, film, height)
+        out[f"{t * 1e3:g}"] = None if w is None else w * MM
+    return out
+
+
 def case1_surface():
     """Case 1 at its production resolution with the pair tension (cases/paper_case1_st.toml)
     beside the model as written, whose numbers come from docs/figures/reproduction.json (the
@@ -433,8 +447,7 @@ def case1_surface():
                          "half_width_fit": fits["half_width"], "droplets_end": float(d["droplets"][-1]),
                          "droplet_sizes_end": [int(k) for k in d["droplet_sizes [particles]"][-1]],
                          "crown_height_end_mm": float(d["crown_height [m]"][-1] * MM),
-                         "rim_thickness_mm": {f"{t * 1e3:g}": (lambda w: None if w is None else w * MM)(
-                             rim_thickness(run.frame(time=t), d0, film)) for t in (2e-3, 4e-3, 6e-3, 7e-3)}},
+                         "rim_thickness_mm": rims(run, d, d0, film, (2e-3, 4e-3, 6e-3, 7e-3))},
             "stress (7), from reproduction.json": {
                 "half_width_fit": seven["fits"]["case 1"]["half_width"],
                 **{k: seven["case 1"][k] for k in ("status", "wall_time_s", "threads", "droplets_end",

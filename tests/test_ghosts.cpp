@@ -173,8 +173,8 @@ TEST(Ghosts, DiffComparesPeriodicPositionsByTheirNearestImage) {
   EXPECT_NEAR(diff_frames(a, b, d0, 1, 1000).position.max, 1.0 / d0, 1e-9);  // no period
   EXPECT_NEAR(diff_frames(a, b, d0, 1, 1000, 1.0).position.max, 1e-12 / d0, 1e-12);
   b.y = {0.5 - 1.0 + 2e-12};  // and across a periodic y
-  EXPECT_NEAR(diff_frames(a, b, d0, 1, 1000, 1.0, 1.0).position.max,
-              std::hypot(1e-12, 2e-12) / d0, 1e-12);
+  EXPECT_NEAR(diff_frames(a, b, d0, 1, 1000, 1.0, 1.0).position.max, std::hypot(1e-12, 2e-12) / d0,
+              1e-12);
 }
 
 // On one process the decomposition is the whole layout: every fluid particle and wall, in order.

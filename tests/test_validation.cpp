@@ -321,8 +321,9 @@ TEST(Validation, PairwiseSurfaceTensionHoldsADiscAtTheLaplacePressure) {
 TEST(Validation, PairwiseSquareDropRelaxesToTheLaplacePressure) {
   // cases/laplace_square.toml at L/20 (d0 = 100 um, R/d0 = 11), 40 ms: the square of liquid must
   // round up with no particle flung out and hold sigma/R. The start is violent (the corners are
-  // pulled in at 0.3 m/s) and leaves the band disordered, where the core pushes pairs apart: the
-  // renormalisation counts the core's virial, without which this scene held 0.91 sigma/R at L/40.
+  // pulled in at up to 0.07 m/s by 2 ms) and leaves the band disordered, where the core pushes
+  // pairs apart: the renormalisation counts the core's virial, without which this scene held 0.91
+  // sigma/R at L/40.
   const auto c = run_case("laplace_square", {"resolution.d0=1e-4", "output.end_time=0.04"});
   ASSERT_EQ(c.result.status, "finished") << c.result.message;
   const double R = 2e-3 / std::sqrt(std::numbers::pi), laplace = 0.0728 / R, d0 = c.scene.d0;
@@ -334,8 +335,8 @@ TEST(Validation, PairwiseSquareDropRelaxesToTheLaplacePressure) {
   // that stays a little proud); a flung particle would stand out by many d0.
   EXPECT_LT(rmax, R + d0);
   // Laplace: the mean pressure over r < R/2 from 20 ms (round and rung down) to 40 ms: measured
-  // +5.1 % here, +0.0 % at L/40 over 8-60 ms. Bound 15 % at this coarse resolution (the disc at
-  // rest holds +3 % to +10 % at R/d0 = 11).
+  // +5.1 % here; -0.6 % at L/40 and -3.1 % at L/80 over 30-60 ms (docs/validation.md section 10).
+  // Bound 15 % at this coarse resolution (the disc at rest holds +3 % to +10 % at R/d0 = 11).
   const auto [p_in, frames] = inside_pressure(c, R, 0.02);
   ASSERT_GT(frames, 5);
   std::printf("p_in / (sigma/R) = %.4f over %d frames; r_max / R = %.4f\n", p_in / laplace, frames,
