@@ -420,7 +420,9 @@ class SurfaceTension final : public Term {
     for (std::size_t i = 0; i < nf; ++i) {
       lam[i] = 0.0;
       if (delta[i] == 0.0) continue;
-      double tau = 0, kappa = 0;  // the attraction's virial per unit lambda, the core's
+      // The attraction's virial per unit lambda and the core's, both over the pairs that face the
+      // same way: across a thin sheet the core pushes the two faces apart, not along them.
+      double tau = 0, kappa = 0;
       for (std::uint32_t q = nl.first[i]; q < nl.last[i]; ++q) {
         const std::uint32_t j = nl.j[q];
         if (!band_pair(P, delta, i, j)) continue;
