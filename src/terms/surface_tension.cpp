@@ -211,6 +211,7 @@ class SurfaceTension final : public Term {
         delta_lattice_(interface_ ? interface_delta_constant(scene.h_over_d0, s.threshold) : 0.0),
         pairs_(s.form == Form::Pairwise ? pair_calibration(scene.h_over_d0, s.threshold)
                                         : PairCalibration{}),
+        inv_w0_(1.0 / CubicSpline(scene.derived.h).w(scene.d0)),
         colour_(P.add_field("colour")) {
     if (!stored_) return;
     nx_ = P.add_field("normal_x");
@@ -415,7 +416,7 @@ class SurfaceTension final : public Term {
     double* wr = pair_w_.data();
     const double lo = kLambdaLow * pairs_.lambda_flat, hi = kLambdaHigh * pairs_.lambda_flat;
     const double inv_h = 1.0 / c.mp.h, inv_d0 = 1.0 / c.mp.d0, d0h = c.mp.d0 * inv_h;
-    const double inv_w0 = 1.0 / CubicSpline(c.mp.h).w(c.mp.d0), inv_k = 1.0 / pairs_.k;
+    const double inv_w0 = inv_w0_, inv_k = 1.0 / pairs_.k;
 #pragma omp parallel for schedule(static)
     for (std::size_t i = 0; i < nf; ++i) {
       lam[i] = 0.0;
@@ -451,7 +452,7 @@ class SurfaceTension final : public Term {
     const double* lam = P.field(lambda_).data();
     const double* wr = pair_w_.data();
     const double K = 0.5 * pairs_.k * c.mp.sigma, d0h = c.mp.d0 / c.mp.h, sigma = c.mp.sigma;
-    const double inv_w0 = 1.0 / CubicSpline(c.mp.h).w(c.mp.d0);
+    const double inv_w0 = inv_w0_;
 #pragma omp parallel for schedule(static)
     for (std::size_t i = 0; i < nf; ++i) {
       if (delta[i] == 0.0) continue;
@@ -530,6 +531,7 @@ class SurfaceTension final : public Term {
   double scale_;          // multiplies |n|: 1, or 1 / (band integral) with surface_delta = "flat"
   double delta_lattice_;  // interface: C of interface_delta_constant
   PairCalibration pairs_{};
+  double inv_w0_;               // pairwise: 1 / W(d0), where the core starts
   std::vector<double> pair_w_;  // pairwise: each pair's attraction over r, by list entry, from
                                 // fields to rates of one evaluation
   ParticleArrays::FieldId colour_, nx_ = 0, ny_ = 0, nmag_ = 0, delta_ = 0, kappa_ = 0,
