@@ -223,7 +223,8 @@ def laplace_disc(eng, quick):
     """The pairwise form (physics.surface_form = "pairwise") on the Laplace tests: the disc at rest
     (cases/laplace_disc.toml) at R/d0 = 11, 23, 45, beside the stress form (7) with the interface
     delta at R/d0 = 23; and the square drop (cases/laplace_square.toml, the pairwise form at
-    c = 20 m/s) at L/20, L/40, L/80, at L/40 also to 200 ms and at the csf scene's c = 5 m/s.
+    c = 20 m/s) at L/20, L/40, L/80 (to 200 ms), at L/40 also to 200 ms and at the csf scene's
+    c = 5 m/s.
     Reports the time mean of the inside pressure over 30-60 ms (and 30-200 ms), the rms speed
     and the largest radius there."""
     R = 2.2568e-3 / 2
@@ -231,8 +232,9 @@ def laplace_disc(eng, quick):
     d0s = [1e-4] if quick else [1e-4, 5e-5, 2.5e-5]
     runs = {}  # the longest first, so that two workers finish together
     for d0 in sorted(d0s):
+        long = ["output.end_time=0.2", "output.interval=0.004"] if d0 == 2.5e-5 else []  # L/80 to 200 ms
         runs[f"square, pairwise, L/{round(2e-3 / d0)}"] = ("laplace_square", f"square_pairwise_{round(2e-3 / d0)}",
-                                                          [f"resolution.d0={d0}"])
+                                                          [f"resolution.d0={d0}"] + long)
         if d0 == 2.5e-5:
             runs["square, pairwise, L/40, to 200 ms"] = ("laplace_square", "square_pairwise_40_long",
                                                         ["output.end_time=0.2", "output.interval=0.004"])

@@ -100,6 +100,11 @@ TEST(Scene, ImpossibleValues) {
   EXPECT_EQ(error_of(kBase + "[physics]\nsurface_form = \"pairwise\"\nsurface_delta = \"flat\"\n"),
             "t.toml:21: physics.surface_delta: physics.surface_form = \"pairwise\" weighs its "
             "pairs by the per-interface delta: must be \"interface\" (or left out)");
+  // The bulk core belongs to the pairwise form: refused with another, checked with it.
+  EXPECT_EQ(error_of(kBase + "[physics]\nsurface_form = \"csf\"\nbulk_core = 1e-3\n"),
+            "t.toml:21: physics.bulk_core: not used by physics.surface_form = \"csf\"");
+  EXPECT_EQ(error_of(kBase + "[physics]\nsurface_form = \"pairwise\"\nbulk_core = -1e-3\n"),
+            "t.toml:21: physics.bulk_core: must lie in [0, 0.1], got -0.001");
   EXPECT_EQ(error_of(kBase + "[physics]\nnormal_threshold = 0.0\n"),
             "t.toml:20: physics.normal_threshold: must be a positive number, got 0");
 }

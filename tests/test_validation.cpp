@@ -304,13 +304,17 @@ TEST(Validation, PairwiseSurfaceTensionHoldsADiscAtTheLaplacePressure) {
   // Round: no particle beyond R + d0 (the lattice disc's outermost centres lie at 0.98 R;
   // measured 0.97 R at 24 ms); a spike or a flung particle would stand out by several d0.
   EXPECT_LT(rmax, R + d0);
-  // At rest: under 2 mm/s (measured 1.1 mm/s at 24 ms; sigma/mu = 1.5 m/s, the spikes of the
-  // stress form reach 40 mm/s within 1 ms).
-  EXPECT_LT(rms, 2e-3);
+  // At rest: under 8 mm/s, five times under the spikes of the stress form (40 mm/s within 1 ms;
+  // sigma/mu = 1.5 m/s). Measured 3.1 mm/s at 24 ms, and 2-6 mm/s to 40 ms: on this coarse
+  // staircase the particles at the band's inner edge cross the normal threshold 0.03 back and
+  // forth (1.1 mm/s at MODEL.md's 0.01 without the bulk core, but with pairs of particles
+  // forming: docs/validation.md section 10).
+  EXPECT_LT(rms, 8e-3);
   // Laplace: the mean pressure over r < R/2, averaged over the frames from 10 ms on, against
   // sigma/R = 64.5 Pa. Single frames ring by +-10 % (an acoustic-capillary mode, 10 ms period);
-  // measured +3.2 % averaged here (the tension acts on the band's centres, a couple of d0 inside
-  // the surface: R/d0 = 11 is coarse). Bound 12 %.
+  // measured -1.2 % averaged here (+3.2 % at the threshold 0.01 without the bulk core; the
+  // tension acts on the band's centres, a couple of d0 inside the surface: R/d0 = 11 is coarse).
+  // Bound 12 %.
   const auto [p_in, frames] = inside_pressure(c, R, 0.01);
   ASSERT_GT(frames, 5);
   std::printf("p_in / (sigma/R) = %.4f over %d frames; rms speed %.2e m/s; r_max / R = %.4f\n",

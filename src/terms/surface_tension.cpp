@@ -3,8 +3,8 @@
 // written), Morris' curvature force sigma kappa n ("csf"), or a central pair tension between the
 // particles of the surface band ("pairwise", which conserves momentum and holds on thin sheets).
 // Keys: physics.surface_tension (on/off), surface_form, surface_delta ("none", "flat" or the
-// per-interface "interface"), normal_threshold, curvature_smoothing. Step bound: capillary
-// (MODEL.md section 4).
+// per-interface "interface"), normal_threshold, curvature_smoothing, bulk_core. Step bound:
+// capillary (MODEL.md section 4).
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -119,6 +119,22 @@ constexpr double kLambdaLow = 0.5, kLambdaHigh = 1.5;
 // Monaghan's artificial stress grows; without it pairs of band particles close to nothing within
 // 1 ms on a disc at rest.
 constexpr double kCore = 1.0;
+// The bulk core (physics.bulk_core = epsilon): epsilon rho0 c^2 d0 ((W_ij/W(d0))^4 - 1) between
+// two fluid particles closer than d0 of which neither is in the band. The pressure gradient alone
+// cannot part a pair pressed together: the spline's gradient vanishes at r = 0, and at h/d0 = 1.5
+// the lattice neighbour sits on its inflection, so two particles that the start-up pushes closer
+// than d0 stay paired, and the pairs spread (the square drop at L/40: 20, 228, 592 of 1600 at 8,
+// 48, 112 ms, then it breaks at 124 ms). The core is idle on the lattice (W_ij <= W(d0)) and adds
+// little stiffness: at epsilon = 1e-3 a pair at half the spacing, (W/W(d0))^4 - 1 = 4.8, is pushed
+// apart as by the pressure of a 0.5 % compression (1e-3 rho0 c^2 times 4.8). The band keeps the
+// surface's own core, whose virial the renormalisation counts: with the bulk core also between
+// band particles the drop turned elastic (0.85 sigma/R at epsilon = 1e-3), and also between the
+// band and the bulk it bore the surface's pull on the coarse disc (0.74 sigma/R at R/d0 = 11,
+// where epsilon rho0 c^2 d0 = 0.55 sigma; docs/validation.md section 10).
+double bulk_core(double w_ratio) {
+  const double f2 = w_ratio * w_ratio, f4 = f2 * f2;
+  return f4 > 1 ? f4 - 1 : 0.0;
+}
 
 // The core's repulsion of a pair in units of sigma, (kCore (d0/h)^2 times) bb ((W_ij/W(d0))^4 - 1)
 // when W_ij > W(d0) (closer than d0), else 0; w_ratio = W_ij / W(d0).
@@ -188,6 +204,9 @@ PairCalibration pair_calibration(double h_over_d0, double normal_threshold) {
 // "The capillary bound").
 constexpr double kPairStep = 0.5;
 
+// The pairwise form's default normal_threshold (zeta h), as the csf square drop's (read below).
+constexpr double kPairThreshold = 0.03;
+
 namespace {
 
 enum class Form { Stress, Csf, Pairwise };  // (7), Morris' curvature force, the pair tension
@@ -198,6 +217,7 @@ struct Settings : TermSettings {
   std::string delta;        // "none" | "flat" | "interface" (docs/model.md)
   double threshold = 0.01;  // zeta h: a particle has a normal where |n| > zeta (MODEL.md: 0.01)
   int smoothing = 0;        // csf: Shepard passes over the curvature
+  double bulk_core = 1e-3;  // pairwise: epsilon of the bulk core (bulk_core above), 0 for none
 };
 
 class SurfaceTension final : public Term {
@@ -442,7 +462,9 @@ class SurfaceTension final : public Term {
     }
   }
 
-  // pairwise: a_i += sum_j F_ij / m_i, the attraction (pair_w_) and the core.
+  // pairwise: a_i += sum_j F_ij / m_i: between band particles the attraction (pair_w_) and the
+  // surface core, between two particles of the bulk the bulk core (j a fluid particle or its
+  // ghost); none between the band and the bulk.
   void pair_rates(TermContext& c, double* ydot) const {
     const ParticleArrays& P = c.P;
     const NeighbourList& nl = c.nl;
@@ -452,18 +474,25 @@ class SurfaceTension final : public Term {
     const double* lam = P.field(lambda_).data();
     const double* wr = pair_w_.data();
     const double K = 0.5 * pairs_.k * c.mp.sigma, d0h = c.mp.d0 / c.mp.h, sigma = c.mp.sigma;
+    const double bulk = s_.bulk_core * c.mp.rho0 * c.mp.c * c.mp.c * c.mp.d0;  // [N/m]
     const double inv_w0 = inv_w0_;
 #pragma omp parallel for schedule(static)
     for (std::size_t i = 0; i < nf; ++i) {
-      if (delta[i] == 0.0) continue;
+      const bool band_i = delta[i] != 0.0;
+      if (!band_i && bulk == 0.0) continue;
       double fx = 0, fy = 0;
       for (std::uint32_t q = nl.first[i]; q < nl.last[i]; ++q) {
         const std::uint32_t j = nl.j[q];
-        if (!band_pair(P, delta, i, j)) continue;
+        if (j == i || (j >= nf && j < nf + P.nw)) continue;  // not i itself, nor a wall
         const double dx = P.x[j] - P.x[i], dy = P.y[j] - P.y[i];
-        double f = K * wr[q] * (lam[i] + lam[j]);  // attraction / r
-        const double core = pair_core(b[i] * b[j], nl.w[q] * inv_w0, d0h);
-        if (core > 0) f -= sigma * core / std::hypot(dx, dy);  // closer than d0
+        double f = 0;  // attraction / r
+        if (band_i && delta[j] != 0.0) {
+          f = K * wr[q] * (lam[i] + lam[j]);
+          const double core = pair_core(b[i] * b[j], nl.w[q] * inv_w0, d0h);
+          if (core > 0) f -= sigma * core / std::hypot(dx, dy);  // closer than d0
+        } else if (!band_i && delta[j] == 0.0 && nl.w[q] * inv_w0 > 1.0) {
+          f = -bulk * bulk_core(nl.w[q] * inv_w0) / std::hypot(dx, dy);
+        }
         fx += f * dx;
         fy += f * dy;
       }
@@ -550,12 +579,17 @@ std::shared_ptr<const TermSettings> read(KeyReader& k) {
     k.fail("surface_delta",
            "physics.surface_form = \"pairwise\" weighs its pairs by the "
            "per-interface delta: must be \"interface\" (or left out)");
-  s->threshold = k.positive("normal_threshold", s->threshold);
+  // The pairwise form's default is 0.03: at MODEL.md's 0.01 a particle of the bulk moved by a
+  // fraction of d0 gets a normal, and the interface delta gives it a full share of a surface that
+  // is not there (the square drop at L/40 kept an rms speed of 1-3 mm/s; at 0.03, 0.5 mm/s).
+  s->threshold = k.positive("normal_threshold", pairwise ? kPairThreshold : s->threshold);
   s->smoothing = k.integer("curvature_smoothing", 0);
   if (s->smoothing < 0) k.fail("curvature_smoothing", "must be >= 0");
+  s->bulk_core = k.in_range("bulk_core", s->bulk_core, 0.0, 0.1);
   // With --set surface_form over a file's csf scene, its curvature_smoothing is only a warning.
   k.unused("curvature_smoothing", s->form == Form::Csf, "surface_form",
            "physics.surface_form = \"" + form + "\"");
+  k.unused("bulk_core", pairwise, "surface_form", "physics.surface_form = \"" + form + "\"");
   return s;
 }
 
@@ -577,7 +611,7 @@ extern const TermType kSurfaceTensionTerm{
     "capillary",
     read,
     off,
-    {"surface_form", "surface_delta", "normal_threshold", "curvature_smoothing"},
+    {"surface_form", "surface_delta", "normal_threshold", "curvature_smoothing", "bulk_core"},
     make};
 
 }  // namespace crownsph
