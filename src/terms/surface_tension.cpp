@@ -5,6 +5,7 @@
 // Keys: physics.surface_tension (on/off), surface_form, surface_delta ("none", "flat" or the
 // per-interface "interface"), normal_threshold, curvature_smoothing, bulk_core. Step bound:
 // capillary (MODEL.md section 4).
+#include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -467,38 +468,61 @@ class SurfaceTension final : public Term {
   // ghost); none between the band and the bulk.
   void pair_rates(TermContext& c, double* ydot) const {
     const ParticleArrays& P = c.P;
-    const NeighbourList& nl = c.nl;
     const std::size_t nf = P.nf;
+    const double* delta = P.field(delta_).data();
+    const double bulk = s_.bulk_core * c.mp.rho0 * c.mp.c * c.mp.c * c.mp.d0;  // [N/m]
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < nf; ++i) {
+      Eigen::Vector2d f{0.0, 0.0};
+      if (delta[i] != 0.0)
+        f = band_force(c, i);
+      else if (bulk > 0.0)
+        f = bulk_force(c, i, bulk);
+      ydot[2 * nf + i] += f.x() / P.m[i];
+      ydot[3 * nf + i] += f.y() / P.m[i];
+    }
+  }
+
+  // pairwise: the force on band particle i from the other band particles.
+  Eigen::Vector2d band_force(const TermContext& c, std::size_t i) const {
+    const ParticleArrays& P = c.P;
+    const NeighbourList& nl = c.nl;
     const double* delta = P.field(delta_).data();
     const double* b = P.field(share_).data();
     const double* lam = P.field(lambda_).data();
     const double* wr = pair_w_.data();
     const double K = 0.5 * pairs_.k * c.mp.sigma, d0h = c.mp.d0 / c.mp.h, sigma = c.mp.sigma;
-    const double bulk = s_.bulk_core * c.mp.rho0 * c.mp.c * c.mp.c * c.mp.d0;  // [N/m]
-    const double inv_w0 = inv_w0_;
-#pragma omp parallel for schedule(static)
-    for (std::size_t i = 0; i < nf; ++i) {
-      const bool band_i = delta[i] != 0.0;
-      if (!band_i && bulk == 0.0) continue;
-      double fx = 0, fy = 0;
-      for (std::uint32_t q = nl.first[i]; q < nl.last[i]; ++q) {
-        const std::uint32_t j = nl.j[q];
-        if (j == i || (j >= nf && j < nf + P.nw)) continue;  // not i itself, nor a wall
-        const double dx = P.x[j] - P.x[i], dy = P.y[j] - P.y[i];
-        double f = 0;  // attraction / r
-        if (band_i && delta[j] != 0.0) {
-          f = K * wr[q] * (lam[i] + lam[j]);
-          const double core = pair_core(b[i] * b[j], nl.w[q] * inv_w0, d0h);
-          if (core > 0) f -= sigma * core / std::hypot(dx, dy);  // closer than d0
-        } else if (!band_i && delta[j] == 0.0 && nl.w[q] * inv_w0 > 1.0) {
-          f = -bulk * bulk_core(nl.w[q] * inv_w0) / std::hypot(dx, dy);
-        }
-        fx += f * dx;
-        fy += f * dy;
-      }
-      ydot[2 * nf + i] += fx / P.m[i];
-      ydot[3 * nf + i] += fy / P.m[i];
+    double fx = 0, fy = 0;
+    for (std::uint32_t q = nl.first[i]; q < nl.last[i]; ++q) {
+      const std::uint32_t j = nl.j[q];
+      if (!band_pair(P, delta, i, j)) continue;
+      const double dx = P.x[j] - P.x[i], dy = P.y[j] - P.y[i];
+      double f = K * wr[q] * (lam[i] + lam[j]);  // attraction / r
+      const double core = pair_core(b[i] * b[j], nl.w[q] * inv_w0_, d0h);
+      if (core > 0) f -= sigma * core / std::hypot(dx, dy);  // closer than d0
+      fx += f * dx;
+      fy += f * dy;
     }
+    return {fx, fy};
+  }
+
+  // pairwise: the bulk core's force on bulk particle i, bulk = epsilon rho0 c^2 d0. Only the pairs
+  // closer than d0 (W_ij > W(d0)) count, so that test comes first.
+  Eigen::Vector2d bulk_force(const TermContext& c, std::size_t i, double bulk) const {
+    const ParticleArrays& P = c.P;
+    const NeighbourList& nl = c.nl;
+    const double* delta = P.field(delta_).data();
+    double fx = 0, fy = 0;
+    for (std::uint32_t q = nl.first[i]; q < nl.last[i]; ++q) {
+      if (!(nl.w[q] * inv_w0_ > 1.0)) continue;
+      const std::uint32_t j = nl.j[q];
+      if (j == i || (j >= P.nf && j < P.nf + P.nw) || delta[j] != 0.0) continue;
+      const double dx = P.x[j] - P.x[i], dy = P.y[j] - P.y[i];
+      const double f = -bulk * bulk_core(nl.w[q] * inv_w0_) / std::hypot(dx, dy);
+      fx += f * dx;
+      fy += f * dy;
+    }
+    return {fx, fy};
   }
 
   // csf: kappa_i = -sum_j V_j (n^_j - n^_i).grad W_ij / sum_j V_j W_ij over the particles j that
