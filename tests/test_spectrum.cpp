@@ -70,8 +70,8 @@ TEST(Spectrum, PairwiseTensionsStiffestModeIsWithinItsStepBound) {
   // cases/laplace_disc.toml at d0 = 200 um (80 particles), relaxed for 5 ms (the lattice's
   // staircase puts particles on the normal threshold, where f jumps), then sigma 1e4 times
   // water's, so that capillarity, not sound, sets the spectrum's radius (sigma / h = 2.4 MPa
-  // against rho c^2 = 0.4 MPa): the pair tension's stiffest mode, |lambda| = 3.07 sqrt(sigma /
-  // (rho h^3)) here, 3.53 at d0 = 100 um (docs/integrators.md, "The capillary bound"). The form's
+  // against rho c^2 = 0.4 MPa): the pair tension's stiffest mode, |lambda| = 3.08 sqrt(sigma /
+  // (rho h^3)) here, 3.85 at d0 = 100 um (docs/integrators.md, "The capillary bound"). The form's
   // bound, kPairStep = 0.5 times MODEL.md's k sqrt(rho h^3 / (2 pi sigma)) at k = 0.25, must keep
   // pc's growth over 10 ms under 1e4 on these eigenvalues (crownsph spectrum --horizon's test).
   const auto c = run_case("laplace_disc", {"resolution.d0=2e-4", "output.end_time=0.005"});

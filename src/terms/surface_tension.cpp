@@ -197,9 +197,9 @@ PairCalibration pair_calibration(double h_over_d0, double normal_threshold) {
 }
 
 // The pairwise form's stiffest mode, where capillarity dominates the spectrum (sigma x 1e4 and x
-// 1e5 on a disc at rest, crownsph spectrum), is |lambda| = 3.53 sqrt(sigma / (rho h^3)), nearly
-// undamped: pc keeps its growth over 10 ms under 1e4 up to |lambda| dt = 0.31 and 0.21. MODEL.md's
-// bound at the default k = 0.25 allows |lambda| dt = 0.35; times kPairStep, 0.18. It binds only
+// 1e5 on a disc at rest, crownsph spectrum), is |lambda| = 3.85 sqrt(sigma / (rho h^3)), nearly
+// undamped: pc keeps its growth over 10 ms under 1e4 up to |lambda| dt = 0.35 and 0.24. MODEL.md's
+// bound at the default k = 0.25 allows |lambda| dt = 0.38; times kPairStep, 0.19. It binds only
 // where sigma / h nears rho c^2: the acoustic bound at cfl = 0.3 is smaller by (0.125 / 0.3)
 // sqrt(rho c^2 h / (2 pi sigma)), 3.4 on laplace_disc, 24 on paper_case2 (docs/integrators.md,
 // "The capillary bound").
