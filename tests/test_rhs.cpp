@@ -272,7 +272,7 @@ TEST(Rhs, PairwiseBulkCorePartsAPressedPairAsItsFormulaSays) {
   // The free drop's lattice with one particle near the centre moved 0.3 d0 towards its neighbour
   // on the right: that pair, both of the bulk, is the only one closer than d0 (the diagonal ones
   // are 1.22 d0 apart). physics.bulk_core = epsilon changes f by the bulk core alone, a push
-  // epsilon rho0 c^2 d0 ((W(0.7 d0)/W(d0))^4 - 1) along the pair, equal and opposite on the two,
+  // epsilon sigma ((W(0.7 d0)/W(d0))^4 - 1) along the pair, equal and opposite on the two,
   // and nothing anywhere else (the other pairs' forces and the band do not depend on epsilon).
   // At MODEL.md's normal threshold 0.01, or at 0.5 d0 even at the pairwise form's default 0.03,
   // one of the pair gets a colour gradient above the threshold and counts as band, where the bulk
@@ -297,12 +297,12 @@ TEST(Rhs, PairwiseBulkCorePartsAPressedPairAsItsFormulaSays) {
     return yd;
   };
   std::size_t i = 0, j = 0;
-  const std::vector<double> off = evaluate(0.0, i, j), on = evaluate(1e-3, i, j);
+  const std::vector<double> off = evaluate(0.0, i, j), on = evaluate(0.25, i, j);
   const Scene s = load_scene_text(kFreeDrop, "drop.toml");
   const std::size_t n = off.size() / 5;
   const CubicSpline k(s.derived.h);
   const double ratio = k.w(0.7 * s.d0) / k.w(s.d0), m = make_layout(s).fluid.mass;
-  const double push = 1e-3 * s.fluid.rho0 * s.fluid.c * s.fluid.c * s.d0 * (std::pow(ratio, 4) - 1);
+  const double push = 0.25 * s.fluid.sigma * (std::pow(ratio, 4) - 1);
   std::printf("push %.4e N/m, (W/W(d0))^4 - 1 = %.3f\n", push, std::pow(ratio, 4) - 1);
   for (std::size_t q = 0; q < n; ++q) {
     const double expect_x = q == i ? -push / m : q == j ? push / m : 0.0;

@@ -104,7 +104,7 @@ TEST(Scene, ImpossibleValues) {
   EXPECT_EQ(error_of(kBase + "[physics]\nsurface_form = \"csf\"\nbulk_core = 1e-3\n"),
             "t.toml:21: physics.bulk_core: not used by physics.surface_form = \"csf\"");
   EXPECT_EQ(error_of(kBase + "[physics]\nsurface_form = \"pairwise\"\nbulk_core = -1e-3\n"),
-            "t.toml:21: physics.bulk_core: must lie in [0, 0.1], got -0.001");
+            "t.toml:21: physics.bulk_core: must lie in [0, 10], got -0.001");
   EXPECT_EQ(error_of(kBase + "[physics]\nnormal_threshold = 0.0\n"),
             "t.toml:20: physics.normal_threshold: must be a positive number, got 0");
 }

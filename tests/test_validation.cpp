@@ -287,11 +287,13 @@ TEST(Validation, SquareDropRelaxesToTheLaplacePressure) {
 }
 
 TEST(Validation, PairwiseSurfaceTensionHoldsADiscAtTheLaplacePressure) {
-  // cases/laplace_disc.toml at R/d0 = 11 (d0 = 100 um), 24 ms: a disc at rest must stay round and
-  // at rest, with no particle flung out, and hold p_inside = sigma/R. The stress form (7) with the
-  // interface delta grows radial spikes here from 1 ms and stops at 11 ms (R/d0 = 22.6,
-  // docs/validation.md section 10).
-  const auto c = run_case("laplace_disc", {"resolution.d0=1e-4", "output.end_time=0.024"});
+  // cases/laplace_disc.toml as shipped (R/d0 = 22.6, d0 = 50 um), 24 ms: a disc at rest must stay
+  // round and at rest, with no particle flung out, and hold p_inside = sigma/R. The stress form
+  // (7) with the interface delta grows radial spikes here from 1 ms and stops at 11 ms
+  // (docs/validation.md section 10). At R/d0 = 11 (d0 = 100 um, 4 times cheaper) the pairwise
+  // form with its bulk core holds only 0.82 sigma/R and drifts lower (the same section), so the
+  // suite runs the shipped resolution.
+  const auto c = run_case("laplace_disc", {"output.end_time=0.024"});
   ASSERT_EQ(c.result.status, "finished") << c.result.message;
   const double R = 2.2568e-3 / 2, laplace = 0.0728 / R, d0 = c.scene.d0;
   const Frame& last = c.frames.back();
@@ -301,20 +303,16 @@ TEST(Validation, PairwiseSurfaceTensionHoldsADiscAtTheLaplacePressure) {
     rms += last.u[i] * last.u[i] + last.v[i] * last.v[i];
   }
   rms = std::sqrt(rms / static_cast<double>(count_fluid(last)));
-  // Round: no particle beyond R + d0 (the lattice disc's outermost centres lie at 0.98 R;
-  // measured 0.97 R at 24 ms); a spike or a flung particle would stand out by several d0.
+  // Round: no particle beyond R + d0 (the lattice disc's outermost centres lie at 0.99 R); a
+  // spike or a flung particle would stand out by several d0.
   EXPECT_LT(rmax, R + d0);
-  // At rest: under 8 mm/s, five times under the spikes of the stress form (40 mm/s within 1 ms;
-  // sigma/mu = 1.5 m/s). Measured 3.1 mm/s at 24 ms, and 2-6 mm/s to 40 ms: on this coarse
-  // staircase the particles at the band's inner edge cross the normal threshold 0.03 back and
-  // forth (1.1 mm/s at MODEL.md's 0.01 without the bulk core, but with pairs of particles
-  // forming: docs/validation.md section 10).
-  EXPECT_LT(rms, 8e-3);
+  // At rest: under 2 mm/s (measured 0.57 mm/s at 24 ms, falling from 3.5 at 10 ms; sigma/mu =
+  // 1.5 m/s, the spikes of the stress form reach 40 mm/s within 1 ms).
+  EXPECT_LT(rms, 2e-3);
   // Laplace: the mean pressure over r < R/2, averaged over the frames from 10 ms on, against
-  // sigma/R = 64.5 Pa. Single frames ring by +-10 % (an acoustic-capillary mode, 10 ms period);
-  // measured -1.2 % averaged here (+3.2 % at the threshold 0.01 without the bulk core; the
-  // tension acts on the band's centres, a couple of d0 inside the surface: R/d0 = 11 is coarse).
-  // Bound 12 %.
+  // sigma/R = 64.5 Pa. Single frames ring by +-10 % (an acoustic-capillary mode, 10 ms period),
+  // and the window holds one and a half periods: measured -4.4 % here, -0.x % over 30-60 ms
+  // (docs/validation.md). Bound 12 %.
   const auto [p_in, frames] = inside_pressure(c, R, 0.01);
   ASSERT_GT(frames, 5);
   std::printf("p_in / (sigma/R) = %.4f over %d frames; rms speed %.2e m/s; r_max / R = %.4f\n",

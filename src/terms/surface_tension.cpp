@@ -120,18 +120,19 @@ constexpr double kLambdaLow = 0.5, kLambdaHigh = 1.5;
 // Monaghan's artificial stress grows; without it pairs of band particles close to nothing within
 // 1 ms on a disc at rest.
 constexpr double kCore = 1.0;
-// The bulk core (physics.bulk_core = epsilon): epsilon rho0 c^2 d0 ((W_ij/W(d0))^4 - 1) between
-// two fluid particles closer than d0 of which neither is in the band. The pressure gradient alone
+// The bulk core (physics.bulk_core = epsilon): epsilon sigma ((W_ij/W(d0))^4 - 1) between two
+// fluid particles closer than d0 of which neither is in the band. The pressure gradient alone
 // cannot part a pair pressed together: the spline's gradient vanishes at r = 0, and at h/d0 = 1.5
 // the lattice neighbour sits on its inflection, so two particles that the start-up pushes closer
-// than d0 stay paired, and the pairs spread (the square drop at L/40: 20, 228, 592 of 1600 at 8,
-// 48, 112 ms, then it breaks at 124 ms). The core is idle on the lattice (W_ij <= W(d0)) and adds
-// little stiffness: at epsilon = 1e-3 a pair at half the spacing, (W/W(d0))^4 - 1 = 4.8, is pushed
-// apart as by the pressure of a 0.5 % compression (1e-3 rho0 c^2 times 4.8). The band keeps the
-// surface's own core, whose virial the renormalisation counts: with the bulk core also between
-// band particles the drop turned elastic (0.85 sigma/R at epsilon = 1e-3), and also between the
-// band and the bulk it bore the surface's pull on the coarse disc (0.74 sigma/R at R/d0 = 11,
-// where epsilon rho0 c^2 d0 = 0.55 sigma; docs/validation.md section 10).
+// than d0 stay paired, and the pairs spread (the square drop at L/40 without it: 784 of 1600 by
+// 100 ms, nearest neighbours at 0.00 d0). The core is idle on the lattice (W_ij <= W(d0)). It is
+// scaled by sigma, as the capillary forces that press the pairs together: scaled by rho0 c^2 d0
+// (epsilon = 1e-3) it held the square as well but was 0.62 sigma on the Taylor-Culick sheet (c =
+// 30 m/s) and 14 sigma in the crown, and slowed the rim of a 10-row sheet to 0.71 of
+// Taylor-Culick's speed. The band keeps the surface's own core, whose virial the renormalisation
+// counts: with the bulk core also between band particles the drop turned elastic (0.85 sigma/R),
+// and also between the band and the bulk it bore part of the surface's pull on the coarse disc
+// (0.74 sigma/R at R/d0 = 11; docs/validation.md section 10).
 double bulk_core(double w_ratio) {
   const double f2 = w_ratio * w_ratio, f4 = f2 * f2;
   return f4 > 1 ? f4 - 1 : 0.0;
@@ -218,7 +219,7 @@ struct Settings : TermSettings {
   std::string delta;        // "none" | "flat" | "interface" (docs/model.md)
   double threshold = 0.01;  // zeta h: a particle has a normal where |n| > zeta (MODEL.md: 0.01)
   int smoothing = 0;        // csf: Shepard passes over the curvature
-  double bulk_core = 1e-3;  // pairwise: epsilon of the bulk core (bulk_core above), 0 for none
+  double bulk_core = 0.25;  // pairwise: epsilon of the bulk core (bulk_core above), 0 for none
 };
 
 class SurfaceTension final : public Term {
@@ -470,7 +471,7 @@ class SurfaceTension final : public Term {
     const ParticleArrays& P = c.P;
     const std::size_t nf = P.nf;
     const double* delta = P.field(delta_).data();
-    const double bulk = s_.bulk_core * c.mp.rho0 * c.mp.c * c.mp.c * c.mp.d0;  // [N/m]
+    const double bulk = s_.bulk_core * c.mp.sigma;  // [N/m]
 #pragma omp parallel for schedule(static)
     for (std::size_t i = 0; i < nf; ++i) {
       Eigen::Vector2d f{0.0, 0.0};
@@ -506,7 +507,7 @@ class SurfaceTension final : public Term {
     return {fx, fy};
   }
 
-  // pairwise: the bulk core's force on bulk particle i, bulk = epsilon rho0 c^2 d0. Only the pairs
+  // pairwise: the bulk core's force on bulk particle i, bulk = epsilon sigma. Only the pairs
   // closer than d0 (W_ij > W(d0)) count, so that test comes first.
   Eigen::Vector2d bulk_force(const TermContext& c, std::size_t i, double bulk) const {
     const ParticleArrays& P = c.P;
@@ -609,7 +610,7 @@ std::shared_ptr<const TermSettings> read(KeyReader& k) {
   s->threshold = k.positive("normal_threshold", pairwise ? kPairThreshold : s->threshold);
   s->smoothing = k.integer("curvature_smoothing", 0);
   if (s->smoothing < 0) k.fail("curvature_smoothing", "must be >= 0");
-  s->bulk_core = k.in_range("bulk_core", s->bulk_core, 0.0, 0.1);
+  s->bulk_core = k.in_range("bulk_core", s->bulk_core, 0.0, 10.0);
   // With --set surface_form over a file's csf scene, its curvature_smoothing is only a warning.
   k.unused("curvature_smoothing", s->form == Form::Csf, "surface_form",
            "physics.surface_form = \"" + form + "\"");
