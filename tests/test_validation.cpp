@@ -311,7 +311,7 @@ TEST(Validation, PairwiseSurfaceTensionHoldsADiscAtTheLaplacePressure) {
   EXPECT_LT(rms, 2e-3);
   // Laplace: the mean pressure over r < R/2, averaged over the frames from 10 ms on, against
   // sigma/R = 64.5 Pa. Single frames ring by +-10 % (an acoustic-capillary mode, 10 ms period),
-  // and the window holds one and a half periods: measured -4.4 % here, -0.x % over 30-60 ms
+  // and the window holds one and a half periods: measured -4.4 % here, +3.7 % over 30-60 ms
   // (docs/validation.md). Bound 12 %.
   const auto [p_in, frames] = inside_pressure(c, R, 0.01);
   ASSERT_GT(frames, 5);
