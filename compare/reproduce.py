@@ -469,12 +469,12 @@ def reproduce(a, eng):
     if a.surface:
         also = {} if a.skip_case1 else {"case 1 pairwise": sweep.Run("paper_case1_st", (), CASE1_ST, common.usable_cores())}
         res = variants(eng, tuple(int(n) for n in a.resolutions.split(",")), surface_variants, also)
-        if not a.skip_case1:
+        summary = os.path.join(CASE1_ST, "summary.json")
+        if not a.skip_case1 or os.path.exists(summary):  # with --skip-case1, an earlier run, said so
             res["case 1"] = case1_surface()
-        elif os.path.exists(os.path.join(CASE1_ST, "summary.json")):  # an earlier run, said so
-            res["case 1"] = case1_surface()
-            commit = json.load(open(os.path.join(CASE1_ST, "summary.json")))["git_commit"]
-            res["case 1 note"] = f"case 1 not rerun (--skip-case1): its pairwise run is that of commit {commit}"
+        if a.skip_case1 and "case 1" in res:
+            res["case 1 note"] = ("case 1 not rerun (--skip-case1): its pairwise run is that of commit "
+                                  + json.load(open(summary))["git_commit"])
         figs = common.figures_dir()
         variant_figure(res, os.path.join(figs, "repro_surface.png"), surface_variants, "two surface models")
         with open(os.path.join(figs, "reproduction_surface.json"), "w") as f:

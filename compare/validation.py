@@ -231,13 +231,12 @@ def laplace_disc(eng, quick):
     laplace = 0.0728 / R
     d0s = [1e-4] if quick else [1e-4, 5e-5, 2.5e-5]
     runs = {}  # the longest first, so that two workers finish together
+    long = ["output.end_time=0.2", "output.interval=0.004"]  # to 200 ms
     for d0 in sorted(d0s):
-        long = ["output.end_time=0.2", "output.interval=0.004"] if d0 == 2.5e-5 else []  # L/80 to 200 ms
         runs[f"square, pairwise, L/{round(2e-3 / d0)}"] = ("laplace_square", f"square_pairwise_{round(2e-3 / d0)}",
-                                                          [f"resolution.d0={d0}"] + long)
+                                                          [f"resolution.d0={d0}"] + (long if d0 == 2.5e-5 else []))
         if d0 == 2.5e-5:
-            runs["square, pairwise, L/40, to 200 ms"] = ("laplace_square", "square_pairwise_40_long",
-                                                        ["output.end_time=0.2", "output.interval=0.004"])
+            runs["square, pairwise, L/40, to 200 ms"] = ("laplace_square", "square_pairwise_40_long", long)
         runs[f"disc, pairwise, R/d0 = {R / d0:.0f}"] = ("laplace_disc", f"disc_pairwise_{round(R / d0)}",
                                                       [f"resolution.d0={d0}"])
     if not quick:

@@ -120,7 +120,7 @@ constexpr double kLambdaLow = 0.5, kLambdaHigh = 1.5;
 // Monaghan's artificial stress grows; without it pairs of band particles close to nothing within
 // 1 ms on a disc at rest.
 constexpr double kCore = 1.0;
-// The bulk core (physics.bulk_core = epsilon): epsilon sigma ((W_ij/W(d0))^4 - 1) between two
+// The bulk core (physics.bulk_core = epsilon): epsilon sigma core_profile between two
 // fluid particles closer than d0 of which neither is in the band. The pressure gradient alone
 // cannot part a pair pressed together: the spline's gradient vanishes at r = 0, and at h/d0 = 1.5
 // the lattice neighbour sits on its inflection, so two particles that the start-up pushes closer
@@ -133,16 +133,17 @@ constexpr double kCore = 1.0;
 // counts: with the bulk core also between band particles the drop turned elastic (0.85 sigma/R),
 // and also between the band and the bulk it bore part of the surface's pull on the coarse disc
 // (0.74 sigma/R at R/d0 = 11; docs/validation.md section 10).
-double bulk_core(double w_ratio) {
+// The profile of both cores: (W_ij/W(d0))^4 - 1 when W_ij > W(d0) (closer than d0), else 0;
+// w_ratio = W_ij / W(d0).
+double core_profile(double w_ratio) {
   const double f2 = w_ratio * w_ratio, f4 = f2 * f2;
   return f4 > 1 ? f4 - 1 : 0.0;
 }
 
-// The core's repulsion of a pair in units of sigma, (kCore (d0/h)^2 times) bb ((W_ij/W(d0))^4 - 1)
-// when W_ij > W(d0) (closer than d0), else 0; w_ratio = W_ij / W(d0).
+// The surface core's repulsion of a pair of band particles in units of sigma: kCore bb (d0/h)^2
+// core_profile.
 double pair_core(double bb, double w_ratio, double d0_over_h) {
-  const double f2 = w_ratio * w_ratio, f4 = f2 * f2;
-  return f4 > 1 ? kCore * bb * (f4 - 1) * d0_over_h * d0_over_h : 0.0;
+  return kCore * bb * core_profile(w_ratio) * d0_over_h * d0_over_h;
 }
 
 // surface_form = "pairwise": the attraction of a pair of band particles, in units of sigma:
@@ -402,10 +403,17 @@ class SurfaceTension final : public Term {
     }
   }
 
-  // pairwise: j is in the band, not i, and not a wall.
+  // pairwise: j is neither i nor a wall, and is in the band (band_pair) or not (bulk_pair).
+  static bool other_fluid(const ParticleArrays& P, std::size_t i, std::uint32_t j) {
+    return j != i && !(j >= P.nf && j < P.nf + P.nw);
+  }
   static bool band_pair(const ParticleArrays& P, const double* delta, std::size_t i,
                         std::uint32_t j) {
-    return j != i && !(j >= P.nf && j < P.nf + P.nw) && delta[j] != 0.0;
+    return other_fluid(P, i, j) && delta[j] != 0.0;
+  }
+  static bool bulk_pair(const ParticleArrays& P, const double* delta, std::size_t i,
+                        std::uint32_t j) {
+    return other_fluid(P, i, j) && delta[j] == 0.0;
   }
 
   // pairwise: each band particle's b_i = a_i^(2/3), a_i = V_i delta_i / d0; needs the ghosts'
@@ -515,11 +523,11 @@ class SurfaceTension final : public Term {
     const double* delta = P.field(delta_).data();
     double fx = 0, fy = 0;
     for (std::uint32_t q = nl.first[i]; q < nl.last[i]; ++q) {
-      if (!(nl.w[q] * inv_w0_ > 1.0)) continue;
+      const double ratio = nl.w[q] * inv_w0_;
+      if (!(ratio > 1.0) || !bulk_pair(P, delta, i, nl.j[q])) continue;
       const std::uint32_t j = nl.j[q];
-      if (j == i || (j >= P.nf && j < P.nf + P.nw) || delta[j] != 0.0) continue;
       const double dx = P.x[j] - P.x[i], dy = P.y[j] - P.y[i];
-      const double f = -bulk * bulk_core(nl.w[q] * inv_w0_) / std::hypot(dx, dy);
+      const double f = -bulk * core_profile(ratio) / std::hypot(dx, dy);
       fx += f * dx;
       fy += f * dy;
     }
