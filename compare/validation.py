@@ -8,7 +8,7 @@ usage: /usr/bin/python3 compare/validation.py [--quick] [--force] [--only SCENE 
   --force   rerun what the cache holds (runs are cached by content: compare/sweep.py)
   --scheduler, --workers  where the runs go (default: a LocalCluster of one worker per core)
   --only    these scenes only (hydrostatic_tank dam_break elliptical_drop square_drop poiseuille
-            couette taylor_green taylor_culick laplace_disc); their entries in validation.json are replaced, the others kept
+            couette taylor_green taylor_culick laplace_disc capillary_times); their entries in validation.json are replaced, the others kept
 """
 import argparse
 import json
@@ -486,13 +486,52 @@ def taylor_culick(eng, quick):
     return out
 
 
+def capillary_times(eng, quick):
+    """Issue 18's flung-particle check: the pairwise form over 100 capillary times, the square drop
+    and the disc (t = sqrt(rho R^3 / sigma) = 4.44 ms, to 0.45 s) at L/40 and R/d0 = 23, and the
+    6 d0 sheet (t = sqrt(rho e^3 / sigma) = 0.61 ms, to 61 ms). From diagnostics.csv: the frames
+    with a particle that has no other fluid particle within 2h (isolated_particles), and for the
+    drops the inside pressure over the last 100 ms. --quick: 10 capillary times."""
+    R = 2.2568e-3 / 2
+    n = 10 if quick else 100
+    t_drop, t_sheet = np.sqrt(1000 * R ** 3 / 0.0728), np.sqrt(RHO_TC * (6 * D0_TC) ** 3 / SIGMA_TC)
+    end = {"square": n * t_drop, "disc": n * t_drop, "sheet": n * t_sheet}
+    variants = {  # the longest first
+        "square": ("laplace_square", f"square_pairwise_40_{n}tc",
+                   [f"output.end_time={end['square']:.4g}", "output.interval=0.01"]),
+        "disc": ("laplace_disc", f"disc_pairwise_23_{n}tc",
+                 [f"output.end_time={end['disc']:.4g}", "output.interval=0.01"]),
+        "sheet": ("taylor_culick", f"tc_pairwise_e6_{n}tc",
+                  ["physics.surface_form=pairwise", f"output.end_time={end['sheet']:.4g}", "output.interval=0.001"]),
+    }
+    out = {}
+    for label, (s, path) in series_of(eng, variants).items():
+        d = Run(path).diagnostics()
+        t, iso = d["t [s]"], d["isolated_particles"]
+        tc = t_sheet if label == "sheet" else t_drop
+        res = {"status": s["status"], "message": s["message"], "capillary time [s]": float(tc),
+               "t_end [s]": float(t[-1]), "t_end / capillary time": float(t[-1] / tc),
+               "frames": int(len(t)), "frames with an isolated particle": int((iso > 0).sum()),
+               "most isolated particles in a frame": int(iso.max()),
+               "first frame with one [s]": float(t[iso > 0][0]) if (iso > 0).any() else None}
+        if label != "sheet" and os.path.exists(os.path.join(path, "particles.h5")):
+            tp, p_in, rms, rmax, _ = inside_pressure(path, R)
+            last = tp >= tp[-1] - 0.1 - 1e-9
+            res.update({"last 100 ms: p_inside / (sigma/R)": float(np.nanmean(p_in[last]) / (0.0728 / R)),
+                        "last 100 ms: rms speed max [m/s]": float(rms[last].max()),
+                        "last 100 ms: largest radius / R": float(rmax[last].max() / R)})
+        out[label] = res
+    return out
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--quick", action="store_true")
     sweep.add_arguments(ap)
     scenes = {"hydrostatic_tank": hydrostatic, "dam_break": dam_break, "elliptical_drop": elliptical,
               "square_drop": square, "poiseuille": poiseuille, "couette": couette,
-              "taylor_green": taylor_green, "taylor_culick": taylor_culick, "laplace_disc": laplace_disc}
+              "taylor_green": taylor_green, "taylor_culick": taylor_culick, "laplace_disc": laplace_disc,
+              "capillary_times": capillary_times}
     ap.add_argument("--only", nargs="+", choices=sorted(scenes))
     a = ap.parse_args()
     os.makedirs(RUNS, exist_ok=True)

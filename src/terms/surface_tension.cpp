@@ -8,6 +8,7 @@
 #include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <numbers>
 
 #include "crownsph/ghosts.hpp"
@@ -307,16 +308,26 @@ class SurfaceTension final : public Term {
 
  private:
   // Smoothed colour a^_i = sum_j V_j W_ij for fluid particles; walls keep a = 1 (they are never
-  // a free surface).
-  void colour(TermContext& c) const {
+  // a free surface). With the bulk core, the same pass marks the particles that have a neighbour
+  // closer than d0 (W_ij > W(d0), i itself aside), so that bulk_force reads the lists of those few
+  // only: a second pass over every bulk particle's list cost 30 ns per particle on paper_case2,
+  // a tenth of the pairwise form's budget (docs/reproduction.md, the cost).
+  void colour(TermContext& c) {
     ParticleArrays& P = c.P;
     const NeighbourList& nl = c.nl;
     double* a = P.field(colour_).data();
+    const bool mark = s_.form == Form::Pairwise && s_.bulk_core > 0;
+    if (mark) close_.resize(P.nf);  // every entry written below
+    const double inv_w0 = inv_w0_;
 #pragma omp parallel for schedule(static)
     for (std::size_t i = 0; i < P.nf; ++i) {
       double s = 0;
       for (std::uint32_t q = nl.first[i]; q < nl.last[i]; ++q) s += P.vol[nl.j[q]] * nl.w[q];
       a[i] = s;
+      if (!mark) continue;
+      unsigned n_close = 0;  // i itself among them (W(0) > W(d0))
+      for (std::uint32_t q = nl.first[i]; q < nl.last[i]; ++q) n_close += nl.w[q] * inv_w0 > 1.0;
+      close_[i] = n_close > 1;
     }
     for (std::size_t i = P.nf; i < P.nf + P.nw; ++i) a[i] = 1.0;
   }
@@ -426,13 +437,14 @@ class SurfaceTension final : public Term {
 #pragma omp parallel for schedule(static)
     for (std::size_t i = 0; i < P.nf; ++i) {
       const double a = P.vol[i] * delta[i] * inv_d0;
-      b[i] = std::cbrt(a * a);
+      b[i] = a != 0.0 ? std::cbrt(a * a) : 0.0;  // the bulk's without a cube root
     }
   }
 
   // pairwise: tau_i and lambda_i (the renormalisation, pair_calibration), keeping each pair's
-  // attraction over r in pair_w_ for pair_rates; 0 for a pair that does not attract (a neighbour
-  // outside the band, a wall, i itself, or normals that face apart).
+  // attraction over r in pair_w_ for pair_rates; 0 for a pair of a band particle that does not
+  // attract (a neighbour outside the band, a wall, i itself, or normals that face apart). The
+  // bulk particles' entries are left unwritten: band_force reads those of the band only.
   void pair_lambda(TermContext& c) {
     ParticleArrays& P = c.P;
     const NeighbourList& nl = c.nl;
@@ -442,7 +454,7 @@ class SurfaceTension final : public Term {
     const double* delta = P.field(delta_).data();
     const double* b = P.field(share_).data();
     double* lam = P.field(lambda_).data();
-    pair_w_.assign(nl.j.size(), 0.0);
+    pair_w_.resize(nl.j.size());
     double* wr = pair_w_.data();
     const double lo = kLambdaLow * pairs_.lambda_flat, hi = kLambdaHigh * pairs_.lambda_flat;
     const double inv_h = 1.0 / c.mp.h, inv_d0 = 1.0 / c.mp.d0, d0h = c.mp.d0 * inv_h;
@@ -456,11 +468,15 @@ class SurfaceTension final : public Term {
       double tau = 0, kappa = 0;
       for (std::uint32_t q = nl.first[i]; q < nl.last[i]; ++q) {
         const std::uint32_t j = nl.j[q];
+        wr[q] = 0.0;
         if (!band_pair(P, delta, i, j)) continue;
         if (!(nx[i] * nx[j] + ny[i] * ny[j] > 0)) continue;
-        const double dx = P.x[j] - P.x[i], dy = P.y[j] - P.y[i], r = std::hypot(dx, dy);
+        // Square roots, not std::hypot, which guards against overflow at a price (a tenth of the
+        // whole evaluation on paper_case2) where lengths of 1e-6 m and normals of 1 need no guard.
+        const double dx = P.x[j] - P.x[i], dy = P.y[j] - P.y[i], r = std::sqrt(dx * dx + dy * dy);
         const double mx = nx[i] + nx[j], my = ny[i] + ny[j];
-        const double cn = (mx * dx + my * dy) / (std::hypot(mx, my) * r), t2 = 1.0 - cn * cn;
+        const double cn = (mx * dx + my * dy) / (std::sqrt(mx * mx + my * my) * r);
+        const double t2 = 1.0 - cn * cn;
         const double w = pair_attraction(b[i] * b[j], t2, r * inv_h, d0h),
                      v = pair_virial(r * inv_d0, t2);
         wr[q] = w / r;
@@ -485,7 +501,7 @@ class SurfaceTension final : public Term {
       Eigen::Vector2d f{0.0, 0.0};
       if (delta[i] != 0.0)
         f = band_force(c, i);
-      else if (bulk > 0.0)
+      else if (bulk > 0.0 && close_[i])
         f = bulk_force(c, i, bulk);
       ydot[2 * nf + i] += f.x() / P.m[i];
       ydot[3 * nf + i] += f.y() / P.m[i];
@@ -508,7 +524,7 @@ class SurfaceTension final : public Term {
       const double dx = P.x[j] - P.x[i], dy = P.y[j] - P.y[i];
       double f = K * wr[q] * (lam[i] + lam[j]);  // attraction / r
       const double core = pair_core(b[i] * b[j], nl.w[q] * inv_w0_, d0h);
-      if (core > 0) f -= sigma * core / std::hypot(dx, dy);  // closer than d0
+      if (core > 0) f -= sigma * core / std::sqrt(dx * dx + dy * dy);  // closer than d0
       fx += f * dx;
       fy += f * dy;
     }
@@ -527,7 +543,7 @@ class SurfaceTension final : public Term {
       if (!(ratio > 1.0) || !bulk_pair(P, delta, i, nl.j[q])) continue;
       const std::uint32_t j = nl.j[q];
       const double dx = P.x[j] - P.x[i], dy = P.y[j] - P.y[i];
-      const double f = -bulk * core_profile(ratio) / std::hypot(dx, dy);
+      const double f = -bulk * core_profile(ratio) / std::sqrt(dx * dx + dy * dy);
       fx += f * dx;
       fy += f * dy;
     }
@@ -593,9 +609,10 @@ class SurfaceTension final : public Term {
   double scale_;          // multiplies |n|: 1, or 1 / (band integral) with surface_delta = "flat"
   double delta_lattice_;  // interface: C of interface_delta_constant
   PairCalibration pairs_{};
-  double inv_w0_;               // pairwise: 1 / W(d0), where the core starts
-  std::vector<double> pair_w_;  // pairwise: each pair's attraction over r, by list entry, from
-                                // fields to rates of one evaluation
+  double inv_w0_;                    // pairwise: 1 / W(d0), where the core starts
+  std::vector<double> pair_w_;       // pairwise: each pair's attraction over r, by list entry, from
+                                     // fields to rates of one evaluation
+  std::vector<std::uint8_t> close_;  // bulk core: fluid particle i has a pair closer than d0
   ParticleArrays::FieldId colour_, nx_ = 0, ny_ = 0, nmag_ = 0, delta_ = 0, kappa_ = 0,
                                    kappa_prev_ = 0, share_ = 0, lambda_ = 0;
 };
