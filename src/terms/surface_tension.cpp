@@ -310,8 +310,8 @@ class SurfaceTension final : public Term {
   // Smoothed colour a^_i = sum_j V_j W_ij for fluid particles; walls keep a = 1 (they are never
   // a free surface). With the bulk core, the same pass marks the particles that have a neighbour
   // closer than d0 (W_ij > W(d0), i itself aside), so that bulk_force reads the lists of those few
-  // only: a second pass over every bulk particle's list cost 30 ns per particle on paper_case2,
-  // a tenth of the pairwise form's budget (docs/reproduction.md, the cost).
+  // only: a second pass over every bulk particle's list cost 30 of the 517 ns per particle and
+  // evaluation on paper_case2 (docs/validation.md section 10, the cost).
   void colour(TermContext& c) {
     ParticleArrays& P = c.P;
     const NeighbourList& nl = c.nl;
