@@ -501,8 +501,11 @@ def capillary_times(eng, quick):
                    [f"output.end_time={end['square']:.4g}", "output.interval=0.01"]),
         "disc": ("laplace_disc", f"disc_pairwise_23_{n}tc",
                  [f"output.end_time={end['disc']:.4g}", "output.interval=0.01"]),
+        # The retracted sheet is a blob of radius 1.4 mm that oscillates: a domain 2 mm high lost it
+        # at 15 ms (25 capillary times).
         "sheet": ("taylor_culick", f"tc_pairwise_e6_{n}tc",
-                  ["physics.surface_form=pairwise", f"output.end_time={end['sheet']:.4g}", "output.interval=0.001"]),
+                  ["physics.surface_form=pairwise", f"output.end_time={end['sheet']:.4g}", "output.interval=0.001",
+                   "domain.y_min=-6e-3", "domain.y_max=6e-3"]),
     }
     out = {}
     for label, (s, path) in series_of(eng, variants).items():
