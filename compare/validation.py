@@ -2,13 +2,15 @@
 """Runs the validation scenes of docs/validation.md, draws one figure per scene into
 docs/figures/ and prints the measured errors (also written to docs/figures/validation.json).
 
-usage: /usr/bin/python3 compare/validation.py [--quick] [--force] [--only SCENE ...]
+usage: /usr/bin/python3 compare/validation.py [--quick] [--force] [--only SCENE ...] [--set KEY=VALUE ...]
                         [--scheduler tcp://HOST:PORT | --workers N]
   --quick   coarser resolutions only (a few minutes); default: the resolutions in the docs
   --force   rerun what the cache holds (runs are cached by content: compare/sweep.py)
   --scheduler, --workers  where the runs go (default: a LocalCluster of one worker per core)
   --only    these scenes only (hydrostatic_tank dam_break elliptical_drop square_drop poiseuille
             couette taylor_green taylor_culick laplace_disc capillary_times); their entries in validation.json are replaced, the others kept
+  --set KEY=VALUE  an override for every run (repeatable), e.g. --set physics.bulk_core=0.1: the
+            entries go to validation.json as "SCENE [KEY=VALUE]", runs and figures to runs/validation/
 """
 import argparse
 import json
@@ -26,6 +28,16 @@ import sweep
 from crownsph_io import Run
 
 RUNS = os.path.join(common.ROOT, "runs", "validation")
+# --set KEY=VALUE ...: overrides added to every run (a sensitivity study), and the tag that keeps
+# its run folders, results and figures apart from the shipped settings'.
+EXTRA, TAG = [], ""
+
+
+def figure(name):
+    """Where a figure goes: docs/figures/, or with --set runs/validation/figures_TAG/."""
+    d = os.path.join(RUNS, "figures" + TAG) if TAG else common.figures_dir()
+    os.makedirs(d, exist_ok=True)
+    return os.path.join(d, name)
 
 
 def series(eng, scene, variants):
@@ -35,7 +47,7 @@ def series(eng, scene, variants):
 
 def series_of(eng, variants):
     """{label: (scene, folder name, overrides)} -> {label: (summary, run folder)}, all at once."""
-    runs = {label: sweep.Run(scene, tuple(sets), os.path.join(RUNS, name))
+    runs = {label: sweep.Run(scene, tuple(sets) + tuple(EXTRA), os.path.join(RUNS, name + TAG))
             for label, (scene, name, sets) in variants.items()}
     res = eng.map({f"{r.scene} {label}": r for label, r in runs.items()})
     return {label: (res[f"{r.scene} {label}"], r.out) for label, r in runs.items()}
@@ -63,7 +75,7 @@ def hydrostatic(eng, quick):
     ax.set_ylabel("y [m]")
     ax.set_title("Hydrostatic tank at t = 1 s")
     ax.legend(fontsize=7)
-    common.save_figure(fig, os.path.join(common.figures_dir(), "validation_hydrostatic.png"), dpi=120)
+    common.save_figure(fig, figure("validation_hydrostatic.png"), dpi=120)
     return out
 
 
@@ -95,7 +107,7 @@ def dam_break(eng, quick):
     ax.set_ylabel("Z = x_front / a")
     ax.set_title("Dam break: surge front")
     ax.legend(fontsize=7)
-    common.save_figure(fig, os.path.join(common.figures_dir(), "validation_dam_break.png"), dpi=120)
+    common.save_figure(fig, figure("validation_dam_break.png"), dpi=120)
     return out
 
 
@@ -153,7 +165,7 @@ def elliptical(eng, quick):
     ax1.legend(fontsize=7)
     ax2.legend(fontsize=7)
     fig.suptitle("Elliptical drop")
-    common.save_figure(fig, os.path.join(common.figures_dir(), "validation_elliptical_drop.png"), dpi=120)
+    common.save_figure(fig, figure("validation_elliptical_drop.png"), dpi=120)
     return out
 
 
@@ -215,7 +227,7 @@ def square(eng, quick):
     axs[1].set_xlabel("t [ms]")
     axs[1].set_ylabel("rms speed [mm/s]")
     axs[1].set_title("Square drop: rms speed")
-    common.save_figure(fig, os.path.join(common.figures_dir(), "validation_square_drop.png"), dpi=120)
+    common.save_figure(fig, figure("validation_square_drop.png"), dpi=120)
     return out
 
 
@@ -273,7 +285,7 @@ def laplace_disc(eng, quick):
     common.finish_axes(axs[0], "t [ms]", r"inside pressure / ($\sigma/R$)", "Laplace: the pairwise form", 6)
     axs[0].set_ylim(0, 2)
     common.finish_axes(axs[1], "t [ms]", "rms speed [mm/s]", "rms speed", 6)
-    common.save_figure(fig, os.path.join(common.figures_dir(), "validation_laplace_disc.png"), dpi=120)
+    common.save_figure(fig, figure("validation_laplace_disc.png"), dpi=120)
     return out
 
 
@@ -375,7 +387,7 @@ def taylor_green(eng, quick):
     ax.set_ylabel("kinetic energy / initial")
     ax.set_title("Taylor-Green vortex, Re = 100")
     ax.legend(fontsize=8)
-    common.save_figure(fig, os.path.join(common.figures_dir(), "validation_taylor_green.png"), dpi=120)
+    common.save_figure(fig, figure("validation_taylor_green.png"), dpi=120)
     return out
 
 
@@ -482,7 +494,7 @@ def taylor_culick(eng, quick):
     axs[1].axhline(1.0, color="k", ls="--")
     common.finish_axes(axs[1], "sheet thickness e [d0]", "rim speed / sqrt(2 sigma / (rho e))",
                        f"over {T / 2 * 1e3:g}-{T * 1e3:g} ms: rim centre (filled), sheet end (open)", 7)
-    common.save_figure(fig, os.path.join(common.figures_dir(), "validation_taylor_culick.png"), dpi=120)
+    common.save_figure(fig, figure("validation_taylor_culick.png"), dpi=120)
     return out
 
 
@@ -536,13 +548,19 @@ def main():
               "taylor_green": taylor_green, "taylor_culick": taylor_culick, "laplace_disc": laplace_disc,
               "capillary_times": capillary_times}
     ap.add_argument("--only", nargs="+", choices=sorted(scenes))
+    ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                    help="an override for every run (repeatable): the results go to validation.json "
+                         "as 'SCENE [KEY=VALUE ...]', the runs and figures to runs/validation/")
     a = ap.parse_args()
+    global TAG
+    EXTRA.extend(a.set)
+    TAG = "".join("_" + re.sub(r"[^A-Za-z0-9.]+", "_", kv) for kv in a.set)
     os.makedirs(RUNS, exist_ok=True)
     path = os.path.join(common.figures_dir(), "validation.json")
-    res = json.load(open(path)) if a.only and os.path.exists(path) else {}
+    res = json.load(open(path)) if (a.only or a.set) and os.path.exists(path) else {}
     with sweep.Engine.from_args(a) as eng:
         for name in a.only or scenes:
-            res[name] = scenes[name](eng, a.quick)
+            res[name + (f" [{' '.join(a.set)}]" if a.set else "")] = scenes[name](eng, a.quick)
         if eng.failures:
             res["failed_runs"] = eng.failures
     txt = json.dumps(res, indent=1, default=str)
