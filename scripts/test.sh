@@ -21,7 +21,9 @@ trap 'rm -f "$log"' EXIT
 # Two tests at a time, one OpenMP thread each: the 2-core machine is not oversubscribed.
 # (The thread-independence tests set their own thread counts.)
 suite() {
-  (cd "$1" && OMP_NUM_THREADS=1 ctest -j 2 --output-on-failure) | tee -a "$log"
+  local dir=$1
+  shift
+  (cd "$dir" && OMP_NUM_THREADS=1 ctest -j 2 --output-on-failure "$@") | tee -a "$log"
 }
 
 # With MPI (CROWNSPH_MPI): the suite then runs the MPI tests too (mpirun -np 2 and 3); the
@@ -39,7 +41,10 @@ cmake -S . -B build-asan -DCROWNSPH_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInf
   "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g" "-DCMAKE_C_FLAGS_RELWITHDEBINFO=-O1 -g" \
   -DCROWNSPH_BUILD_BENCHMARKS=OFF >/dev/null
 cmake --build build-asan -j "$(nproc)"
-suite build-asan
+# Without the disc at R/d0 = 23 held for 24 ms: 34 s in the first build, ten to twenty times that
+# sanitized (it ran past ctest's 600 s beside two other runs), and no code of its own: the
+# pairwise form's passes run sanitized in the square drop's test and the Rhs.Pairwise* tests.
+suite build-asan -E '^Validation\.PairwiseSurfaceTensionHoldsADiscAtTheLaplacePressure$'
 
 echo "== fuzzing the scene reader for 60 s (build-fuzz/)"
 ./scripts/fuzz.sh 60
