@@ -28,6 +28,8 @@ import sweep
 from crownsph_io import Run
 
 RUNS = os.path.join(common.ROOT, "runs", "validation")
+# The Laplace drops (cases/laplace_disc.toml, laplace_square.toml): the square's area as a disc.
+R_DROP, SIGMA_DROP = 2.2568e-3 / 2, 0.0728
 # --set KEY=VALUE ...: overrides added to every run (a sensitivity study), and the tag that keeps
 # its run folders, results and figures apart from the shipped settings'.
 EXTRA, TAG = [], ""
@@ -239,8 +241,8 @@ def laplace_disc(eng, quick):
     c = 5 m/s.
     Reports the time mean of the inside pressure over 30-60 ms (and 30-200 ms), the rms speed
     and the largest radius there."""
-    R = 2.2568e-3 / 2
-    laplace = 0.0728 / R
+    R = R_DROP
+    laplace = SIGMA_DROP / R
     d0s = [1e-4] if quick else [1e-4, 5e-5, 2.5e-5]
     runs = {}  # the longest first, so that two workers finish together
     long = ["output.end_time=0.2", "output.interval=0.004"]  # to 200 ms
@@ -504,9 +506,9 @@ def capillary_times(eng, quick):
     6 d0 sheet (t = sqrt(rho e^3 / sigma) = 0.61 ms, to 61 ms). From diagnostics.csv: the frames
     with a particle that has no other fluid particle within 2h (isolated_particles), and for the
     drops the inside pressure over the last 100 ms. --quick: 10 capillary times."""
-    R = 2.2568e-3 / 2
+    R = R_DROP
     n = 10 if quick else 100
-    t_drop, t_sheet = np.sqrt(1000 * R ** 3 / 0.0728), np.sqrt(RHO_TC * (6 * D0_TC) ** 3 / SIGMA_TC)
+    t_drop, t_sheet = np.sqrt(1000 * R ** 3 / SIGMA_DROP), np.sqrt(RHO_TC * (6 * D0_TC) ** 3 / SIGMA_TC)
     end = {"square": n * t_drop, "disc": n * t_drop, "sheet": n * t_sheet}
     variants = {  # the longest first
         "square": ("laplace_square", f"square_pairwise_40_{n}tc",
@@ -532,7 +534,7 @@ def capillary_times(eng, quick):
         if label != "sheet" and os.path.exists(os.path.join(path, "particles.h5")):
             tp, p_in, rms, rmax, _ = inside_pressure(path, R)
             last = tp >= tp[-1] - 0.1 - 1e-9
-            res.update({"last 100 ms: p_inside / (sigma/R)": float(np.nanmean(p_in[last]) / (0.0728 / R)),
+            res.update({"last 100 ms: p_inside / (sigma/R)": float(np.nanmean(p_in[last]) / (SIGMA_DROP / R)),
                         "last 100 ms: rms speed max [m/s]": float(rms[last].max()),
                         "last 100 ms: largest radius / R": float(rmax[last].max() / R)})
         out[label] = res

@@ -322,12 +322,13 @@ class SurfaceTension final : public Term {
 #pragma omp parallel for schedule(static)
     for (std::size_t i = 0; i < P.nf; ++i) {
       double s = 0;
-      for (std::uint32_t q = nl.first[i]; q < nl.last[i]; ++q) s += P.vol[nl.j[q]] * nl.w[q];
-      a[i] = s;
-      if (!mark) continue;
       unsigned n_close = 0;  // i itself among them (W(0) > W(d0))
-      for (std::uint32_t q = nl.first[i]; q < nl.last[i]; ++q) n_close += nl.w[q] * inv_w0 > 1.0;
-      close_[i] = n_close > 1;
+      for (std::uint32_t q = nl.first[i]; q < nl.last[i]; ++q) {
+        s += P.vol[nl.j[q]] * nl.w[q];
+        if (mark) n_close += nl.w[q] * inv_w0 > 1.0;
+      }
+      a[i] = s;
+      if (mark) close_[i] = n_close > 1;
     }
     for (std::size_t i = P.nf; i < P.nf + P.nw; ++i) a[i] = 1.0;
   }
