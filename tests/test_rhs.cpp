@@ -311,19 +311,14 @@ TEST(Rhs, PairwiseBulkCorePartsAPressedPairAsItsFormulaSays) {
   }
 }
 
-TEST(Rhs, PairwiseTensionIsTheSameOnACurvedLatticeSurface) {
-  // A string under a uniform tension T pulls a circle in with 2 pi T, whatever its radius. So the
-  // pull of the pairwise form on the lattice disc of the free drop (R = 10 d0, a staircase) over
-  // 2 pi times the tension a flat 10-row sheet carries per face (both at the first evaluation,
-  // before the pressure answers) is 1 if a curved, stepped surface carries the flat face's
-  // tension. Measured 0.969 with the renormalisation lambda_i at the form's normal threshold 0.03
-  // (0.976 at 0.01, where the staircase's inner corners keep one more row in the band); without
-  // it 1.13 at R = 22.6 d0, because the attraction's profile is sampled at other distances on a
-  // stepped face than on a flat one. Bound 4 %: the issue asks for the Laplace pressure within 3 %
-  // at R/d0 = 22.6, and this disc is half as fine.
+// The pull of the pairwise form on the lattice disc of the free drop (R = 10 d0, a staircase) at
+// the first evaluation, before the pressure answers, over 2 pi times the tension a flat 10-row
+// sheet carries per face then.
+static double pairwise_disc_pull_over_flat(bool tolman) {
   const FirstEvaluation e = first_evaluation(load_scene_text(
       kFreeDrop, "drop.toml",
-      {"physics.surface_form=pairwise", "fluid.mu=0", "physics.artificial_viscosity=false"}));
+      {"physics.surface_form=pairwise", "fluid.mu=0", "physics.artificial_viscosity=false",
+       std::string("physics.tolman_correction=") + (tolman ? "true" : "false")}));
   const std::size_t n = e.n;
   double fr = 0;
   for (std::size_t i = 0; i < n; ++i) {
@@ -332,8 +327,28 @@ TEST(Rhs, PairwiseTensionIsTheSameOnACurvedLatticeSurface) {
   }
   const double pull = -fr / (2 * std::numbers::pi * 0.07);  // kFreeDrop's sigma
   const double flat = half_sheet_tension(10, "interface", "pairwise");
-  std::printf("disc pull %.4f sigma, flat face %.4f sigma: ratio %.4f\n", pull, flat, pull / flat);
-  EXPECT_NEAR(pull / flat, 1.0, 0.04);
+  std::printf("tolman %d: disc pull %.4f sigma, flat face %.4f sigma: ratio %.4f\n", tolman, pull,
+              flat, pull / flat);
+  return pull / flat;
+}
+
+TEST(Rhs, PairwiseTensionIsTheSameOnACurvedLatticeSurface) {
+  // A string under a uniform tension T pulls a circle in with 2 pi T, whatever its radius. So
+  // without the Tolman correction the ratio is 1 if a curved, stepped surface carries the flat
+  // face's tension. Measured 0.969 with the renormalisation lambda_i at the form's normal threshold
+  // 0.03 (0.976 at 0.01, where the staircase's inner corners keep one more row in the band);
+  // without it 1.13 at R = 22.6 d0, because the attraction's profile is sampled at other distances
+  // on a stepped face than on a flat one. Bound 4 %: the issue asks for the Laplace pressure
+  // within 3 % at R/d0 = 22.6, and this disc is half as fine.
+  const double off = pairwise_disc_pull_over_flat(false);
+  EXPECT_NEAR(off, 1.0, 0.04);
+  // The Tolman correction weighs each band particle by 1 - delta kappa_i (delta = 1.28 d0 at h/d0
+  // = 1.5), kappa_i its pairs' curvature, 1/rho on a circle of radius rho. The pairs' tension sits
+  // 1.23 d0 below the disc's edge R (the lattice calibration's rows), so the pull falls by 1 -
+  // 1.28 / (R - 1.23 d0) = 0.854: measured 0.854. Bound 2 %, a tenth of the correction's size: a
+  // curvature off by the disc's own staircase, or of the wrong sign, misses it by more.
+  const double R_over_d0 = 10.0;
+  EXPECT_NEAR(pairwise_disc_pull_over_flat(true) / off, 1.0 - 1.28 / (R_over_d0 - 1.23), 0.02);
 }
 
 TEST(Rhs, SwitchedOffTermsDoNotRun) {

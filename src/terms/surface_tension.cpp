@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdint>
 #include <numbers>
+#include <vector>
 
 #include "crownsph/ghosts.hpp"
 #include "crownsph/term.hpp"
@@ -117,6 +118,9 @@ double interface_delta_constant(double h_over_d0, double normal_threshold) {
 // / tau_i gives back (without it the square drop held 0.91 sigma/R at L/40, with it 1.00; a core 3x
 // as strong, 0.78: docs/validation.md). On the lattice at rest the core is idle: kappa = 0.
 constexpr double kLambdaLow = 0.5, kLambdaHigh = 1.5;
+// The Tolman correction 1 - delta kappa_i is kept within 1 -+ kTolmanClip: the drops it is for
+// have R >= 5 delta; a particle standing out (kappa ~ 1/d0) keeps 3/4 of its pull back.
+constexpr double kTolmanClip = 0.25;
 // The core: sigma kCore (a_i a_j)^(2/3) (d0/h)^2 ((W_ij/W(d0))^4 - 1) where W_ij > W(d0), as
 // Monaghan's artificial stress grows; without it pairs of band particles close to nothing within
 // 1 ms on a disc at rest.
@@ -162,41 +166,136 @@ double pair_virial(double r_over_d0, double t2) {
   return 0.5 * r_over_d0 * (2 * t2 - 1);
 }
 
-// On the flat lattice surface: lambda_flat, the face's mean a / tau (tau_i = sum_j w_ij virial_ij,
-// renormalisation below), and the constant k that makes the face carry sigma once every pair is
-// weighed by (lambda_i + lambda_j) / 2.
+// The least-squares solution of A x = b (more rows than columns), from the normal equations by
+// Gaussian elimination with partial pivoting: a 10-unknown system, once at start-up (plain loops:
+// Eigen's dense solvers draw GCC 12's false "maybe uninitialized" AVX-512 warning, CMakeLists.txt).
+std::vector<double> least_squares(const std::vector<std::vector<double>>& A,
+                                  const std::vector<double>& b) {
+  const std::size_t m = A.size(), n = A.front().size();
+  std::vector<std::vector<double>> N(n, std::vector<double>(n + 1, 0.0));  // [A^T A | A^T b]
+  for (std::size_t r = 0; r < m; ++r)
+    for (std::size_t i = 0; i < n; ++i) {
+      for (std::size_t j = 0; j < n; ++j) N[i][j] += A[r][i] * A[r][j];
+      N[i][n] += A[r][i] * b[r];
+    }
+  for (std::size_t c = 0; c < n; ++c) {
+    std::size_t pivot = c;
+    for (std::size_t r = c + 1; r < n; ++r)
+      if (std::abs(N[r][c]) > std::abs(N[pivot][c])) pivot = r;
+    std::swap(N[c], N[pivot]);
+    for (std::size_t r = c + 1; r < n; ++r) {
+      const double f = N[r][c] / N[c][c];
+      for (std::size_t j = c; j <= n; ++j) N[r][j] -= f * N[c][j];
+    }
+  }
+  std::vector<double> x(n, 0.0);
+  for (std::size_t c = n; c-- > 0;) {
+    double s = N[c][n];
+    for (std::size_t j = c + 1; j < n; ++j) s -= N[c][j] * x[j];
+    x[c] = s / N[c][c];
+  }
+  return x;
+}
+
+// On the flat lattice surface (d0 = 1, sigma = 1, rows r = 0, 1, ... from the face down, row r at
+// depth r + 1/2 below the equimolar surface): lambda_flat, the face's mean a / tau (tau_i = sum_j
+// w_ij virial_ij, the renormalisation below); k, which makes the face carry sigma once every pair
+// is weighed by (lambda_i + lambda_j) / 2 and the band's pressure has answered; and the depth of
+// the surface of tension below the face (its Tolman length, in d0).
+//
+// The pressure: the pairs pull the band's rows together across the face as well as along it, and
+// at rest the band's pressures balance that, row by row. In a continuum the pressure would then
+// take exactly the pairs' normal virial off their tangential one (the Kirkwood-Buff tension). The
+// discrete pressure force of (8) transmits more along the face than that near a free surface,
+// whose particles lack the neighbours above them: calibrated on the Kirkwood-Buff tension alone, a
+// face carried 0.933 sigma (a free sheet at rest, measured, 0.94; the square drop at L/80, 0.956
+// sigma/R). So the band's pressures are solved for here, and k makes the pairs and those pressures
+// together transmit sigma across a cut normal to the face.
+//
+// The Tolman length delta: the tension sits in rows 1/2 to 5/2 d0 deep, so that on a drop of
+// radius R (the equimolar one, of the liquid's area) it acts on rows of radius R - z, and the
+// inside pressure is sigma/R (1 + delta/R): +5.7 % at R/d0 = 22.6 and +2.8 % at 45, with delta =
+// 1.28 d0 at h/d0 = 1.5 (the pairs' and the pressures' shares, weighed by depth). That and the
+// pressure's 0.933 made the square drop's 0.998 sigma/R at L/40 a cancellation, and 0.956 at L/80.
+// pair_lambda weighs each band particle by 1 - delta kappa_i to take it out: 1.008 and 0.986
+// (docs/validation.md section 10).
 struct PairCalibration {
-  double k, lambda_flat;
+  double k, lambda_flat, tolman;
 };
 PairCalibration pair_calibration(double h_over_d0, double normal_threshold) {
   const std::vector<double> a = interface_delta_rows(h_over_d0, normal_threshold);
   const double C = interface_delta_constant(a, h_over_d0);
-  const int rows = static_cast<int>(a.size()), w = static_cast<int>(std::ceil(2 * h_over_d0));
+  const CubicSpline kernel(h_over_d0);
+  const int band = static_cast<int>(a.size()), w = static_cast<int>(std::ceil(2 * h_over_d0));
   std::vector<double> tau(a.size(), 0.0), lambda(a.size(), 0.0);
+  // visit(ri, rj, c, r, w_ij) for the band's pairs, w_ij the attraction per unit lambda.
   auto each_pair = [&](auto&& visit) {
-    for (int ri = 0; ri < rows; ++ri)
-      for (int rj = 0; rj < rows; ++rj)
+    for (int ri = 0; ri < band; ++ri)
+      for (int rj = 0; rj < band; ++rj)
         for (int c = -w; c <= w; ++c) {
           const double r = std::hypot(c, ri - rj), q = r / h_over_d0;
           if (a[ri] == 0.0 || a[rj] == 0.0 || r == 0.0 || !(q < 2.0)) continue;
-          const double t2 = c * c / (r * r);
-          visit(ri, rj,
-                pair_attraction(std::cbrt(C * a[ri] * C * a[rj] * C * a[ri] * C * a[rj]), t2, q,
-                                1.0 / h_over_d0) *
-                    pair_virial(r, t2));
+          visit(ri, rj, c, r,
+                pair_attraction(std::cbrt(C * a[ri] * C * a[rj] * C * a[ri] * C * a[rj]),
+                                c * c / (r * r), q, 1.0 / h_over_d0));
         }
   };
-  each_pair([&](int ri, int, double wv) { tau[ri] += wv; });
+  each_pair([&](int ri, int, int c, double r, double wa) {
+    tau[ri] += wa * pair_virial(r, c * c / (r * r));
+  });
   double sa = 0, st = 0;
-  for (int r = 0; r < rows; ++r) {
+  for (int r = 0; r < band; ++r) {
     if (a[r] == 0.0) continue;
     lambda[r] = C * a[r] / tau[r];
     sa += C * a[r];
     st += tau[r];
   }
-  double T = 0;  // per unit length: one particle per row in a column of width d0
-  each_pair([&](int ri, int rj, double wv) { T += 0.5 * (lambda[ri] + lambda[rj]) * wv; });
-  return {1.0 / T, sa / st};
+  // The pairs' pull towards the face on each row, and the pressures p_r (in sigma / d0, zero below
+  // the top `unknown` rows) that balance it: the force of (8) on a row-r particle is -sum_j (p_r +
+  // p_s) F(r_ij) (y_i - y_j), with V = d0^2. Least squares over rows deeper than the unknowns,
+  // where the pressures' alternating tail (a factor of 3 a row) has died out.
+  const int rows = band + 6, unknown = band;
+  std::vector<std::vector<double>> A(rows, std::vector<double>(unknown, 0.0));
+  std::vector<double> pull(rows, 0.0);
+  each_pair([&](int ri, int rj, int, double r, double wa) {
+    pull[ri] += 0.5 * (lambda[ri] + lambda[rj]) * wa * (ri - rj) / r;
+  });
+  for (int ri = 0; ri < rows; ++ri)
+    for (int rj = 0; rj < rows; ++rj)
+      for (int c = -w; c <= w; ++c) {
+        const double r = std::hypot(c, ri - rj);
+        if (r == 0.0 || !(r < kernel.support())) continue;
+        const double g = -kernel.f(r) * (rj - ri);
+        if (ri < unknown) A[ri][ri] += g;
+        if (rj < unknown) A[ri][rj] += g;
+      }
+  for (double& f : pull) f = -f;
+  const std::vector<double> p = least_squares(A, pull);
+  auto pressure = [&](int r) { return r < unknown ? p[r] : 0.0; };
+  // Across the cut between columns 0 and 1: a pair c columns apart straddles it c times. Each
+  // pair's share goes half to each of its rows, for the depth of the surface of tension.
+  std::vector<double> share(static_cast<std::size_t>(rows), 0.0);
+  each_pair([&](int ri, int rj, int c, double r, double wa) {
+    if (c <= 0) return;
+    const double t = 0.5 * (lambda[ri] + lambda[rj]) * wa * c * c / r;
+    share[ri] += 0.5 * t;
+    share[rj] += 0.5 * t;
+  });
+  for (int ri = 0; ri < rows; ++ri)
+    for (int rj = 0; rj < rows; ++rj)
+      for (int c = 1; c <= w; ++c) {
+        const double r = std::hypot(c, ri - rj);
+        if (!(r < kernel.support())) continue;
+        const double t = (pressure(ri) + pressure(rj)) * kernel.f(r) * c * c;
+        share[ri] += 0.5 * t;
+        share[rj] += 0.5 * t;
+      }
+  double T = 0, moment = 0;
+  for (int r = 0; r < rows; ++r) {
+    T += share[r];
+    moment += share[r] * (r + 0.5);
+  }
+  return {1.0 / T, sa / st, moment / T};
 }
 
 // The pairwise form's stiffest mode, where capillarity dominates the spectrum (sigma x 1e4 and x
@@ -222,6 +321,7 @@ struct Settings : TermSettings {
   double threshold = 0.01;  // zeta h: a particle has a normal where |n| > zeta (MODEL.md: 0.01)
   int smoothing = 0;        // csf: Shepard passes over the curvature
   double bulk_core = 0.25;  // pairwise: epsilon of the bulk core (bulk_core above), 0 for none
+  bool tolman = true;       // pairwise: the Tolman correction (pair_calibration, pair_lambda)
 };
 
 class SurfaceTension final : public Term {
@@ -460,13 +560,14 @@ class SurfaceTension final : public Term {
     const double lo = kLambdaLow * pairs_.lambda_flat, hi = kLambdaHigh * pairs_.lambda_flat;
     const double inv_h = 1.0 / c.mp.h, inv_d0 = 1.0 / c.mp.d0, d0h = c.mp.d0 * inv_h;
     const double inv_w0 = inv_w0_, inv_k = 1.0 / pairs_.k;
+    const double tolman = s_.tolman ? pairs_.tolman * c.mp.d0 : 0.0;  // [m]
 #pragma omp parallel for schedule(static)
     for (std::size_t i = 0; i < nf; ++i) {
       lam[i] = 0.0;
       if (delta[i] == 0.0) continue;
       // The attraction's virial per unit lambda and the core's, both over the pairs that face the
       // same way: across a thin sheet the core pushes the two faces apart, not along them.
-      double tau = 0, kappa = 0;
+      double tau = 0, kappa = 0, curv = 0, weight = 0;
       for (std::uint32_t q = nl.first[i]; q < nl.last[i]; ++q) {
         const std::uint32_t j = nl.j[q];
         wr[q] = 0.0;
@@ -481,11 +582,20 @@ class SurfaceTension final : public Term {
         const double w = pair_attraction(b[i] * b[j], t2, r * inv_h, d0h),
                      v = pair_virial(r * inv_d0, t2);
         wr[q] = w / r;
+        // The pair's curvature from the normals, which point into the liquid: (n^_i - n^_j).(r_j
+        // - r_i) / r^2 = t^2 / rho on a circle, rho the pair's mean radius, whatever its spacing.
+        curv += w * ((nx[i] - nx[j]) * dx + (ny[i] - ny[j]) * dy) / (r * r);
+        weight += w * t2;
         tau += w * v;
         kappa += pair_core(b[i] * b[j], nl.w[q] * inv_w0, d0h) * v;
       }
       const double a = P.vol[i] * delta[i] * inv_d0 + kappa * inv_k;
       lam[i] = tau * hi > a ? std::max(lo, a / tau) : hi;
+      // The Tolman correction (pair_calibration), from i's curvature: its pairs' mean, weighed
+      // as they pull (a single pair's, at the steps of a lattice disc, kicked it apart). Outside
+      // tau, which would give it back.
+      if (weight > 0)
+        lam[i] *= std::clamp(1.0 - tolman * curv / weight, 1.0 - kTolmanClip, 1.0 + kTolmanClip);
     }
   }
 
@@ -640,7 +750,9 @@ std::shared_ptr<const TermSettings> read(KeyReader& k) {
   // With --set surface_form over a file's csf scene, its curvature_smoothing is only a warning.
   k.unused("curvature_smoothing", s->form == Form::Csf, "surface_form",
            "physics.surface_form = \"" + form + "\"");
-  k.unused("bulk_core", pairwise, "surface_form", "physics.surface_form = \"" + form + "\"");
+  s->tolman = k.boolean("tolman_correction", s->tolman);
+  for (const char* key : {"bulk_core", "tolman_correction"})
+    k.unused(key, pairwise, "surface_form", "physics.surface_form = \"" + form + "\"");
   return s;
 }
 
@@ -657,12 +769,12 @@ std::unique_ptr<Term> make(const TermSettings& t, const Scene& scene, ParticleAr
 
 }  // namespace
 
-extern const TermType kSurfaceTensionTerm{
-    "surface_tension",
-    "capillary",
-    read,
-    off,
-    {"surface_form", "surface_delta", "normal_threshold", "curvature_smoothing", "bulk_core"},
-    make};
+extern const TermType kSurfaceTensionTerm{"surface_tension",
+                                          "capillary",
+                                          read,
+                                          off,
+                                          {"surface_form", "surface_delta", "normal_threshold",
+                                           "curvature_smoothing", "bulk_core", "tolman_correction"},
+                                          make};
 
 }  // namespace crownsph
