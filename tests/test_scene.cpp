@@ -105,6 +105,11 @@ TEST(Scene, ImpossibleValues) {
             "t.toml:21: physics.bulk_core: not used by physics.surface_form = \"csf\"");
   EXPECT_EQ(error_of(kBase + "[physics]\nsurface_form = \"pairwise\"\nbulk_core = -1e-3\n"),
             "t.toml:21: physics.bulk_core: must lie in [0, 10], got -0.001");
+  // So does the Tolman correction: refused with another form, and a boolean.
+  EXPECT_EQ(error_of(kBase + "[physics]\ntolman_correction = false\n"),
+            "t.toml:20: physics.tolman_correction: not used by physics.surface_form = \"stress\"");
+  EXPECT_EQ(error_of(kBase + "[physics]\nsurface_form = \"pairwise\"\ntolman_correction = 1\n"),
+            "t.toml:21: physics.tolman_correction: expected true or false, got 1");
   EXPECT_EQ(error_of(kBase + "[physics]\nnormal_threshold = 0.0\n"),
             "t.toml:20: physics.normal_threshold: must be a positive number, got 0");
 }
