@@ -105,7 +105,12 @@ TEST(Scene, ImpossibleValues) {
             "t.toml:21: physics.bulk_core: not used by physics.surface_form = \"csf\"");
   EXPECT_EQ(error_of(kBase + "[physics]\nsurface_form = \"pairwise\"\nbulk_core = -1e-3\n"),
             "t.toml:21: physics.bulk_core: must lie in [0, 10], got -0.001");
-  // So does the Tolman correction: refused with another form, and a boolean.
+  // So do the calibration and the Tolman correction: refused with another form, and checked.
+  EXPECT_EQ(
+      error_of(kBase + "[physics]\nsurface_form = \"csf\"\npair_calibration = \"pressure\"\n"),
+      "t.toml:21: physics.pair_calibration: not used by physics.surface_form = \"csf\"");
+  EXPECT_EQ(error_of(kBase + "[physics]\nsurface_form = \"pairwise\"\npair_calibration = \"p\"\n"),
+            "t.toml:21: physics.pair_calibration: 'p' is not one of: virial, pressure");
   EXPECT_EQ(error_of(kBase + "[physics]\ntolman_correction = false\n"),
             "t.toml:20: physics.tolman_correction: not used by physics.surface_form = \"stress\"");
   EXPECT_EQ(error_of(kBase + "[physics]\nsurface_form = \"pairwise\"\ntolman_correction = 1\n"),

@@ -306,14 +306,12 @@ TEST(Validation, PairwiseSurfaceTensionHoldsADiscAtTheLaplacePressure) {
   // Round: no particle beyond R + d0 (the lattice disc's outermost centres lie at 0.99 R); a
   // spike or a flung particle would stand out by several d0.
   EXPECT_LT(rmax, R + d0);
-  // At rest: under 4 mm/s (measured 3.0 mm/s at 24 ms; sigma/mu = 1.5 m/s, the spikes of the
-  // stress form reach 40 mm/s within 1 ms). The Tolman correction leaves this lattice disc, whose
-  // edge is a staircase of curvatures, ringing at 1.5-3.5 mm/s to 60 ms; without it 0.2 mm/s from
-  // 30 ms (docs/validation.md section 10).
-  EXPECT_LT(rms, 4e-3);
+  // At rest: under 2 mm/s (measured 0.57 mm/s at 24 ms, falling from 3.5 at 10 ms; sigma/mu =
+  // 1.5 m/s, the spikes of the stress form reach 40 mm/s within 1 ms).
+  EXPECT_LT(rms, 2e-3);
   // Laplace: the mean pressure over r < R/2, averaged over the frames from 10 ms on, against
   // sigma/R = 64.5 Pa. Single frames ring by +-10 % (an acoustic-capillary mode, 10 ms period),
-  // and the window holds one and a half periods: measured -1.1 % here, +1.9 % over 30-60 ms
+  // and the window holds one and a half periods: measured -4.4 % here, +3.7 % over 30-60 ms
   // (docs/validation.md). Bound 12 %.
   const auto [p_in, frames] = inside_pressure(c, R, 0.01);
   ASSERT_GT(frames, 5);
@@ -339,8 +337,8 @@ TEST(Validation, PairwiseSquareDropRelaxesToTheLaplacePressure) {
   // that stays a little proud); a flung particle would stand out by many d0.
   EXPECT_LT(rmax, R + d0);
   // Laplace: the mean pressure over r < R/2 from 20 ms (round and rung down) to 40 ms: measured
-  // -1.8 % here; +0.9 % at L/40 and -1.4 % at L/80 over 30-60 ms (docs/validation.md section 10).
-  // Bound 15 % at this coarse resolution, where the drop rings (+10 % over 30-60 ms).
+  // +5.1 % here; -0.6 % at L/40 and -3.1 % at L/80 over 30-60 ms (docs/validation.md section 10).
+  // Bound 15 % at this coarse resolution (the disc at rest holds +3 % to +10 % at R/d0 = 11).
   const auto [p_in, frames] = inside_pressure(c, R, 0.02);
   ASSERT_GT(frames, 5);
   std::printf("p_in / (sigma/R) = %.4f over %d frames; r_max / R = %.4f\n", p_in / laplace, frames,
@@ -348,19 +346,17 @@ TEST(Validation, PairwiseSquareDropRelaxesToTheLaplacePressure) {
   EXPECT_NEAR(p_in / laplace, 1.0, 0.15);
 }
 
-TEST(Validation, PairwiseSheetPullsWithTwiceSigma) {
-  // A free sheet 4 rows thick (cases/taylor_culick.toml, 2 mm of half-length) with the pairwise
-  // form: the only force on the half-sheet is the pull of the other half across the symmetry
-  // plane, the sheet's tension, 2 sigma if each face carries sigma. Its x-momentum, fitted over
-  // 0.4 ms (the pressure in the bands answers within 10 us), falls at 1.007 x 2 sigma here (1.004-
-  // 1.018 at 4, 6 and 10 rows over 6 ms). The lattice calibration solves for the band's pressures
-  // and counts what they transmit along the face; before it did, 0.94 here. Bound 5 %: that
-  // calibration is exact on a deep lattice face, and a 4-row sheet's faces overlap by a row.
+// The tension of a free sheet 4 rows thick (cases/taylor_culick.toml, 2 mm of half-length) with
+// the pairwise form, in units of 2 sigma: the only force on the half-sheet is the pull of the other
+// half across the symmetry plane, the sheet's tension, 2 sigma if each face carries sigma. Its
+// x-momentum, fitted over 0.4 ms (the pressure in the bands answers within 10 us).
+static double pairwise_sheet_tension(const std::string& calibration) {
   const auto c =
       run_case("taylor_culick",
-               {"physics.surface_form=pairwise", "output.end_time=4e-4", "output.interval=5e-5",
+               {"physics.surface_form=pairwise", "physics.pair_calibration=" + calibration,
+                "output.end_time=4e-4", "output.interval=5e-5",
                 "block=[{corner=[0.0, -1.0e-4], size=[2.0e-3, 2.0e-4], hydrostatic=false}]"});
-  ASSERT_EQ(c.result.status, "finished") << c.result.message;
+  EXPECT_EQ(c.result.status, "finished") << c.result.message;
   const double m = c.scene.fluid.rho0 * c.scene.d0 * c.scene.d0;
   std::vector<double> t, px;
   for (const auto& f : c.frames) {
@@ -370,8 +366,22 @@ TEST(Validation, PairwiseSheetPullsWithTwiceSigma) {
     px.push_back(p);
   }
   const double tension = -least_squares_slope(t, px) / (2 * 0.0728);
-  std::printf("tension / (2 sigma) = %.4f\n", tension);
-  EXPECT_NEAR(tension, 1.0, 0.05);
+  std::printf("%s: tension / (2 sigma) = %.4f\n", calibration.c_str(), tension);
+  return tension;
+}
+
+TEST(Validation, PairwiseSheetPullsWithTwiceSigma) {
+  // The default calibration makes the pairs' Kirkwood-Buff tension sigma, which assumes that the
+  // band's pressure takes up their normal virial exactly; the discrete pressure of (8) transmits
+  // more along the face: 0.942 here (0.94-0.96 at 4, 6 and 10 rows over 6 ms; 0.933 on the
+  // lattice, pair_calibration). Bound 10 %: a rim within 10 % of Taylor-Culick's speed needs the
+  // tension within 20 %.
+  EXPECT_NEAR(pairwise_sheet_tension("virial"), 1.0, 0.1);
+  // physics.pair_calibration = "pressure" solves for the band's pressures and counts what they
+  // transmit: 1.007 here (1.004-1.018 at 4, 6 and 10 rows over 6 ms). Bound 5 %: that
+  // calibration is exact on a deep lattice face, and a 4-row sheet's faces overlap by a row; the
+  // default's 0.94 misses it.
+  EXPECT_NEAR(pairwise_sheet_tension("pressure"), 1.0, 0.05);
 }
 
 TEST(Validation, DropImpactCoarse) {

@@ -220,7 +220,9 @@ std::vector<double> least_squares(const std::vector<std::vector<double>>& A,
 // pair_lambda weighs each band particle by 1 - delta kappa_i to take it out: 1.008 and 0.986
 // (docs/validation.md section 10).
 struct PairCalibration {
-  double k, lambda_flat, tolman;
+  double k_virial, k_pressure, lambda_flat,
+      tolman;  // k of the Kirkwood-Buff tension, or with
+               // the band's pressures (physics.pair_calibration)
 };
 PairCalibration pair_calibration(double h_over_d0, double normal_threshold) {
   const std::vector<double> a = interface_delta_rows(h_over_d0, normal_threshold);
@@ -295,7 +297,11 @@ PairCalibration pair_calibration(double h_over_d0, double normal_threshold) {
     T += share[r];
     moment += share[r] * (r + 0.5);
   }
-  return {1.0 / T, sa / st, moment / T};
+  double T_virial = 0;  // the Kirkwood-Buff tension, per unit length
+  each_pair([&](int ri, int rj, int c, double r, double wa) {
+    T_virial += 0.5 * (lambda[ri] + lambda[rj]) * (wa * pair_virial(r, c * c / (r * r)));
+  });
+  return {1.0 / T_virial, 1.0 / T, sa / st, moment / T};
 }
 
 // The pairwise form's stiffest mode, where capillarity dominates the spectrum (sigma x 1e4 and x
@@ -321,7 +327,8 @@ struct Settings : TermSettings {
   double threshold = 0.01;  // zeta h: a particle has a normal where |n| > zeta (MODEL.md: 0.01)
   int smoothing = 0;        // csf: Shepard passes over the curvature
   double bulk_core = 0.25;  // pairwise: epsilon of the bulk core (bulk_core above), 0 for none
-  bool tolman = true;       // pairwise: the Tolman correction (pair_calibration, pair_lambda)
+  bool pressure_k = false;  // pairwise: k with the band's pressures (pair_calibration)
+  bool tolman = false;      // pairwise: the Tolman correction (pair_calibration, pair_lambda)
 };
 
 class SurfaceTension final : public Term {
@@ -350,6 +357,8 @@ class SurfaceTension final : public Term {
     kappa_ = P.add_field("curvature");
     kappa_prev_ = P.add_field("curvature_before_smoothing");
   }
+
+  double pair_k() const { return s_.pressure_k ? pairs_.k_pressure : pairs_.k_virial; }
 
   TermNeeds needs() const override {
     return {.fluid_lists = true, .stress = s_.form == Form::Stress};
@@ -559,7 +568,7 @@ class SurfaceTension final : public Term {
     double* wr = pair_w_.data();
     const double lo = kLambdaLow * pairs_.lambda_flat, hi = kLambdaHigh * pairs_.lambda_flat;
     const double inv_h = 1.0 / c.mp.h, inv_d0 = 1.0 / c.mp.d0, d0h = c.mp.d0 * inv_h;
-    const double inv_w0 = inv_w0_, inv_k = 1.0 / pairs_.k;
+    const double inv_w0 = inv_w0_, inv_k = 1.0 / pair_k();
     const double tolman = s_.tolman ? pairs_.tolman * c.mp.d0 : 0.0;  // [m]
 #pragma omp parallel for schedule(static)
     for (std::size_t i = 0; i < nf; ++i) {
@@ -627,7 +636,7 @@ class SurfaceTension final : public Term {
     const double* b = P.field(share_).data();
     const double* lam = P.field(lambda_).data();
     const double* wr = pair_w_.data();
-    const double K = 0.5 * pairs_.k * c.mp.sigma, d0h = c.mp.d0 / c.mp.h, sigma = c.mp.sigma;
+    const double K = 0.5 * pair_k() * c.mp.sigma, d0h = c.mp.d0 / c.mp.h, sigma = c.mp.sigma;
     double fx = 0, fy = 0;
     for (std::uint32_t q = nl.first[i]; q < nl.last[i]; ++q) {
       const std::uint32_t j = nl.j[q];
@@ -750,8 +759,9 @@ std::shared_ptr<const TermSettings> read(KeyReader& k) {
   // With --set surface_form over a file's csf scene, its curvature_smoothing is only a warning.
   k.unused("curvature_smoothing", s->form == Form::Csf, "surface_form",
            "physics.surface_form = \"" + form + "\"");
+  s->pressure_k = k.choice("pair_calibration", "virial", {"virial", "pressure"}) == "pressure";
   s->tolman = k.boolean("tolman_correction", s->tolman);
-  for (const char* key : {"bulk_core", "tolman_correction"})
+  for (const char* key : {"bulk_core", "pair_calibration", "tolman_correction"})
     k.unused(key, pairwise, "surface_form", "physics.surface_form = \"" + form + "\"");
   return s;
 }
@@ -769,12 +779,13 @@ std::unique_ptr<Term> make(const TermSettings& t, const Scene& scene, ParticleAr
 
 }  // namespace
 
-extern const TermType kSurfaceTensionTerm{"surface_tension",
-                                          "capillary",
-                                          read,
-                                          off,
-                                          {"surface_form", "surface_delta", "normal_threshold",
-                                           "curvature_smoothing", "bulk_core", "tolman_correction"},
-                                          make};
+extern const TermType kSurfaceTensionTerm{
+    "surface_tension",
+    "capillary",
+    read,
+    off,
+    {"surface_form", "surface_delta", "normal_threshold", "curvature_smoothing", "bulk_core",
+     "pair_calibration", "tolman_correction"},
+    make};
 
 }  // namespace crownsph
