@@ -593,8 +593,10 @@ class SurfaceTension final : public Term {
         wr[q] = w / r;
         // The pair's curvature from the normals, which point into the liquid: (n^_i - n^_j).(r_j
         // - r_i) / r^2 = t^2 / rho on a circle, rho the pair's mean radius, whatever its spacing.
-        curv += w * ((nx[i] - nx[j]) * dx + (ny[i] - ny[j]) * dy) / (r * r);
-        weight += w * t2;
+        if (tolman > 0) {
+          curv += w * ((nx[i] - nx[j]) * dx + (ny[i] - ny[j]) * dy) / (r * r);
+          weight += w * t2;
+        }
         tau += w * v;
         kappa += pair_core(b[i] * b[j], nl.w[q] * inv_w0, d0h) * v;
       }
