@@ -198,7 +198,11 @@ TEST(Faults, FullReadOnlyAndRemovedFileSystems) {
   fs::remove_all(out);
   std::thread rm([&] {
     wait_for_frame(out, 1);
-    fs::remove_all(out);
+    // The run may write a file while the folder is being emptied ("Directory not empty", which
+    // the throwing overload turned into std::terminate once, in CI): tried again until it is gone.
+    std::error_code ec;
+    for (int k = 0; k < 200 && fs::exists(out); ++k) fs::remove_all(out, ec);
+    EXPECT_FALSE(fs::exists(out)) << ec.message();
   });
   r = sh(run + " --set output.end_time=3e-3 --overwrite");
   rm.join();
