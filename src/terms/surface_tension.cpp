@@ -200,7 +200,7 @@ std::vector<double> least_squares(const std::vector<std::vector<double>>& A,
 // On the flat lattice surface (d0 = 1, sigma = 1, rows r = 0, 1, ... from the face down, row r at
 // depth r + 1/2 below the equimolar surface): lambda_flat, the face's mean a / tau (tau_i = sum_j
 // w_ij virial_ij, the renormalisation below); k, which makes the face carry sigma once every pair
-// is weighed by (lambda_i + lambda_j) / 2 and the band's pressure has answered; and the depth of
+// is weighed by (lambda_i + lambda_j) / 2, two ways (physics.pair_calibration); and the depth of
 // the surface of tension below the face (its Tolman length, in d0).
 //
 // The pressure: the pairs pull the band's rows together across the face as well as along it, and
@@ -209,16 +209,18 @@ std::vector<double> least_squares(const std::vector<std::vector<double>>& A,
 // discrete pressure force of (8) transmits more along the face than that near a free surface,
 // whose particles lack the neighbours above them: calibrated on the Kirkwood-Buff tension alone, a
 // face carried 0.933 sigma (a free sheet at rest, measured, 0.94; the square drop at L/80, 0.956
-// sigma/R). So the band's pressures are solved for here, and k makes the pairs and those pressures
-// together transmit sigma across a cut normal to the face.
+// sigma/R). k_virial is that (the default, "virial"); for k_pressure ("pressure") the band's
+// pressures are solved for, and the pairs and those pressures together transmit sigma across a
+// cut normal to the face.
 //
 // The Tolman length delta: the tension sits in rows 1/2 to 5/2 d0 deep, so that on a drop of
 // radius R (the equimolar one, of the liquid's area) it acts on rows of radius R - z, and the
 // inside pressure is sigma/R (1 + delta/R): +5.7 % at R/d0 = 22.6 and +2.8 % at 45, with delta =
 // 1.28 d0 at h/d0 = 1.5 (the pairs' and the pressures' shares, weighed by depth). That and the
 // pressure's 0.933 made the square drop's 0.998 sigma/R at L/40 a cancellation, and 0.956 at L/80.
-// pair_lambda weighs each band particle by 1 - delta kappa_i to take it out: 1.008 and 0.986
-// (docs/validation.md section 10).
+// physics.tolman_correction weighs each band particle by 1 - delta kappa_i to take it out (in
+// pair_lambda): with k_pressure the square holds 1.008 and 0.986, but discs that start on the
+// lattice break, so both are off by default (docs/validation.md section 10).
 struct PairCalibration {
   double k_virial, k_pressure, lambda_flat,
       tolman;  // k of the Kirkwood-Buff tension, or with
