@@ -222,9 +222,9 @@ std::vector<double> least_squares(const std::vector<std::vector<double>>& A,
 // pair_lambda): with k_pressure the square holds 1.008 and 0.986, but discs that start on the
 // lattice break, so both are off by default (docs/validation.md section 10).
 struct PairCalibration {
-  double k_virial, k_pressure, lambda_flat,
-      tolman;  // k of the Kirkwood-Buff tension, or with
-               // the band's pressures (physics.pair_calibration)
+  double k_virial;    // k of the Kirkwood-Buff tension (physics.pair_calibration = "virial")
+  double k_pressure;  // k with the band's pressures ("pressure")
+  double lambda_flat, tolman;
 };
 PairCalibration pair_calibration(double h_over_d0, double normal_threshold) {
   const std::vector<double> a = interface_delta_rows(h_over_d0, normal_threshold);
@@ -259,22 +259,26 @@ PairCalibration pair_calibration(double h_over_d0, double normal_threshold) {
   // p_s) F(r_ij) (y_i - y_j), with V = d0^2. Least squares over rows deeper than the unknowns,
   // where the pressures' alternating tail (a factor of 3 a row) has died out.
   const int rows = band + 6, unknown = band;
+  // visit(ri, rj, c, r) for every pair of the lattice's top `rows` rows within the support.
+  auto each_lattice_pair = [&](auto&& visit) {
+    for (int ri = 0; ri < rows; ++ri)
+      for (int rj = 0; rj < rows; ++rj)
+        for (int c = -w; c <= w; ++c) {
+          const double r = std::hypot(c, ri - rj);
+          if (r != 0.0 && r < kernel.support()) visit(ri, rj, c, r);
+        }
+  };
   std::vector<std::vector<double>> A(rows, std::vector<double>(unknown, 0.0));
-  std::vector<double> pull(rows, 0.0);
+  std::vector<double> minus_pull(rows, 0.0);
   each_pair([&](int ri, int rj, int, double r, double wa) {
-    pull[ri] += 0.5 * (lambda[ri] + lambda[rj]) * wa * (ri - rj) / r;
+    minus_pull[ri] -= 0.5 * (lambda[ri] + lambda[rj]) * wa * (ri - rj) / r;
   });
-  for (int ri = 0; ri < rows; ++ri)
-    for (int rj = 0; rj < rows; ++rj)
-      for (int c = -w; c <= w; ++c) {
-        const double r = std::hypot(c, ri - rj);
-        if (r == 0.0 || !(r < kernel.support())) continue;
-        const double g = -kernel.f(r) * (rj - ri);
-        if (ri < unknown) A[ri][ri] += g;
-        if (rj < unknown) A[ri][rj] += g;
-      }
-  for (double& f : pull) f = -f;
-  const std::vector<double> p = least_squares(A, pull);
+  each_lattice_pair([&](int ri, int rj, int, double r) {
+    const double g = -kernel.f(r) * (rj - ri);
+    if (ri < unknown) A[ri][ri] += g;
+    if (rj < unknown) A[ri][rj] += g;
+  });
+  const std::vector<double> p = least_squares(A, minus_pull);
   auto pressure = [&](int r) { return r < unknown ? p[r] : 0.0; };
   // Across the cut between columns 0 and 1: a pair c columns apart straddles it c times. Each
   // pair's share goes half to each of its rows, for the depth of the surface of tension.
@@ -285,15 +289,12 @@ PairCalibration pair_calibration(double h_over_d0, double normal_threshold) {
     share[ri] += 0.5 * t;
     share[rj] += 0.5 * t;
   });
-  for (int ri = 0; ri < rows; ++ri)
-    for (int rj = 0; rj < rows; ++rj)
-      for (int c = 1; c <= w; ++c) {
-        const double r = std::hypot(c, ri - rj);
-        if (!(r < kernel.support())) continue;
-        const double t = (pressure(ri) + pressure(rj)) * kernel.f(r) * c * c;
-        share[ri] += 0.5 * t;
-        share[rj] += 0.5 * t;
-      }
+  each_lattice_pair([&](int ri, int rj, int c, double r) {
+    if (c <= 0) return;
+    const double t = (pressure(ri) + pressure(rj)) * kernel.f(r) * c * c;
+    share[ri] += 0.5 * t;
+    share[rj] += 0.5 * t;
+  });
   double T = 0, moment = 0;
   for (int r = 0; r < rows; ++r) {
     T += share[r];
