@@ -1,6 +1,8 @@
-// The Jacobian's spectrum (Arnoldi against the dense matrix) and the stable steps it predicts.
+// The Jacobian's spectrum (Arnoldi against the dense matrix), its growing modes, and the stable
+// steps it predicts.
 #include <gtest/gtest.h>
 
+#include <Eigen/Dense>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
@@ -95,4 +97,55 @@ TEST(Spectrum, PairwiseTensionsStiffestModeIsWithinItsStepBound) {
       largest_stable_step(stability_polynomial(pc_table()), sp.eigenvalues, 0.01, 1e4);
   std::printf("pc stable to %.3g s; the pairwise bound %.3g s\n", stable, bound);
   EXPECT_GT(stable, bound);
+}
+
+TEST(Spectrum, GrowingModesOfAKnownLinearSystem) {
+  // y' = A y on two "particles" of five unknowns each (unknown k of particle i at k n + i): one
+  // unstable real mode on particle 1's third unknown (rate 3/s), one unstable pair 2 +- 5i that
+  // couples particle 0's and particle 1's first unknowns equally, the rest decaying. Exact
+  // eigenvectors: the real mode's weight all on its unknown (participation 1), the pair's half
+  // on each particle (participation 2). The products are exact for a linear f, so 1e-9.
+  const std::size_t n = 2, size = 5 * n;
+  Eigen::MatrixXd A = -Eigen::MatrixXd::Identity(size, size);
+  A(2 * n + 1, 2 * n + 1) = 3.0;
+  A(0, 0) = A(1, 1) = 2.0;
+  A(0, 1) = 5.0;
+  A(1, 0) = -5.0;
+  const Rhs f = [&](const double* y, double* yd) {
+    Eigen::Map<Eigen::VectorXd>(yd, size) = A * Eigen::Map<const Eigen::VectorXd>(y, size);
+  };
+  const std::vector<double> y(size, 0.0), scale(size, 1.0);
+  const Spectrum s = dense_jacobian_spectrum(f, y, scale, true);
+  ASSERT_TRUE(s.converged);
+  ASSERT_EQ(s.growing.size(), 3u);
+  EXPECT_NEAR(s.growing[0].lambda.real(), 3.0, 1e-9);
+  EXPECT_NEAR(s.growing[0].weight[2 * n + 1], 1.0, 1e-9);
+  EXPECT_NEAR(participation(s.growing[0].weight, 5), 1.0, 1e-9);
+  for (int k : {1, 2}) {
+    EXPECT_NEAR(s.growing[k].lambda.real(), 2.0, 1e-9);
+    EXPECT_NEAR(std::abs(s.growing[k].lambda.imag()), 5.0, 1e-9);
+    EXPECT_NEAR(s.growing[k].weight[0], 0.5, 1e-9);
+    EXPECT_NEAR(participation(s.growing[k].weight, 5), 2.0, 1e-9);
+  }
+}
+
+TEST(Spectrum, ADiscAtRestWithoutTensionHasNoGrowingMode) {
+  // The disc of cases/laplace_disc.toml at d0 = 0.2 mm (96 particles) on its lattice at rest,
+  // surface tension off: every particle at rho0, so p = 0 and u = 0, an equilibrium that the
+  // discretisation must keep (viscosity and the artificial viscosity only damp). A growing mode
+  // here would be a spurious instability of the bulk scheme, or a floor (kGrowingFloor) below the
+  // finite differences' error.
+  const Scene s = load_scene(case_path("laplace_disc"),
+                             {"resolution.d0=2e-4", "physics.surface_tension=false"});
+  const Layout L = make_layout(s);
+  RightHandSide rhs(s, L);
+  std::vector<double> y(rhs.state_size());
+  pack_initial_state(L.fluid, y.data());
+  OdeProblem pb = semidiscretisation(s, L, rhs);
+  const Rhs f = [&](const double* a, double* b) { pb.rhs(0.0, a, b); };
+  const Spectrum sp = dense_jacobian_spectrum(f, y, pb.scale, true);
+  ASSERT_TRUE(sp.converged);
+  EXPECT_GT(L.fluid.size(), 50u);
+  EXPECT_TRUE(sp.growing.empty()) << sp.growing.size() << " growing, the fastest at "
+                                  << sp.growing.front().lambda;
 }

@@ -84,7 +84,7 @@ Spectrum jacobian_spectrum(const Rhs& f, const std::vector<double>& y,
 }
 
 Spectrum dense_jacobian_spectrum(const Rhs& f, const std::vector<double>& y,
-                                 const std::vector<double>& scale) {
+                                 const std::vector<double>& scale, bool growing_modes) {
   const auto n = static_cast<Eigen::Index>(y.size());
   JacobianProduct op(f, y, scale);
   Eigen::MatrixXd J(n, n);
@@ -94,14 +94,39 @@ Spectrum dense_jacobian_spectrum(const Rhs& f, const std::vector<double>& y,
     op.perform_op(e.data(), J.col(k).data());
     e[k] = 0.0;
   }
-  Eigen::EigenSolver<Eigen::MatrixXd> es(J, false);
+  Eigen::EigenSolver<Eigen::MatrixXd> es(J, growing_modes);
   Spectrum s;
   s.converged = es.info() == Eigen::Success;
   const Eigen::VectorXcd ev = es.eigenvalues();
   s.eigenvalues.assign(ev.data(), ev.data() + ev.size());
   sort_by_magnitude(s.eigenvalues);
   s.evaluations = op.evaluations();
+  if (growing_modes && s.converged && !s.eigenvalues.empty()) {
+    const double floor = kGrowingFloor * std::abs(s.eigenvalues.front());
+    for (Eigen::Index k = 0; k < n; ++k) {
+      if (!(ev[k].real() > floor)) continue;
+      const Eigen::VectorXd w = es.eigenvectors().col(k).cwiseAbs2();
+      const double total = w.sum();
+      GrowingMode m{ev[k], std::vector<double>(y.size())};
+      for (Eigen::Index i = 0; i < n; ++i) m.weight[i] = w[i] / total;
+      s.growing.push_back(std::move(m));
+    }
+    std::sort(s.growing.begin(), s.growing.end(),
+              [](const auto& a, const auto& b) { return a.lambda.real() > b.lambda.real(); });
+  }
   return s;
+}
+
+double participation(const std::vector<double>& weight, std::size_t blocks) {
+  const std::size_t n = weight.size() / blocks;
+  double sum = 0, sum2 = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    double w = 0;
+    for (std::size_t b = 0; b < blocks; ++b) w += weight[b * n + i];
+    sum += w;
+    sum2 += w * w;
+  }
+  return sum2 > 0 ? sum * sum / sum2 : 0.0;
 }
 
 double largest_stable_step(const std::vector<double>& gamma,

@@ -52,7 +52,9 @@ spectrum  the N (24) eigenvalues of largest magnitude of the Jacobian df/dy at a
        and every ERK table's stability function predicts for them; writes
        RUN_DIR/spectrum_tT.json (--set: switch terms off, e.g. --set physics.viscosity=false);
        --horizon: also the largest C at which no mode grows by more than G (1e4) in T_H [s];
-       --dense: every eigenvalue, from the dense Jacobian (a few thousand unknowns at most)
+       --dense: every eigenvalue, from the dense Jacobian (a few thousand unknowns at most),
+       and the modes that grow: each one's rate, the particles it spreads over and its share in
+       the surface layer (docs/integrators.md, "Growing modes")
 --resume  continues DIR's run from its last complete frame (bit-identical for pc); a scene
        given with it must match the run's (--force to override)
 Ctrl-C / TERM  finishes the step, writes a frame, exits 130 / 143; a second one exits at once

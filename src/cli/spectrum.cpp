@@ -2,7 +2,9 @@
 // Courant number each method's stability function predicts for them (docs/integrators.md).
 #include "spectrum.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <complex>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -15,6 +17,7 @@
 #include "crownsph/error.hpp"
 #include "crownsph/integrators/erk_tables.hpp"
 #include "crownsph/io/output.hpp"
+#include "crownsph/kernel.hpp"
 #include "crownsph/semidiscretisation.hpp"
 #include "crownsph/simulation.hpp"
 
@@ -108,6 +111,44 @@ std::vector<Prediction> predictions(const std::vector<std::complex<double>>& ev,
   return out;
 }
 
+// Each fluid particle's Shepard sum sum_j (m / rho_j) W_ij over the fluid (self included) at
+// state y, by a direct double loop (a dense spectrum is for a few thousand unknowns at most).
+std::vector<double> shepard_sums(const double* y, std::size_t nf, double mass, double h) {
+  const CubicSpline k(h);
+  std::vector<double> a(nf, 0.0);
+  for (std::size_t i = 0; i < nf; ++i)
+    for (std::size_t j = 0; j < nf; ++j) {
+      const double r = std::hypot(y[i] - y[j], y[nf + i] - y[nf + j]);
+      if (r < k.support()) a[i] += mass / y[4 * nf + j] * k.w(r);
+    }
+  return a;
+}
+
+// A growing mode, for the report: its rate, over how many particles it spreads, and its share
+// on the particles of the surface layer.
+struct ModeSummary {
+  std::complex<double> lambda;
+  double particles, surface_share;
+};
+
+// The surface layer: the particles whose Shepard sum falls short of the median's by more than 1 %,
+// the outer two rows of a lattice at h/d0 = 1.5 (0.73 and 0.975 of the bulk's).
+std::vector<ModeSummary> summarise(const std::vector<GrowingMode>& modes, const double* y,
+                                   std::size_t nf, double mass, double h) {
+  std::vector<double> a = shepard_sums(y, nf, mass, h), sorted = a;
+  std::nth_element(sorted.begin(), sorted.begin() + nf / 2, sorted.end());
+  const double cut = 0.99 * sorted[nf / 2];
+  std::vector<ModeSummary> out;
+  for (const auto& m : modes) {
+    double surface = 0;
+    for (std::size_t i = 0; i < nf; ++i)
+      if (a[i] < cut)
+        for (std::size_t b = 0; b < 5; ++b) surface += m.weight[b * nf + i];
+    out.push_back({m.lambda, participation(m.weight, 5), surface});
+  }
+  return out;
+}
+
 }  // namespace
 
 int cmd_spectrum(int argc, char** argv) {
@@ -131,7 +172,7 @@ int cmd_spectrum(int argc, char** argv) {
   Spectrum sp;
   std::size_t damped_found = 0;
   if (a.dense) {
-    sp = dense_jacobian_spectrum(f, y, pb.scale);
+    sp = dense_jacobian_spectrum(f, y, pb.scale, true);
   } else {
     // Both ends of the hull: the largest magnitudes (acoustic) and the most damped.
     const int ncv = std::min<int>(3 * nev + 1, static_cast<int>(y.size()));
@@ -147,6 +188,8 @@ int cmd_spectrum(int argc, char** argv) {
     // restarts: those that did are kept, and the run's verdict rests on the largest ones.
     damped_found = damped.eigenvalues.size();
   }
+  const std::vector<ModeSummary> growing =
+      summarise(sp.growing, y.data(), layout.fluid.size(), layout.fluid.mass, layout.h);
   pb.rhs(t, y.data(), yd.data());  // the CFL bound at this state
   const double c = scene.fluid.c, h = layout.h, dt_cfl = pb.stable_dt() / pb.cfl;
   const auto pred = predictions(sp.eigenvalues, c, h, a);
@@ -167,7 +210,12 @@ int cmd_spectrum(int argc, char** argv) {
   for (std::size_t k = 0; k < sp.eigenvalues.size(); ++k)
     js << (k ? ", " : "") << "[" << num(sp.eigenvalues[k].real()) << ", "
        << num(sp.eigenvalues[k].imag()) << "]";
-  js << "],\n  \"predicted\": {";
+  js << "],\n  \"growing_modes\": " << (a.dense ? "[" : "null");
+  for (std::size_t k = 0; k < growing.size(); ++k)
+    js << (k ? ",\n    " : "\n    ") << "{\"lambda [1/s]\": [" << num(growing[k].lambda.real())
+       << ", " << num(growing[k].lambda.imag()) << "], \"particles\": " << num(growing[k].particles)
+       << ", \"surface_share\": " << num(growing[k].surface_share) << "}";
+  js << (a.dense ? "]" : "") << ",\n  \"predicted\": {";
   for (std::size_t k = 0; k < pred.size(); ++k)
     js << (k ? ",\n    " : "\n    ") << "\"" << pred[k].method
        << "\": {\"courant_max\": " << num(pred[k].courant_max) << ", \"courant_max_horizon\": "
@@ -186,6 +234,14 @@ int cmd_spectrum(int argc, char** argv) {
   std::printf("largest |lambda| h/c = %.4g (lambda = %.4g %+.4gi 1/s)\n",
               std::abs(sp.eigenvalues.front()) * h / c, sp.eigenvalues.front().real(),
               sp.eigenvalues.front().imag());
+  if (a.dense) {
+    std::printf("growing    %zu modes with Re lambda > %g |lambda|max%s\n", growing.size(),
+                kGrowingFloor, growing.empty() ? "" : "; the fastest:");
+    for (std::size_t k = 0; k < std::min<std::size_t>(growing.size(), 5); ++k)
+      std::printf("           %.4g %+.4gi 1/s over %.1f particles, %.0f %% in the surface layer\n",
+                  growing[k].lambda.real(), growing[k].lambda.imag(), growing[k].particles,
+                  100 * growing[k].surface_share);
+  }
   std::printf("%-24s %6s %10s %10s %12s\n", "method", "evals", "C_max", "per eval",
               a.horizon > 0 ? "C_max(horiz)" : "");
   for (const auto& p : pred)

@@ -4,6 +4,7 @@
 // predicted"). J is never formed: Arnoldi (Spectra's implicitly restarted GenEigsSolver) works
 // on Jacobian-vector products, central finite differences of f.
 #include <complex>
+#include <cstddef>
 #include <functional>
 #include <vector>
 
@@ -11,8 +12,16 @@ namespace crownsph {
 
 using Rhs = std::function<void(const double* y, double* ydot)>;
 
+// A mode that grows (Re lambda > 0): its eigenvalue and where its amplitude lies, |v_k|^2 of its
+// eigenvector in the scaled variables, summing to 1.
+struct GrowingMode {
+  std::complex<double> lambda;  // [1/s]
+  std::vector<double> weight;   // per unknown
+};
+
 struct Spectrum {
   std::vector<std::complex<double>> eigenvalues;  // [1/s], largest magnitude first
+  std::vector<GrowingMode> growing;               // dense_jacobian_spectrum only, fastest first
   long evaluations = 0;                           // of f
   bool converged = false;
 };
@@ -28,9 +37,17 @@ Spectrum jacobian_spectrum(const Rhs& f, const std::vector<double>& y,
                            bool most_damped = false);
 
 // Every eigenvalue of df/dy at y, from the dense Jacobian (one central difference per column):
-// for small systems and to check the Arnoldi estimate.
+// for small systems and to check the Arnoldi estimate. With growing_modes, also the eigenvectors
+// of the modes with Re lambda > kGrowingFloor times the spectral radius (below it a real part is
+// the finite differences' error: docs/integrators.md, "Growing modes").
+constexpr double kGrowingFloor = 1e-6;
 Spectrum dense_jacobian_spectrum(const Rhs& f, const std::vector<double>& y,
-                                 const std::vector<double>& scale);
+                                 const std::vector<double>& scale, bool growing_modes = false);
+
+// The participation number of a mode over particles: (sum w_i)^2 / sum w_i^2 for the particles'
+// shares w_i of its weight (the unknowns of particle i being i, i + n, ..., i + (blocks - 1) n):
+// 1 for a mode on one particle, n for one spread evenly.
+double participation(const std::vector<double>& weight, std::size_t blocks);
 
 // The largest step dt with |R(dt lambda)| <= 1 for every eigenvalue lambda, given R's
 // polynomial coefficients (erk_tables.hpp). An eigenvalue with Re lambda > 0 grows at any
