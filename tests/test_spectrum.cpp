@@ -18,6 +18,30 @@ using namespace crownsph;
 using crownsph::testing::case_path;
 using crownsph::testing::run_case;
 
+namespace {
+
+// A scene's right-hand side f at its initial state y, for the spectra below (in place: f holds
+// this, and rhs the layout).
+struct AtStart {
+  explicit AtStart(const Scene& s)
+      : L(make_layout(s)),
+        rhs(s, L),
+        y(rhs.state_size()),
+        pb(semidiscretisation(s, L, rhs)),
+        f([this](const double* a, double* b) { pb.rhs(0.0, a, b); }) {
+    pack_initial_state(L.fluid, y.data());
+  }
+  AtStart(const AtStart&) = delete;
+  AtStart& operator=(const AtStart&) = delete;
+  const Layout L;
+  RightHandSide rhs;
+  std::vector<double> y;
+  OdeProblem pb;
+  const Rhs f;
+};
+
+}  // namespace
+
 TEST(Spectrum, ArnoldiFindsTheDenseJacobiansLargestEigenvalues) {
   // The elliptical drop at d0 = 0.2 (80 particles, 400 unknowns), every term of its scene on:
   // the dense Jacobian (400 columns by central differences) and Eigen's full eigensolver
@@ -26,14 +50,9 @@ TEST(Spectrum, ArnoldiFindsTheDenseJacobiansLargestEigenvalues) {
   // 1e-6, central) is far smaller, so 1e-6 of the spectral radius is a clear bound.
   const Scene s = load_scene(std::string(CROWNSPH_SOURCE_DIR) + "/cases/elliptical_drop.toml",
                              {"resolution.d0=0.2", "physics.mls=false"});
-  const Layout L = make_layout(s);
-  RightHandSide rhs(s, L);
-  std::vector<double> y(rhs.state_size());
-  pack_initial_state(L.fluid, y.data());
-  OdeProblem pb = semidiscretisation(s, L, rhs);
-  const Rhs f = [&](const double* a, double* b) { pb.rhs(0.0, a, b); };
-  const Spectrum dense = dense_jacobian_spectrum(f, y, pb.scale);
-  const Spectrum arnoldi = jacobian_spectrum(f, y, pb.scale, 8, 30);
+  AtStart a(s);
+  const Spectrum dense = dense_jacobian_spectrum(a.f, a.y, a.pb.scale);
+  const Spectrum arnoldi = jacobian_spectrum(a.f, a.y, a.pb.scale, 8, 30);
   ASSERT_TRUE(dense.converged);
   ASSERT_TRUE(arnoldi.converged);
   const double radius = std::abs(dense.eigenvalues.front());
@@ -137,15 +156,10 @@ TEST(Spectrum, ADiscAtRestWithoutTensionHasNoGrowingMode) {
   // finite differences' error.
   const Scene s = load_scene(case_path("laplace_disc"),
                              {"resolution.d0=2e-4", "physics.surface_tension=false"});
-  const Layout L = make_layout(s);
-  RightHandSide rhs(s, L);
-  std::vector<double> y(rhs.state_size());
-  pack_initial_state(L.fluid, y.data());
-  OdeProblem pb = semidiscretisation(s, L, rhs);
-  const Rhs f = [&](const double* a, double* b) { pb.rhs(0.0, a, b); };
-  const Spectrum sp = dense_jacobian_spectrum(f, y, pb.scale, true);
+  AtStart a(s);
+  const Spectrum sp = dense_jacobian_spectrum(a.f, a.y, a.pb.scale, true);
   ASSERT_TRUE(sp.converged);
-  EXPECT_GT(L.fluid.size(), 50u);
+  EXPECT_GT(a.L.fluid.size(), 50u);
   EXPECT_TRUE(sp.growing.empty()) << sp.growing.size() << " growing, the fastest at "
                                   << sp.growing.front().lambda;
 }
