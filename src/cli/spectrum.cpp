@@ -132,19 +132,22 @@ struct ModeSummary {
 };
 
 // The surface layer: the particles whose Shepard sum falls short of the median's by more than 1 %,
-// the outer two rows of a lattice at h/d0 = 1.5 (0.73 and 0.975 of the bulk's).
+// the outer two rows of a lattice at h/d0 = 1.5 (0.73 and 0.975 of the bulk's). Walls do not
+// count, so beside a wall the layer takes in the fluid's rows there too.
 std::vector<ModeSummary> summarise(const std::vector<GrowingMode>& modes, const double* y,
                                    std::size_t nf, double mass, double h) {
+  if (modes.empty()) return {};  // the sums are O(nf^2)
   std::vector<double> a = shepard_sums(y, nf, mass, h), sorted = a;
   std::nth_element(sorted.begin(), sorted.begin() + nf / 2, sorted.end());
   const double cut = 0.99 * sorted[nf / 2];
   std::vector<ModeSummary> out;
   for (const auto& m : modes) {
+    const std::size_t blocks = m.weight.size() / nf;  // the state's unknowns per particle
     double surface = 0;
     for (std::size_t i = 0; i < nf; ++i)
       if (a[i] < cut)
-        for (std::size_t b = 0; b < 5; ++b) surface += m.weight[b * nf + i];
-    out.push_back({m.lambda, participation(m.weight, 5), surface});
+        for (std::size_t b = 0; b < blocks; ++b) surface += m.weight[b * nf + i];
+    out.push_back({m.lambda, participation(m.weight, blocks), surface});
   }
   return out;
 }
