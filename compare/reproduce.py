@@ -401,8 +401,9 @@ def main():
                     help="only the three density models at D/40 and D/60 (docs/reproduction.md)")
     ap.add_argument("--surface", action="store_true",
                     help="only case 2 with (7) and with the pair tension (issue 18) at --resolutions")
-    ap.add_argument("--skip-case1", action="store_true", help="--surface without case 1 (an hour of one core)")
-    ap.add_argument("--case1-only", action="store_true",
+    case1 = ap.add_mutually_exclusive_group()
+    case1.add_argument("--skip-case1", action="store_true", help="--surface without case 1 (an hour of one core)")
+    case1.add_argument("--case1-only", action="store_true",
                     help="--surface: only case 1, from the run in runs/paper/paper_case1_st, beside case 2's "
                          "rows as reproduction_surface.json holds them")
     ap.add_argument("--resolutions", default="40,60",
@@ -487,10 +488,10 @@ def reproduce(a, eng):
         if not a.skip_case1 or os.path.exists(summary):  # with --skip-case1, an earlier run, said so
             res["case 1"] = case1_surface()
         if (a.skip_case1 or a.case1_only) and "case 1" in res:
-            commit = json.load(open(summary))["git_commit"]
-            res["case 1 note"] = (f"case 2 not rerun (--case1-only); case 1's pairwise run is that of commit {commit}"
-                                  if a.case1_only else
-                                  f"case 1 not rerun (--skip-case1): its pairwise run is that of commit {commit}")
+            with open(summary) as f:
+                commit = json.load(f)["git_commit"]
+            what = "case 2 not rerun (--case1-only); case 1's" if a.case1_only else "case 1 not rerun (--skip-case1): its"
+            res["case 1 note"] = f"{what} pairwise run is that of commit {commit}"
         variant_figure(res, os.path.join(figs, "repro_surface.png"), surface_variants, "two surface models")
         with open(os.path.join(figs, "reproduction_surface.json"), "w") as f:
             json.dump(res, f, indent=1)

@@ -300,7 +300,10 @@ PairCalibration pair_calibration(double h_over_d0, double normal_threshold) {
     T += share[r];
     moment += share[r] * (r + 0.5);
   }
-  double T_virial = 0;  // the Kirkwood-Buff tension, per unit length
+  // The Kirkwood-Buff tension per unit length. By the pairs' symmetry it is sum_r lambda_r tau_r =
+  // sa up to rounding; summed over the pairs as before the options, so that the default's k
+  // stays bitwise e3e2de6's.
+  double T_virial = 0;
   each_pair([&](int ri, int rj, int c, double r, double wa) {
     T_virial += 0.5 * (lambda[ri] + lambda[rj]) * (wa * pair_virial(r, c * c / (r * r)));
   });
