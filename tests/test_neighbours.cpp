@@ -46,7 +46,7 @@ TEST(Neighbours, RandomSetMatchesBruteForce) {
   std::uniform_real_distribution<double> U(-0.2, 1.2);
   std::vector<double> x(1500), y(1500);
   for (std::size_t i = 0; i < x.size(); ++i) x[i] = U(rng), y[i] = U(rng);
-  const CubicSpline k(0.02);
+  const Kernel k(0.02, KernelKind::cubic_spline);
   const Box box{0, 1, 0, 1};     // some particles lie outside: counted, never listed
   for (int split : {1, 2, 3}) {  // cells of 2h, h, 2h/3
     CellList cl;
@@ -70,7 +70,7 @@ TEST(Neighbours, LatticeAtExactlyTwoH) {
   std::vector<double> x, y;
   for (int j = 0; j < 12; ++j)
     for (int i = 0; i < 12; ++i) x.push_back(i), y.push_back(j);
-  const CubicSpline k(1.5);
+  const Kernel k(1.5, KernelKind::cubic_spline);
   const Box box{-1, 13, -1, 13};
   CellList cl;
   cl.build(x.data(), y.data(), x.size(), box, k.support());
@@ -85,7 +85,7 @@ TEST(Neighbours, LatticeAtExactlyTwoH) {
 
 TEST(Neighbours, NonFiniteAndFarParticlesAreCountedNotRead) {
   std::vector<double> x{0.5, NAN, 1e300, 0.51}, y{0.5, 0.5, 0.5, 0.5};
-  const CubicSpline k(0.05);
+  const Kernel k(0.05, KernelKind::cubic_spline);
   CellList cl;
   cl.build(x.data(), y.data(), x.size(), Box{0, 1, 0, 1}, k.support());
   EXPECT_EQ(cl.outside(), 2u);
@@ -101,7 +101,7 @@ TEST(Neighbours, CrowdedSpotMatchesBruteForce) {
   // room (bounded by candidate counts) is dominated by one crowded spot.
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> U(0.0, 1.0);
-  const CubicSpline k(0.02);
+  const Kernel k(0.02, KernelKind::cubic_spline);
   std::vector<double> x, y;
   for (int i = 0; i < 700; ++i) x.push_back(0.5 + 0.01 * U(rng)), y.push_back(0.5 + 0.01 * U(rng));
   for (int i = 0; i < 300; ++i) x.push_back(U(rng)), y.push_back(U(rng));
@@ -119,7 +119,7 @@ TEST(Neighbours, CandidateListsStayCompleteWithinHalfTheSkin) {
   // the filtered lists are exactly the pairs within 2h, each target's in index order.
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> U(0.0, 1.0), D(-1.0, 1.0);
-  const CubicSpline k(0.02);
+  const Kernel k(0.02, KernelKind::cubic_spline);
   const double skin = 0.3 * k.h();
   std::vector<double> x(2000), y(2000);
   for (std::size_t i = 0; i < x.size(); ++i) x[i] = U(rng), y[i] = U(rng);

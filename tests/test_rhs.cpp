@@ -300,7 +300,7 @@ TEST(Rhs, PairwiseBulkCorePartsAPressedPairAsItsFormulaSays) {
   const std::vector<double> off = evaluate(0.0, i, j), on = evaluate(0.25, i, j);
   const Scene s = load_scene_text(kFreeDrop, "drop.toml");
   const std::size_t n = off.size() / 5;
-  const CubicSpline k(s.derived.h);
+  const Kernel k(s.derived.h, KernelKind::cubic_spline);
   const double ratio = k.w(0.7 * s.d0) / k.w(s.d0), m = make_layout(s).fluid.mass;
   const double push = 0.25 * s.fluid.sigma * (std::pow(ratio, 4) - 1);
   std::printf("push %.4e N/m, (W/W(d0))^4 - 1 = %.3f\n", push, std::pow(ratio, 4) - 1);
@@ -602,10 +602,10 @@ TEST(Rhs, WallTensionFadesWhereLiquidDoesNotCoverTheWall) {
   // the liquid at rest (rho = rho0) sums the same.
   const double x0 = p_of_x.lower_bound(0.005)->first;  // an R-particle in the middle
   double cover = 0;
-  const CubicSpline W(L.h);
+  const Kernel W(L.h, KernelKind::cubic_spline);
   for (std::size_t i = 0; i < n; ++i)
     cover += L.d0 * L.d0 * W.w(std::hypot(y[i] - x0, y[n + i] - L.lines.bottom));
-  EXPECT_NEAR(cover / flat_wall_cover(L.h, L.d0), 1.0, 1e-12);
+  EXPECT_NEAR(cover / flat_wall_cover(L.h, L.d0, KernelKind::cubic_spline), 1.0, 1e-12);
 }
 
 TEST(Rhs, ReusedListsGiveTheFreshAnswerBitForBit) {

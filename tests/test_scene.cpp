@@ -62,6 +62,12 @@ TEST(Scene, BaseSceneLoadsWithDerivedValues) {
   EXPECT_TRUE(s.warnings.empty());
 }
 
+TEST(Scene, TheKernelIsTheSplineUnlessAsked) {
+  EXPECT_EQ(load_scene_text(kBase, "t.toml").kernel, KernelKind::cubic_spline);  // MODEL.md's
+  EXPECT_EQ(load_scene_text(kBase, "t.toml", {"resolution.kernel=wendland_c2"}).kernel,
+            KernelKind::wendland_c2);
+}
+
 TEST(Scene, UnknownKey) {
   EXPECT_EQ(error_of(replace(kBase, "c = 50.0\n", "c = 50.0\ncolour = 3\n")),
             "t.toml:4: fluid.colour: unknown key (see docs/scene-format.md)");
@@ -88,6 +94,8 @@ TEST(Scene, ImpossibleValues) {
             "t.toml:5: drop.diameter: must be a positive number, got -0.01");
   EXPECT_EQ(error_of(replace(kBase, "d0 = 0.001\n", "d0 = 0.001\nh_over_d0 = 0.8\n")),
             "t.toml:16: resolution.h_over_d0: must be >= 1, got 0.8");
+  EXPECT_EQ(error_of(replace(kBase, "d0 = 0.001\n", "d0 = 0.001\nkernel = \"quintic\"\n")),
+            "t.toml:16: resolution.kernel: 'quintic' is not one of: cubic_spline, wendland_c2");
   // The curvature is smoothed in the csf form only: asking for it with the stress form (7),
   // where there is no curvature, is a mistake, not a no-op.
   EXPECT_EQ(

@@ -320,6 +320,29 @@ TEST(Validation, PairwiseSurfaceTensionHoldsADiscAtTheLaplacePressure) {
   EXPECT_NEAR(p_in / laplace, 1.0, 0.12);
 }
 
+TEST(Validation, WendlandKernelHoldsTheCoarseDiscAtTheLaplacePressure) {
+  // cases/laplace_disc.toml at R/d0 = 11 (d0 = 100 um) with resolution.kernel = "wendland_c2",
+  // 60 ms. With the cubic spline this disc holds only 0.69 sigma/R over 30-60 ms (the bulk core
+  // bears part of the surface's pull there; docs/validation.md section 10); with Wendland's C2,
+  // whose positive Fourier transform rules out pairing, measured 0.948 over the frames from 30 ms
+  // (single frames 0.91-0.99, the acoustic-capillary ringing). Bound 12 %, as the disc test above:
+  // the spline misses it by 0.19.
+  const auto c = run_case("laplace_disc", {"resolution.kernel=wendland_c2", "resolution.d0=1e-4",
+                                           "output.end_time=0.06"});
+  ASSERT_EQ(c.result.status, "finished") << c.result.message;
+  const double R = 2.2568e-3 / 2, laplace = 0.0728 / R, d0 = c.scene.d0;
+  const Frame& last = c.frames.back();
+  double rmax = 0;
+  for (auto i : fluid_where(last, [](std::size_t) { return true; }))
+    rmax = std::max(rmax, std::hypot(last.x[i], last.y[i]));
+  EXPECT_LT(rmax, R + d0);  // round, nothing flung (the outermost centres at 0.98 R)
+  const auto [p_in, frames] = inside_pressure(c, R, 0.03);
+  ASSERT_GT(frames, 5);
+  std::printf("p_in / (sigma/R) = %.4f over %d frames; r_max / R = %.4f\n", p_in / laplace, frames,
+              rmax / R);
+  EXPECT_NEAR(p_in / laplace, 1.0, 0.12);
+}
+
 TEST(Validation, PairwiseSquareDropRelaxesToTheLaplacePressure) {
   // cases/laplace_square.toml at L/20 (d0 = 100 um, R/d0 = 11), 40 ms: the square of liquid must
   // round up with no particle flung out and hold sigma/R. The start is violent (the corners are

@@ -98,12 +98,12 @@ class CandidateLists {
              const double* key = nullptr);
   // The neighbours within the kernel's support at the current positions, with W and F, of the
   // targets from `begin` on (those before get empty lists).
-  void filter(const CubicSpline& kernel, const double* tx, const double* ty, const double* x,
+  void filter(const Kernel& kernel, const double* tx, const double* ty, const double* x,
               const double* y, NeighbourList& out, std::size_t begin = 0) const;
 
   // The same for one target i at (xi, yi): writes its neighbours to j, w, f (room for its
   // candidates, at most max_candidates(), each) and returns their number.
-  std::uint32_t filter_one(const CubicSpline& kernel, std::size_t i, double xi, double yi,
+  std::uint32_t filter_one(const Kernel& kernel, std::size_t i, double xi, double yi,
                            const double* x, const double* y, std::uint32_t* j, double* w,
                            double* f) const {
     const double r2max = kernel.support() * kernel.support();
@@ -164,7 +164,7 @@ class PairSource {
   explicit PairSource(const NeighbourList& nl) : nl_(&nl) {}
   // `scratch` holds one entry per thread that will call get(), each fit to
   // c.max_candidates().
-  PairSource(const CandidateLists& c, const CubicSpline& k, const double* x, const double* y,
+  PairSource(const CandidateLists& c, const Kernel& k, const double* x, const double* y,
              std::vector<Scratch>& scratch)
       : c_(&c), k_(&k), x_(x), y_(y), scratch_(&scratch) {}
 
@@ -184,14 +184,14 @@ class PairSource {
  private:
   const NeighbourList* nl_ = nullptr;
   const CandidateLists* c_ = nullptr;
-  const CubicSpline* k_ = nullptr;
+  const Kernel* k_ = nullptr;
   const double *x_ = nullptr, *y_ = nullptr;
   std::vector<Scratch>* scratch_ = nullptr;
 };
 
 // Builds `out` for targets 0..n_targets-1 over all n particles: a fresh search (cells built
 // with a reach of at least the support), the same lists as CandidateLists give.
-void build_neighbours(const CellList& cells, const CubicSpline& kernel, const double* x,
-                      const double* y, std::size_t n_targets, NeighbourList& out);
+void build_neighbours(const CellList& cells, const Kernel& kernel, const double* x, const double* y,
+                      std::size_t n_targets, NeighbourList& out);
 
 }  // namespace crownsph

@@ -115,7 +115,7 @@ class RightHandSide {
   TermNeeds needs_;              // what any of them needs
   unsigned pair_bits_ = 0;       // the pair terms they turn on
   PairCoefficients pair_coefficients_;
-  CubicSpline kernel_;
+  Kernel kernel_;
   std::size_t nf_;
   ParticleArrays P_;
   Ghosts ghosts_;

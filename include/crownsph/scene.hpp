@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "crownsph/kernel.hpp"
+
 namespace crownsph {
 
 struct FluidProps {
@@ -128,7 +130,8 @@ struct Scene {
   FilmSpec film;
   std::vector<BlockSpec> blocks;
   DomainSpec domain;
-  double d0 = 0.0, h_over_d0 = 1.5;  // lattice spacing [m], h/d0
+  double d0 = 0.0, h_over_d0 = 1.5;              // lattice spacing [m], h/d0
+  KernelKind kernel = KernelKind::cubic_spline;  // resolution.kernel (MODEL.md's spline)
   PhysicsSpec physics;
   std::vector<TermChoice> terms;  // one per registered term, in registry order
   IntegratorSpec integrator;

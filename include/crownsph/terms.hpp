@@ -30,7 +30,7 @@ struct MlsStats {
 
 // First-order MLS density (10) for the fluid particles, Shepard where the 3x3 moment matrix
 // is ill-conditioned. Writes nf densities.
-MlsStats mls_density(const ParticleArrays& P, const NeighbourList& nl, const CubicSpline& kernel,
+MlsStats mls_density(const ParticleArrays& P, const NeighbourList& nl, const Kernel& kernel,
                      double* rho_out);
 
 }  // namespace crownsph

@@ -9,7 +9,7 @@ namespace crownsph {
 
 // Σ_j V_j W_Rj over the fluid for an R-particle of a flat wall under liquid at rest on the
 // lattice (rows from d0 above the wall line): full coverage.
-double flat_wall_cover(double h, double d0);
+double flat_wall_cover(double h, double d0, KernelKind kernel);
 
 // `nl`: the neighbour lists of the particles (wall particle k is target nf + k); `probes`: the
 // neighbours of each wall particle's probe point (target k; none for R-particles).

@@ -126,7 +126,8 @@ void print_scene(const Scene& s, const Layout& L) {
   std::printf("particles  %zu fluid, %zu wall R, %zu wall I%s\n", L.fluid.size(), nr,
               L.walls.size() - nr,
               L.symmetry_plane ? " (half domain, symmetry plane at x = 0)" : "");
-  std::printf("lattice    d0 = %.4g m, h = %.4g m (h/d0 = %.3g)\n", s.d0, L.h, s.h_over_d0);
+  std::printf("lattice    d0 = %.4g m, h = %.4g m (h/d0 = %.3g), %s kernel\n", s.d0, L.h,
+              s.h_over_d0, kernel_name(s.kernel).c_str());
   std::printf("fluid      rho0 = %.6g kg/m^3, mu = %.4g Pa s, sigma = %.4g N/m, c = %.4g m/s\n",
               s.fluid.rho0, s.fluid.mu, s.fluid.sigma, s.fluid.c);
   if (s.drop.present)

@@ -113,8 +113,7 @@ std::vector<Prediction> predictions(const std::vector<std::complex<double>>& ev,
 
 // Each fluid particle's Shepard sum sum_j (m / rho_j) W_ij over the fluid (self included) at
 // state y, by a direct double loop (a dense spectrum is for a few thousand unknowns at most).
-std::vector<double> shepard_sums(const double* y, std::size_t nf, double mass, double h) {
-  const CubicSpline k(h);
+std::vector<double> shepard_sums(const double* y, std::size_t nf, double mass, const Kernel& k) {
   std::vector<double> a(nf, 0.0);
   for (std::size_t i = 0; i < nf; ++i)
     for (std::size_t j = 0; j < nf; ++j) {
@@ -135,9 +134,9 @@ struct ModeSummary {
 // the outer two rows of a lattice at h/d0 = 1.5 (0.73 and 0.975 of the bulk's). Walls do not
 // count, so beside a wall the layer takes in the fluid's rows there too.
 std::vector<ModeSummary> summarise(const std::vector<GrowingMode>& modes, const double* y,
-                                   std::size_t nf, double mass, double h) {
+                                   std::size_t nf, double mass, const Kernel& kernel) {
   if (modes.empty()) return {};  // the sums are O(nf^2)
-  std::vector<double> a = shepard_sums(y, nf, mass, h), sorted = a;
+  std::vector<double> a = shepard_sums(y, nf, mass, kernel), sorted = a;
   std::nth_element(sorted.begin(), sorted.begin() + nf / 2, sorted.end());
   const double cut = 0.99 * sorted[nf / 2];
   std::vector<ModeSummary> out;
@@ -191,8 +190,8 @@ int cmd_spectrum(int argc, char** argv) {
     // restarts: those that did are kept, and the run's verdict rests on the largest ones.
     damped_found = damped.eigenvalues.size();
   }
-  const std::vector<ModeSummary> growing =
-      summarise(sp.growing, y.data(), layout.fluid.size(), layout.fluid.mass, layout.h);
+  const std::vector<ModeSummary> growing = summarise(
+      sp.growing, y.data(), layout.fluid.size(), layout.fluid.mass, Kernel(layout.h, scene.kernel));
   pb.rhs(t, y.data(), yd.data());  // the CFL bound at this state
   const double c = scene.fluid.c, h = layout.h, dt_cfl = pb.stable_dt() / pb.cfl;
   const auto pred = predictions(sp.eigenvalues, c, h, a);

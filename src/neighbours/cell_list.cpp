@@ -49,8 +49,8 @@ void CellList::build(const double* x, const double* y, std::size_t n, const Box&
 }
 
 // A fresh search: candidate lists with no skin, filtered at once.
-void build_neighbours(const CellList& cells, const CubicSpline& kernel, const double* x,
-                      const double* y, std::size_t n_targets, NeighbourList& out) {
+void build_neighbours(const CellList& cells, const Kernel& kernel, const double* x, const double* y,
+                      std::size_t n_targets, NeighbourList& out) {
   CandidateLists c;
   c.build(cells, x, y, n_targets, kernel.support());
   c.filter(kernel, x, y, x, y, out);
@@ -102,7 +102,7 @@ void CandidateLists::build(const CellList& cells, const double* tx, const double
   }
 }
 
-void CandidateLists::filter(const CubicSpline& kernel, const double* tx, const double* ty,
+void CandidateLists::filter(const Kernel& kernel, const double* tx, const double* ty,
                             const double* x, const double* y, NeighbourList& out,
                             std::size_t begin) const {
   const std::size_t n_targets = start_.size() - 1;

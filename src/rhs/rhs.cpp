@@ -50,7 +50,8 @@ ModelParams model_params(const Scene& s, const Layout& L) {
           s.physics.gravity,
           s.physics.wall_tension,
           s.physics.wall_tension_cover,
-          flat_wall_cover(L.h, L.d0)};
+          flat_wall_cover(L.h, L.d0, s.kernel),
+          s.kernel};
 }
 
 long PassStats::runs_of(const std::string& name) const {
@@ -73,7 +74,7 @@ RightHandSide::RightHandSide(const Scene& scene, const Layout& layout, const Com
       layout_(layout),
       comm_(comm),
       walls_anywhere_(comm.max(layout.walls.size() > 0 ? 1 : 0) > 0),
-      kernel_(layout.h),
+      kernel_(layout.h, scene.kernel),
       nf_(layout.fluid.size()),
       ghosts_(layout.ghosts, comm),
       skin_(kSkinOverH * layout.h) {

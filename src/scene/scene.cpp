@@ -236,6 +236,11 @@ void read_resolution(TableReader& t, Scene& s) {
   positive(t, "d0", s.d0);
   s.h_over_d0 = t.number("h_over_d0", 1.5);
   if (!(s.h_over_d0 >= 1.0)) t.fail("h_over_d0", "must be >= 1, got " + fmt(s.h_over_d0));
+  const std::string kernel = t.string("kernel", kernel_name(s.kernel));
+  one_of(t, "kernel", kernel,
+         {kernel_name(KernelKind::cubic_spline), kernel_name(KernelKind::wendland_c2)});
+  s.kernel = kernel == kernel_name(KernelKind::wendland_c2) ? KernelKind::wendland_c2
+                                                            : KernelKind::cubic_spline;
 }
 
 // The terms read their own keys (term.hpp); then the model's own switches and MLS.

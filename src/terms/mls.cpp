@@ -13,7 +13,7 @@ namespace {
 constexpr double kMinRcond = 1e-3;
 }  // namespace
 
-MlsStats mls_density(const ParticleArrays& P, const NeighbourList& nl, const CubicSpline& kernel,
+MlsStats mls_density(const ParticleArrays& P, const NeighbourList& nl, const Kernel& kernel,
                      double* rho_out) {
   const double inv_h = 1.0 / kernel.h();
   std::size_t fallbacks = 0;

@@ -21,8 +21,9 @@ namespace crownsph {
 // (d0 = 1; rows y = 0, -1, -2, ..., top row first), 0 where |n| <= zeta = normal_threshold / h:
 // the surface band of the stress and csf forms. Deep and wide enough that the rows below the band
 // see a full support. Same sums as the passes.
-std::vector<double> flat_surface_band(double h_over_d0, double normal_threshold) {
-  const CubicSpline k(h_over_d0);
+// k: the kernel in units of d0 (its h is h/d0).
+std::vector<double> flat_surface_band(const Kernel& k, double normal_threshold) {
+  const double h_over_d0 = k.h();
   const int w = 12, depth = static_cast<int>(4 * h_over_d0) + 8;
   auto colour = [&](double x, double y) {
     double a = 0;
@@ -48,15 +49,15 @@ std::vector<double> flat_surface_band(double h_over_d0, double normal_threshold)
 // The integral of |n| across the band (times d0 = 1): the fraction of the unit jump that the
 // smoothed colour of a free surface captures. About 0.23 at h/d0 = 1.5 (a two-phase interface
 // would give 1).
-double flat_surface_band_integral(double h_over_d0, double normal_threshold) {
+double flat_surface_band_integral(const Kernel& k, double normal_threshold) {
   double integral = 0;
-  for (double n : flat_surface_band(h_over_d0, normal_threshold)) integral += n;
+  for (double n : flat_surface_band(k, normal_threshold)) integral += n;
   return integral;
 }
 
 // surface_delta = "interface": delta_i = C |n_i| / J_i, where J_i = sum_j V_j |n_j| w(t_ij) over
 // the neighbours whose normals face the same way (n^_i . n^_j > 0), t_ij being their distance
-// along the surface (normal to n^_i) and w the spline on the line (CubicSpline::w_line): J_i
+// along the surface (normal to n^_i) and w the kernel on the line (Kernel::w_line): J_i
 // estimates the integral of |n| across i's own face, whatever the magnitude or the width of its
 // band (a sheet thinner than the kernel's support has a smaller colour jump on each face, spread
 // over fewer rows), so that delta integrates to C across every face. C is set on the flat lattice
@@ -64,9 +65,9 @@ double flat_surface_band_integral(double h_over_d0, double normal_threshold) {
 // it, the sum over pairs astride the cut of V_i V_j (phi_i + phi_j) . grad W_ij, is sigma.
 
 // The interface delta of each row of the flat lattice surface of flat_surface_band, with C = 1.
-std::vector<double> interface_delta_rows(double h_over_d0, double normal_threshold) {
-  const CubicSpline k(h_over_d0);
-  const std::vector<double> band = flat_surface_band(h_over_d0, normal_threshold);
+std::vector<double> interface_delta_rows(const Kernel& k, double normal_threshold) {
+  const double h_over_d0 = k.h();
+  const std::vector<double> band = flat_surface_band(k, normal_threshold);
   const int rows = static_cast<int>(band.size()), w = static_cast<int>(std::ceil(2 * h_over_d0));
   std::vector<double> delta(band.size(), 0.0);
   for (int row = 0; row < rows; ++row) {
@@ -84,8 +85,8 @@ std::vector<double> interface_delta_rows(double h_over_d0, double normal_thresho
 }
 
 // C for the rows of interface_delta_rows.
-double interface_delta_constant(const std::vector<double>& delta, double h_over_d0) {
-  const CubicSpline k(h_over_d0);
+double interface_delta_constant(const std::vector<double>& delta, const Kernel& k) {
+  const double h_over_d0 = k.h();
   const int rows = static_cast<int>(delta.size()), w = static_cast<int>(std::ceil(2 * h_over_d0));
   // The cut between columns 0 and 1: i in columns >= 1, j in columns <= 0, phi_xx = delta.
   double tension = 0;
@@ -99,8 +100,8 @@ double interface_delta_constant(const std::vector<double>& delta, double h_over_
   return 1.0 / tension;
 }
 
-double interface_delta_constant(double h_over_d0, double normal_threshold) {
-  return interface_delta_constant(interface_delta_rows(h_over_d0, normal_threshold), h_over_d0);
+double interface_delta_constant(const Kernel& k, double normal_threshold) {
+  return interface_delta_constant(interface_delta_rows(k, normal_threshold), k);
 }
 
 // surface_form = "pairwise" (docs/model.md): a central force between every two particles of a
@@ -226,10 +227,10 @@ struct PairCalibration {
   double k_pressure;  // k with the band's pressures ("pressure")
   double lambda_flat, tolman;
 };
-PairCalibration pair_calibration(double h_over_d0, double normal_threshold) {
-  const std::vector<double> a = interface_delta_rows(h_over_d0, normal_threshold);
-  const double C = interface_delta_constant(a, h_over_d0);
-  const CubicSpline kernel(h_over_d0);
+PairCalibration pair_calibration(const Kernel& kernel, double normal_threshold) {
+  const double h_over_d0 = kernel.h();
+  const std::vector<double> a = interface_delta_rows(kernel, normal_threshold);
+  const double C = interface_delta_constant(a, kernel);
   const int band = static_cast<int>(a.size()), w = static_cast<int>(std::ceil(2 * h_over_d0));
   std::vector<double> tau(a.size(), 0.0), lambda(a.size(), 0.0);
   // visit(ri, rj, c, r, w_ij) for the band's pairs, w_ij the attraction per unit lambda.
@@ -324,6 +325,11 @@ constexpr double kPairThreshold = 0.03;
 
 namespace {
 
+// The scene's kernel in units of d0, for the lattice calibrations above.
+Kernel lattice_kernel(const Scene& s) {
+  return Kernel(s.h_over_d0, s.kernel);
+}
+
 enum class Form { Stress, Csf, Pairwise };  // (7), Morris' curvature force, the pair tension
 
 struct Settings : TermSettings {
@@ -343,12 +349,14 @@ class SurfaceTension final : public Term {
       : s_(s),
         interface_(s.delta == "interface"),
         stored_(s.form == Form::Csf || interface_),
-        scale_(s.delta == "flat" ? 1.0 / flat_surface_band_integral(scene.h_over_d0, s.threshold)
-                                 : 1.0),
-        delta_lattice_(interface_ ? interface_delta_constant(scene.h_over_d0, s.threshold) : 0.0),
-        pairs_(s.form == Form::Pairwise ? pair_calibration(scene.h_over_d0, s.threshold)
+        scale_(s.delta == "flat"
+                   ? 1.0 / flat_surface_band_integral(lattice_kernel(scene), s.threshold)
+                   : 1.0),
+        delta_lattice_(interface_ ? interface_delta_constant(lattice_kernel(scene), s.threshold)
+                                  : 0.0),
+        pairs_(s.form == Form::Pairwise ? pair_calibration(lattice_kernel(scene), s.threshold)
                                         : PairCalibration{}),
-        inv_w0_(1.0 / CubicSpline(scene.derived.h).w(scene.d0)),
+        inv_w0_(1.0 / Kernel(scene.derived.h, scene.kernel).w(scene.d0)),
         colour_(P.add_field("colour")) {
     if (!stored_) return;
     nx_ = P.add_field("normal_x");
@@ -494,7 +502,7 @@ class SurfaceTension final : public Term {
     const double* nmag = P.field(nmag_).data();
     double* delta = P.field(delta_).data();
     const double C = delta_lattice_;
-    const CubicSpline line(c.mp.h);
+    const Kernel line(c.mp.h, c.mp.kernel);
 #pragma omp parallel for schedule(static)
     for (std::size_t i = 0; i < P.nf; ++i) {
       if (nmag[i] == 0.0) {

@@ -48,8 +48,8 @@ double faded(double p, double share) {
 
 }  // namespace
 
-double flat_wall_cover(double h, double d0) {
-  const CubicSpline W(h);
+double flat_wall_cover(double h, double d0, KernelKind kernel) {
+  const Kernel W(h, kernel);
   const int n = static_cast<int>(std::ceil(W.support() / d0));
   double sum = 0;
   for (int i = -n; i <= n; ++i)
