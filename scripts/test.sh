@@ -44,7 +44,9 @@ cmake --build build-asan -j "$(nproc)"
 # Without the disc at R/d0 = 23 held for 24 ms: 34 s in the first build, ten to twenty times that
 # sanitized (it ran past ctest's 600 s beside two other runs), and no code of its own: the
 # pairwise form's passes run sanitized in the square drop's test and the Rhs.Pairwise* tests.
-suite build-asan -E '^Validation\.PairwiseSurfaceTensionHoldsADiscAtTheLaplacePressure$'
+# Likewise the coarse disc with the Wendland kernel (8 s, 60 ms of the same passes): the Kernel.*
+# tests run Wendland's code sanitized.
+suite build-asan -E '^Validation\.(PairwiseSurfaceTensionHoldsADiscAtTheLaplacePressure|WendlandKernelHoldsTheCoarseDiscAtTheLaplacePressure)$'
 
 echo "== fuzzing the scene reader for 60 s (build-fuzz/)"
 ./scripts/fuzz.sh 60
