@@ -10,10 +10,9 @@
 
 using crownsph::Kernel;
 using crownsph::KernelKind;
+using crownsph::kKernelKinds;
 
 namespace {
-
-constexpr KernelKind kKinds[] = {KernelKind::cubic_spline, KernelKind::wendland_c2};
 
 // Simpson's rule for int_0^{2h} g(r) dr on n intervals (n even).
 template <class G>
@@ -29,7 +28,7 @@ double simpson(const Kernel& k, int n, G&& g) {
 TEST(Kernel, IntegratesToOneInTwoDimensions) {
   // int_0^{2h} W(r) 2 pi r dr = 1. Simpson's rule on 4000 intervals of a piecewise polynomial
   // of degree <= 5 is exact up to ~1e-12 apart from the spline's kink at q = 1, on a node.
-  for (KernelKind kind : kKinds) {
+  for (KernelKind kind : kKernelKinds) {
     const Kernel k(0.3, kind);
     EXPECT_NEAR(simpson(k, 4000, [&](double r) { return k.w(r) * 2 * M_PI * r; }), 1.0, 1e-10)
         << kernel_name(kind);
@@ -38,7 +37,7 @@ TEST(Kernel, IntegratesToOneInTwoDimensions) {
 
 TEST(Kernel, LineKernelIntegratesToOne) {
   // The midpoint rule over [-2h, 2h] with 4000 cells integrates the piecewise polynomial to ~1e-7.
-  for (KernelKind kind : kKinds) {
+  for (KernelKind kind : kKernelKinds) {
     const Kernel k(0.3, kind);
     double sum = 0;
     const int n = 4000;
@@ -49,7 +48,7 @@ TEST(Kernel, LineKernelIntegratesToOne) {
 }
 
 TEST(Kernel, GradientMatchesFiniteDifference) {
-  for (KernelKind kind : kKinds) {
+  for (KernelKind kind : kKernelKinds) {
     const Kernel k(1.0, kind);
     for (double r : {0.1, 0.5, 0.99, 1.01, 1.5, 1.9}) {
       const double e = 1e-6, fd = (k.w(r + e) - k.w(r - e)) / (2 * e);
@@ -59,7 +58,7 @@ TEST(Kernel, GradientMatchesFiniteDifference) {
 }
 
 TEST(Kernel, ContinuousAtQOneAndZeroAtSupport) {
-  for (KernelKind kind : kKinds) {
+  for (KernelKind kind : kKernelKinds) {
     const Kernel k(1.0, kind);
     EXPECT_NEAR(k.w(1.0 - 1e-12), k.w(1.0 + 1e-12), 1e-10);  // the corrected (2-q)^3/6 branch
     EXPECT_NEAR(k.f(1.0 - 1e-12), k.f(1.0 + 1e-12), 1e-10);
@@ -84,7 +83,7 @@ TEST(Kernel, OnlyWendlandHasAPositiveFourierTransform) {
   // W^(k) = int_0^{2h} W(r) J0(k r) 2 pi r dr on k h = 0.1 ... 30 (W^(0) = 1). Measured: the
   // spline's lowest is -6.4e-4 (k h = 7.3), Wendland's 3.4e-6 (at k h = 30, falling as k^-5), the
   // same digits on 2000 and 4000 intervals, so Simpson's error is far below both margins.
-  for (KernelKind kind : kKinds) {
+  for (KernelKind kind : kKernelKinds) {
     const Kernel k(1.0, kind);
     double lowest = 1;
     for (int s = 1; s <= 300; ++s) {
@@ -104,7 +103,7 @@ TEST(Kernel, BranchFreeFormMatchesThePiecewiseOne) {
   // The neighbour build's w_and_f_inside evaluates both pieces and selects one; it must give
   // w() and f() on the whole support, r = 0 and both sides of q = 1 included. Same operations
   // in the same order, so equal to a few ulp (FMA contraction may differ between the two).
-  for (KernelKind kind : kKinds) {
+  for (KernelKind kind : kKernelKinds) {
     const Kernel k(0.7, kind);
     constexpr int n = 2000;
     std::vector<double> w(n), f(n);
@@ -122,7 +121,7 @@ TEST(Kernel, BlockValuesDoNotDependOnTheSlot) {
   // The block loop is vectorised: a pair may fall in a vector iteration or in the scalar
   // remainder depending on where its list starts (which depends on the thread count). Both
   // must give the same bits, or the right-hand side would depend on the number of threads.
-  for (KernelKind kind : kKinds) {
+  for (KernelKind kind : kKernelKinds) {
     const Kernel k(0.013, kind);
     constexpr int n = 37;
     std::vector<double> r2(n);

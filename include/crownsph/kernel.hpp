@@ -15,6 +15,8 @@ namespace crownsph {
 
 enum class KernelKind { cubic_spline, wendland_c2 };
 
+inline constexpr KernelKind kKernelKinds[] = {KernelKind::cubic_spline, KernelKind::wendland_c2};
+
 // "cubic_spline", "wendland_c2": the scene's resolution.kernel values.
 inline std::string kernel_name(KernelKind kind) {
   return kind == KernelKind::cubic_spline ? "cubic_spline" : "wendland_c2";

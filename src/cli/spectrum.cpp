@@ -18,6 +18,7 @@
 #include "crownsph/integrators/erk_tables.hpp"
 #include "crownsph/io/output.hpp"
 #include "crownsph/kernel.hpp"
+#include "crownsph/neighbours.hpp"
 #include "crownsph/semidiscretisation.hpp"
 #include "crownsph/simulation.hpp"
 
@@ -112,14 +113,18 @@ std::vector<Prediction> predictions(const std::vector<std::complex<double>>& ev,
 }
 
 // Each fluid particle's Shepard sum sum_j (m / rho_j) W_ij over the fluid (self included) at
-// state y, by a direct double loop (a dense spectrum is for a few thousand unknowns at most).
+// state y, from the neighbour search over the particles' bounding box.
 std::vector<double> shepard_sums(const double* y, std::size_t nf, double mass, const Kernel& k) {
+  const double *x = y, *yy = y + nf, *rho = y + 4 * nf;
+  const auto [x0, x1] = std::minmax_element(x, x + nf);
+  const auto [y0, y1] = std::minmax_element(yy, yy + nf);
+  CellList cells;
+  cells.build(x, yy, nf, Box{*x0, *x1, *y0, *y1}, k.support());
+  NeighbourList nl;
+  build_neighbours(cells, k, x, yy, nf, nl);
   std::vector<double> a(nf, 0.0);
   for (std::size_t i = 0; i < nf; ++i)
-    for (std::size_t j = 0; j < nf; ++j) {
-      const double r = std::hypot(y[i] - y[j], y[nf + i] - y[nf + j]);
-      if (r < k.support()) a[i] += mass / y[4 * nf + j] * k.w(r);
-    }
+    for (std::uint32_t q = nl.first[i]; q < nl.last[i]; ++q) a[i] += mass / rho[nl.j[q]] * nl.w[q];
   return a;
 }
 

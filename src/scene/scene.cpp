@@ -237,10 +237,12 @@ void read_resolution(TableReader& t, Scene& s) {
   s.h_over_d0 = t.number("h_over_d0", 1.5);
   if (!(s.h_over_d0 >= 1.0)) t.fail("h_over_d0", "must be >= 1, got " + fmt(s.h_over_d0));
   const std::string kernel = t.string("kernel", kernel_name(s.kernel));
-  one_of(t, "kernel", kernel,
-         {kernel_name(KernelKind::cubic_spline), kernel_name(KernelKind::wendland_c2)});
-  s.kernel = kernel == kernel_name(KernelKind::wendland_c2) ? KernelKind::wendland_c2
-                                                            : KernelKind::cubic_spline;
+  std::vector<std::string> names;
+  for (KernelKind k : kKernelKinds) {
+    names.push_back(kernel_name(k));
+    if (kernel == names.back()) s.kernel = k;
+  }
+  one_of(t, "kernel", kernel, names);
 }
 
 // The terms read their own keys (term.hpp); then the model's own switches and MLS.
