@@ -559,12 +559,15 @@ def main():
     TAG = "".join("_" + re.sub(r"[^A-Za-z0-9.]+", "_", kv) for kv in a.set)
     os.makedirs(RUNS, exist_ok=True)
     path = os.path.join(common.figures_dir(), "validation.json")
-    res = json.load(open(path)) if (a.only or a.set) and os.path.exists(path) else {}
+    new = {}
     with sweep.Engine.from_args(a) as eng:
         for name in a.only or scenes:
-            res[name + (f" [{' '.join(a.set)}]" if a.set else "")] = scenes[name](eng, a.quick)
+            new[name + (f" [{' '.join(a.set)}]" if a.set else "")] = scenes[name](eng, a.quick)
         if eng.failures:
-            res["failed_runs"] = eng.failures
+            new["failed_runs"] = eng.failures
+    # Read at the end, not the start, so that two studies run side by side keep each other's keys.
+    res = json.load(open(path)) if (a.only or a.set) and os.path.exists(path) else {}
+    res.update(new)
     txt = json.dumps(res, indent=1, default=str)
     print(txt)
     with open(path, "w") as f:

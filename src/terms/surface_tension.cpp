@@ -17,12 +17,41 @@
 
 namespace crownsph {
 
-// |n| of the central column's particle in each row of a flat free surface of the square lattice
-// (d0 = 1; rows y = 0, -1, -2, ..., top row first), 0 where |n| <= zeta = normal_threshold / h:
-// the surface band of the stress and csf forms. Deep and wide enough that the rows below the band
+// What measures each band particle's part of its surface (physics.pair_share): |n_i|, the colour
+// gradient (the interface delta as first built, and the stress form's), or the colour's own
+// deficiency (1 - a^_i / a^_bulk)^kDeficiencyPower, which falls off within two rows of a free
+// surface where |n| spreads over three, so that the tension sits nearer the liquid's edge
+// (pair_calibration's Tolman length: 0.56 d0 against 1.28 at h/d0 = 1.5).
+enum class SurfaceMeasure { Gradient, Deficiency };
+constexpr double kDeficiencyPower = 1.5;
+
+// The deficiency measure of a particle whose colour is a, the bulk's a_bulk; 0 (the particle is
+// in the bulk, under the bulk core) below kDeficiencyFloor, which the lattice's second row (0.028
+// at h/d0 = 1.5) passes and the bulk's disorder (under 0.01) does not. Without it the third and
+// fourth rows, in the band by |n| with a share near 0, had neither core and the square drop at
+// L/40 broke at 14 ms from there.
+constexpr double kDeficiencyFloor = 0.01;
+double colour_deficiency(double a, double inv_a_bulk) {
+  const double d = 1.0 - a * inv_a_bulk;
+  return d > kDeficiencyFloor ? std::pow(d, kDeficiencyPower) : 0.0;
+}
+
+// The colour of the flat lattice's bulk (d0 = 1, V = 1): the deficiency's reference.
+double lattice_bulk_colour(const Kernel& k) {
+  const int w = static_cast<int>(std::ceil(k.support())) + 1;
+  double a = 0;
+  for (int j = -w; j <= w; ++j)
+    for (int i = -w; i <= w; ++i) a += k.w(std::hypot(i, j));
+  return a;
+}
+
+// The measure (|n| or the deficiency) of the central column's particle in each row of a flat free
+// surface of the square lattice (d0 = 1; rows y = 0, -1, -2, ..., top row first), 0 where |n| <=
+// zeta = normal_threshold / h: the surface band. Deep and wide enough that the rows below the band
 // see a full support. Same sums as the passes.
 // k: the kernel in units of d0 (its h is h/d0).
-std::vector<double> flat_surface_band(const Kernel& k, double normal_threshold) {
+std::vector<double> flat_surface_band(const Kernel& k, double normal_threshold,
+                                      SurfaceMeasure measure = SurfaceMeasure::Gradient) {
   const double h_over_d0 = k.h();
   const int w = 12, depth = static_cast<int>(4 * h_over_d0) + 8;
   auto colour = [&](double x, double y) {
@@ -41,7 +70,10 @@ std::vector<double> flat_surface_band(const Kernel& k, double normal_threshold) 
         const double r = std::hypot(0.0 - i, j - jj);
         ny += (colour(i, jj) - ai) * k.f(r) * (j - jj);
       }
-    band.push_back(std::abs(ny) > zeta ? std::abs(ny) : 0.0);
+    const double m = measure == SurfaceMeasure::Gradient
+                         ? std::abs(ny)
+                         : colour_deficiency(ai, 1.0 / lattice_bulk_colour(k));
+    band.push_back(std::abs(ny) > zeta ? m : 0.0);
   }
   return band;
 }
@@ -65,9 +97,10 @@ double flat_surface_band_integral(const Kernel& k, double normal_threshold) {
 // it, the sum over pairs astride the cut of V_i V_j (phi_i + phi_j) . grad W_ij, is sigma.
 
 // The interface delta of each row of the flat lattice surface of flat_surface_band, with C = 1.
-std::vector<double> interface_delta_rows(const Kernel& k, double normal_threshold) {
+std::vector<double> interface_delta_rows(const Kernel& k, double normal_threshold,
+                                         SurfaceMeasure measure = SurfaceMeasure::Gradient) {
   const double h_over_d0 = k.h();
-  const std::vector<double> band = flat_surface_band(k, normal_threshold);
+  const std::vector<double> band = flat_surface_band(k, normal_threshold, measure);
   const int rows = static_cast<int>(band.size()), w = static_cast<int>(std::ceil(2 * h_over_d0));
   std::vector<double> delta(band.size(), 0.0);
   for (int row = 0; row < rows; ++row) {
@@ -100,8 +133,9 @@ double interface_delta_constant(const std::vector<double>& delta, const Kernel& 
   return 1.0 / tension;
 }
 
-double interface_delta_constant(const Kernel& k, double normal_threshold) {
-  return interface_delta_constant(interface_delta_rows(k, normal_threshold), k);
+double interface_delta_constant(const Kernel& k, double normal_threshold,
+                                SurfaceMeasure measure = SurfaceMeasure::Gradient) {
+  return interface_delta_constant(interface_delta_rows(k, normal_threshold, measure), k);
 }
 
 // surface_form = "pairwise" (docs/model.md): a central force between every two particles of a
@@ -227,9 +261,10 @@ struct PairCalibration {
   double k_pressure;  // k with the band's pressures ("pressure")
   double lambda_flat, tolman;
 };
-PairCalibration pair_calibration(const Kernel& kernel, double normal_threshold) {
+PairCalibration pair_calibration(const Kernel& kernel, double normal_threshold,
+                                 SurfaceMeasure measure) {
   const double h_over_d0 = kernel.h();
-  const std::vector<double> a = interface_delta_rows(kernel, normal_threshold);
+  const std::vector<double> a = interface_delta_rows(kernel, normal_threshold, measure);
   const double C = interface_delta_constant(a, kernel);
   const int band = static_cast<int>(a.size()), w = static_cast<int>(std::ceil(2 * h_over_d0));
   std::vector<double> tau(a.size(), 0.0), lambda(a.size(), 0.0);
@@ -341,6 +376,7 @@ struct Settings : TermSettings {
   double bulk_core = 0.25;  // pairwise: epsilon of the bulk core (bulk_core above), 0 for none
   bool pressure_k = false;  // pairwise: k with the band's pressures (pair_calibration)
   bool tolman = false;      // pairwise: the Tolman correction (pair_calibration, pair_lambda)
+  SurfaceMeasure share = SurfaceMeasure::Gradient;  // pairwise: physics.pair_share
 };
 
 class SurfaceTension final : public Term {
@@ -352,10 +388,14 @@ class SurfaceTension final : public Term {
         scale_(s.delta == "flat"
                    ? 1.0 / flat_surface_band_integral(lattice_kernel(scene), s.threshold)
                    : 1.0),
-        delta_lattice_(interface_ ? interface_delta_constant(lattice_kernel(scene), s.threshold)
-                                  : 0.0),
-        pairs_(s.form == Form::Pairwise ? pair_calibration(lattice_kernel(scene), s.threshold)
-                                        : PairCalibration{}),
+        delta_lattice_(interface_
+                           ? interface_delta_constant(lattice_kernel(scene), s.threshold, s.share)
+                           : 0.0),
+        pairs_(s.form == Form::Pairwise
+                   ? pair_calibration(lattice_kernel(scene), s.threshold, s.share)
+                   : PairCalibration{}),
+        inv_bulk_colour_(1.0 / lattice_bulk_colour(lattice_kernel(scene))),
+        core_floor_(s.share == SurfaceMeasure::Deficiency ? s.bulk_core : 0.0),
         inv_w0_(1.0 / Kernel(scene.derived.h, scene.kernel).w(scene.d0)),
         colour_(P.add_field("colour")) {
     if (!stored_) return;
@@ -492,16 +532,22 @@ class SurfaceTension final : public Term {
     }
   }
 
-  // surface_delta = "interface": delta_i = C |n_i| / J_i (interface_delta_constant); needs the
-  // ghosts' normals.
+  // surface_delta = "interface": delta_i = C m_i / J_i (interface_delta_constant), m_i = |n_i| or
+  // (physics.pair_share = "deficiency") the colour's deficiency; needs the ghosts' normals and
+  // colour.
   void interface_delta(TermContext& c) const {
     ParticleArrays& P = c.P;
     const NeighbourList& nl = c.nl;
     const double* nx = P.field(nx_).data();
     const double* ny = P.field(ny_).data();
     const double* nmag = P.field(nmag_).data();
+    const double* colour = P.field(colour_).data();
     double* delta = P.field(delta_).data();
-    const double C = delta_lattice_;
+    const double C = delta_lattice_, inv_bulk = inv_bulk_colour_;
+    const bool deficiency = s_.share == SurfaceMeasure::Deficiency;
+    auto measure = [&](std::uint32_t j) {
+      return deficiency ? colour_deficiency(colour[j], inv_bulk) : nmag[j];
+    };
     const Kernel line(c.mp.h, c.mp.kernel);
 #pragma omp parallel for schedule(static)
     for (std::size_t i = 0; i < P.nf; ++i) {
@@ -515,9 +561,10 @@ class SurfaceTension final : public Term {
         if (!(nx[i] * nx[j] + ny[i] * ny[j] > 0)) continue;
         const double t =
             (P.x[j] - P.x[i]) * ny[i] - (P.y[j] - P.y[i]) * nx[i];  // along the surface
-        J += P.vol[j] * nmag[j] * line.w_line(t);
+        J += P.vol[j] * measure(j) * line.w_line(t);
       }
-      delta[i] = C * nmag[i] / J;
+      const double m = measure(static_cast<std::uint32_t>(i));
+      delta[i] = m > 0 ? C * m / J : 0.0;  // J >= V_i m_i w_line(0) > 0
     }
   }
 
@@ -612,7 +659,7 @@ class SurfaceTension final : public Term {
           weight += w * t2;
         }
         tau += w * v;
-        kappa += pair_core(b[i] * b[j], nl.w[q] * inv_w0, d0h) * v;
+        kappa += band_core(b[i] * b[j], nl.w[q] * inv_w0, d0h) * v;
       }
       const double a = P.vol[i] * delta[i] * inv_d0 + kappa * inv_k;
       lam[i] = tau * hi > a ? std::max(lo, a / tau) : hi;
@@ -644,6 +691,17 @@ class SurfaceTension final : public Term {
     }
   }
 
+  // pairwise: the surface core of a band pair, at least the bulk core's where core_floor_ is set.
+  // pair_share = "deficiency" gives the band's second row a share near 0, and so next to no core
+  // of its own; with the band's pairs to the bulk also left without one, the square drop at L/40
+  // broke at 24 ms and the disc at R/d0 = 23 at 55 ms, from pairs in the second and third rows
+  // (nearest neighbours 0.3 d0). With the bulk core on those pairs too (band_force, bulk_force) no
+  // pair forms (nearest neighbour 0.84 d0 at 60 ms). docs/validation.md section 10.
+  double band_core(double bb, double w_ratio, double d0h) const {
+    const double core = pair_core(bb, w_ratio, d0h);
+    return core_floor_ > 0 ? std::max(core, core_floor_ * core_profile(w_ratio)) : core;
+  }
+
   // pairwise: the force on band particle i from the other band particles.
   Eigen::Vector2d band_force(const TermContext& c, std::size_t i) const {
     const ParticleArrays& P = c.P;
@@ -656,10 +714,14 @@ class SurfaceTension final : public Term {
     double fx = 0, fy = 0;
     for (std::uint32_t q = nl.first[i]; q < nl.last[i]; ++q) {
       const std::uint32_t j = nl.j[q];
-      if (!band_pair(P, delta, i, j)) continue;
+      if (!band_pair(P, delta, i, j)) {
+        if (core_floor_ > 0 && other_fluid(P, i, j))  // deficiency: the bulk core, band to bulk
+          add_core_push(P, i, j, core_floor_ * sigma, nl.w[q] * inv_w0_, fx, fy);
+        continue;
+      }
       const double dx = P.x[j] - P.x[i], dy = P.y[j] - P.y[i];
       double f = K * wr[q] * (lam[i] + lam[j]);  // attraction / r
-      const double core = pair_core(b[i] * b[j], nl.w[q] * inv_w0_, d0h);
+      const double core = band_core(b[i] * b[j], nl.w[q] * inv_w0_, d0h);
       if (core > 0) f -= sigma * core / std::sqrt(dx * dx + dy * dy);  // closer than d0
       fx += f * dx;
       fy += f * dy;
@@ -667,8 +729,9 @@ class SurfaceTension final : public Term {
     return {fx, fy};
   }
 
-  // pairwise: the bulk core's force on bulk particle i, bulk = epsilon sigma. Only the pairs
-  // closer than d0 (W_ij > W(d0)) count, so that test comes first.
+  // pairwise: the bulk core's force on bulk particle i, bulk = epsilon sigma, from the bulk (and,
+  // with pair_share = "deficiency", from the band too). Only the pairs closer than d0 (W_ij >
+  // W(d0)) count, so that test comes first.
   Eigen::Vector2d bulk_force(const TermContext& c, std::size_t i, double bulk) const {
     const ParticleArrays& P = c.P;
     const NeighbourList& nl = c.nl;
@@ -676,14 +739,21 @@ class SurfaceTension final : public Term {
     double fx = 0, fy = 0;
     for (std::uint32_t q = nl.first[i]; q < nl.last[i]; ++q) {
       const double ratio = nl.w[q] * inv_w0_;
-      if (!(ratio > 1.0) || !bulk_pair(P, delta, i, nl.j[q])) continue;
-      const std::uint32_t j = nl.j[q];
-      const double dx = P.x[j] - P.x[i], dy = P.y[j] - P.y[i];
-      const double f = -bulk * core_profile(ratio) / std::sqrt(dx * dx + dy * dy);
-      fx += f * dx;
-      fy += f * dy;
+      if (!(ratio > 1.0) ||
+          !(core_floor_ > 0 ? other_fluid(P, i, nl.j[q]) : bulk_pair(P, delta, i, nl.j[q])))
+        continue;
+      add_core_push(P, i, nl.j[q], bulk, ratio, fx, fy);
     }
     return {fx, fy};
+  }
+
+  // The bulk core's push on i from j, scale core_profile(ratio) [N/m], ratio = W_ij / W(d0).
+  static void add_core_push(const ParticleArrays& P, std::size_t i, std::uint32_t j, double scale,
+                            double ratio, double& fx, double& fy) {
+    const double dx = P.x[j] - P.x[i], dy = P.y[j] - P.y[i];
+    const double f = -scale * core_profile(ratio) / std::sqrt(dx * dx + dy * dy);  // 0 beyond d0
+    fx += f * dx;
+    fy += f * dy;
   }
 
   // csf: kappa_i = -sum_j V_j (n^_j - n^_i).grad W_ij / sum_j V_j W_ij over the particles j that
@@ -745,9 +815,11 @@ class SurfaceTension final : public Term {
   double scale_;          // multiplies |n|: 1, or 1 / (band integral) with surface_delta = "flat"
   double delta_lattice_;  // interface: C of interface_delta_constant
   PairCalibration pairs_{};
-  double inv_w0_;                    // pairwise: 1 / W(d0), where the core starts
-  std::vector<double> pair_w_;       // pairwise: each pair's attraction over r, by list entry, from
-                                     // fields to rates of one evaluation
+  double inv_bulk_colour_;      // 1 / the lattice bulk's colour, for the deficiency
+  double core_floor_ = 0;       // deficiency: the bulk core's epsilon on every pair (band_core)
+  double inv_w0_;               // pairwise: 1 / W(d0), where the core starts
+  std::vector<double> pair_w_;  // pairwise: each pair's attraction over r, by list entry, from
+                                // fields to rates of one evaluation
   std::vector<std::uint8_t> close_;  // bulk core: fluid particle i has a pair closer than d0
   ParticleArrays::FieldId colour_, nx_ = 0, ny_ = 0, nmag_ = 0, delta_ = 0, kappa_ = 0,
                                    kappa_prev_ = 0, share_ = 0, lambda_ = 0;
@@ -777,7 +849,14 @@ std::shared_ptr<const TermSettings> read(KeyReader& k) {
            "physics.surface_form = \"" + form + "\"");
   s->pressure_k = k.choice("pair_calibration", "virial", {"virial", "pressure"}) == "pressure";
   s->tolman = k.boolean("tolman_correction", s->tolman);
-  for (const char* key : {"bulk_core", "pair_calibration", "tolman_correction"})
+  s->share = k.choice("pair_share", "gradient", {"gradient", "deficiency"}) == "deficiency"
+                 ? SurfaceMeasure::Deficiency
+                 : SurfaceMeasure::Gradient;
+  if (s->share == SurfaceMeasure::Deficiency && !(s->bulk_core > 0))
+    k.fail("bulk_core",
+           "physics.pair_share = \"deficiency\" needs the bulk core (> 0): it keeps "
+           "the band's second row from pairing up (docs/model.md)");
+  for (const char* key : {"bulk_core", "pair_calibration", "tolman_correction", "pair_share"})
     k.unused(key, pairwise, "surface_form", "physics.surface_form = \"" + form + "\"");
   return s;
 }
@@ -801,7 +880,7 @@ extern const TermType kSurfaceTensionTerm{
     read,
     off,
     {"surface_form", "surface_delta", "normal_threshold", "curvature_smoothing", "bulk_core",
-     "pair_calibration", "tolman_correction"},
+     "pair_calibration", "tolman_correction", "pair_share"},
     make};
 
 }  // namespace crownsph
