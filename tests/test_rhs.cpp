@@ -164,7 +164,8 @@ static FirstEvaluation first_evaluation(const Scene& s) {
 // The only force on the half-sheet is the other half's pull across the plane: its x-momentum
 // changes at minus the sheet's tension, 2 sigma if each face carries sigma.
 static double half_sheet_tension(int rows, const std::string& delta,
-                                 const std::string& form = "stress") {
+                                 const std::string& form = "stress",
+                                 const std::string& physics = "") {
   const double d0 = 5e-5, e = rows * d0;
   const std::string text = R"([fluid]
 rho0 = 1000.0
@@ -189,7 +190,8 @@ d0 = 5.0e-5
 gravity = false
 surface_delta = ")" + delta +
                            R"("
-surface_form = ")" + form + R"("
+surface_form = ")" + form + "\"\n" +
+                           physics + R"(
 [output]
 end_time = 1e-3
 )";
@@ -314,11 +316,12 @@ TEST(Rhs, PairwiseBulkCorePartsAPressedPairAsItsFormulaSays) {
 // The pull of the pairwise form on the lattice disc of the free drop (R = 10 d0, a staircase) at
 // the first evaluation, before the pressure answers, over 2 pi times the tension a flat 10-row
 // sheet carries per face then.
-static double pairwise_disc_pull_over_flat(bool tolman) {
+static double pairwise_disc_pull_over_flat(bool tolman, const std::string& share = "gradient") {
   const FirstEvaluation e = first_evaluation(load_scene_text(
       kFreeDrop, "drop.toml",
       {"physics.surface_form=pairwise", "fluid.mu=0", "physics.artificial_viscosity=false",
-       std::string("physics.tolman_correction=") + (tolman ? "true" : "false")}));
+       std::string("physics.tolman_correction=") + (tolman ? "true" : "false"),
+       "physics.pair_share=" + share}));
   const std::size_t n = e.n;
   double fr = 0;
   for (std::size_t i = 0; i < n; ++i) {
@@ -326,7 +329,8 @@ static double pairwise_disc_pull_over_flat(bool tolman) {
     if (r > 0) fr += e.mass * (e.ydot[2 * n + i] * e.y[i] + e.ydot[3 * n + i] * e.y[n + i]) / r;
   }
   const double pull = -fr / (2 * std::numbers::pi * 0.07);  // kFreeDrop's sigma
-  const double flat = half_sheet_tension(10, "interface", "pairwise");
+  const double flat =
+      half_sheet_tension(10, "interface", "pairwise", "pair_share = \"" + share + "\"");
   std::printf("tolman %d: disc pull %.4f sigma, flat face %.4f sigma: ratio %.4f\n", tolman, pull,
               flat, pull / flat);
   return pull / flat;
@@ -349,6 +353,13 @@ TEST(Rhs, PairwiseTensionIsTheSameOnACurvedLatticeSurface) {
   // curvature off by the disc's own staircase, or of the wrong sign, misses it by more.
   const double R_over_d0 = 10.0;
   EXPECT_NEAR(pairwise_disc_pull_over_flat(true) / off, 1.0 - 1.28 / (R_over_d0 - 1.23), 0.02);
+}
+
+TEST(Rhs, DeficiencyShareCarriesTheSameTensionOnACurvedLatticeSurface) {
+  // pair_share = "deficiency" moves the shares into the outer row; the renormalisation must still
+  // make a stepped, curved surface carry the flat face's tension (the string's 2 pi T). Measured
+  // 1.011 (the gradient share: 0.969). Bound 4 %, as the gradient share's above.
+  EXPECT_NEAR(pairwise_disc_pull_over_flat(false, "deficiency"), 1.0, 0.04);
 }
 
 TEST(Rhs, SwitchedOffTermsDoNotRun) {

@@ -123,6 +123,16 @@ TEST(Scene, ImpossibleValues) {
             "t.toml:20: physics.tolman_correction: not used by physics.surface_form = \"stress\"");
   EXPECT_EQ(error_of(kBase + "[physics]\nsurface_form = \"pairwise\"\ntolman_correction = 1\n"),
             "t.toml:21: physics.tolman_correction: expected true or false, got 1");
+  // And the share's measure: refused with another form, checked, and the deficiency refused
+  // without the bulk core that keeps its second row from pairing up.
+  EXPECT_EQ(error_of(kBase + "[physics]\nsurface_form = \"csf\"\npair_share = \"deficiency\"\n"),
+            "t.toml:21: physics.pair_share: not used by physics.surface_form = \"csf\"");
+  EXPECT_EQ(error_of(kBase + "[physics]\nsurface_form = \"pairwise\"\npair_share = \"colour\"\n"),
+            "t.toml:21: physics.pair_share: 'colour' is not one of: gradient, deficiency");
+  EXPECT_EQ(error_of(kBase + "[physics]\nsurface_form = \"pairwise\"\nbulk_core = 0\n"
+                             "pair_share = \"deficiency\"\n"),
+            "t.toml:21: physics.bulk_core: physics.pair_share = \"deficiency\" needs the bulk "
+            "core (> 0): it keeps the band's second row from pairing up (docs/model.md)");
   EXPECT_EQ(error_of(kBase + "[physics]\nnormal_threshold = 0.0\n"),
             "t.toml:20: physics.normal_threshold: must be a positive number, got 0");
 }

@@ -373,11 +373,12 @@ TEST(Validation, PairwiseSquareDropRelaxesToTheLaplacePressure) {
 // the pairwise form, in units of 2 sigma: the only force on the half-sheet is the pull of the other
 // half across the symmetry plane, the sheet's tension, 2 sigma if each face carries sigma. Its
 // x-momentum, fitted over 0.4 ms (the pressure in the bands answers within 10 us).
-static double pairwise_sheet_tension(const std::string& calibration) {
+static double pairwise_sheet_tension(const std::string& calibration,
+                                     const std::string& share = "gradient") {
   const auto c =
       run_case("taylor_culick",
                {"physics.surface_form=pairwise", "physics.pair_calibration=" + calibration,
-                "output.end_time=4e-4", "output.interval=5e-5",
+                "physics.pair_share=" + share, "output.end_time=4e-4", "output.interval=5e-5",
                 "block=[{corner=[0.0, -1.0e-4], size=[2.0e-3, 2.0e-4], hydrostatic=false}]"});
   EXPECT_EQ(c.result.status, "finished") << c.result.message;
   const double m = c.scene.fluid.rho0 * c.scene.d0 * c.scene.d0;
@@ -389,7 +390,7 @@ static double pairwise_sheet_tension(const std::string& calibration) {
     px.push_back(p);
   }
   const double tension = -least_squares_slope(t, px) / (2 * 0.0728);
-  std::printf("%s: tension / (2 sigma) = %.4f\n", calibration.c_str(), tension);
+  std::printf("%s, %s: tension / (2 sigma) = %.4f\n", calibration.c_str(), share.c_str(), tension);
   return tension;
 }
 
@@ -405,6 +406,11 @@ TEST(Validation, PairwiseSheetPullsWithTwiceSigma) {
   // calibration is exact on a deep lattice face, and a 4-row sheet's faces overlap by a row; the
   // default's 0.94 misses it.
   EXPECT_NEAR(pairwise_sheet_tension("pressure"), 1.0, 0.05);
+  // pair_share = "deficiency" puts the shares in the outer two rows, where the band's pressures
+  // take up nearly all of the pairs' normal virial: the lattice face carries 0.984 sigma with the
+  // default calibration (pair_calibration), and this sheet 0.983. Bound 3 %: the gradient
+  // share's 0.94 misses it.
+  EXPECT_NEAR(pairwise_sheet_tension("virial", "deficiency"), 1.0, 0.03);
 }
 
 TEST(Validation, DropImpactCoarse) {
