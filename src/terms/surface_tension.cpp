@@ -702,7 +702,8 @@ class SurfaceTension final : public Term {
     return core_floor_ > 0 ? std::max(core, core_floor_ * core_profile(w_ratio)) : core;
   }
 
-  // pairwise: the force on band particle i from the other band particles.
+  // pairwise: the force on band particle i from the other band particles (and, with pair_share =
+  // "deficiency", the bulk core's from the bulk).
   Eigen::Vector2d band_force(const TermContext& c, std::size_t i) const {
     const ParticleArrays& P = c.P;
     const NeighbourList& nl = c.nl;
