@@ -61,6 +61,7 @@ std::vector<double> flat_surface_band(const Kernel& k, double normal_threshold,
     return a;
   };
   const double zeta = normal_threshold / h_over_d0;  // in units of 1/d0
+  const double inv_bulk = 1.0 / lattice_bulk_colour(k);
   std::vector<double> band;
   for (int j = 0; j >= -depth + static_cast<int>(2 * h_over_d0) + 2; --j) {
     const double ai = colour(0, j);
@@ -70,9 +71,8 @@ std::vector<double> flat_surface_band(const Kernel& k, double normal_threshold,
         const double r = std::hypot(0.0 - i, j - jj);
         ny += (colour(i, jj) - ai) * k.f(r) * (j - jj);
       }
-    const double m = measure == SurfaceMeasure::Gradient
-                         ? std::abs(ny)
-                         : colour_deficiency(ai, 1.0 / lattice_bulk_colour(k));
+    const double m =
+        measure == SurfaceMeasure::Gradient ? std::abs(ny) : colour_deficiency(ai, inv_bulk);
     band.push_back(std::abs(ny) > zeta ? m : 0.0);
   }
   return band;
@@ -395,7 +395,6 @@ class SurfaceTension final : public Term {
                    ? pair_calibration(lattice_kernel(scene), s.threshold, s.share)
                    : PairCalibration{}),
         inv_bulk_colour_(1.0 / lattice_bulk_colour(lattice_kernel(scene))),
-        core_floor_(s.share == SurfaceMeasure::Deficiency ? s.bulk_core : 0.0),
         inv_w0_(1.0 / Kernel(scene.derived.h, scene.kernel).w(scene.d0)),
         colour_(P.add_field("colour")) {
     if (!stored_) return;
@@ -535,19 +534,15 @@ class SurfaceTension final : public Term {
   // surface_delta = "interface": delta_i = C m_i / J_i (interface_delta_constant), m_i = |n_i| or
   // (physics.pair_share = "deficiency") the colour's deficiency; needs the ghosts' normals and
   // colour.
-  void interface_delta(TermContext& c) const {
+  void interface_delta(TermContext& c) {
     ParticleArrays& P = c.P;
     const NeighbourList& nl = c.nl;
     const double* nx = P.field(nx_).data();
     const double* ny = P.field(ny_).data();
     const double* nmag = P.field(nmag_).data();
-    const double* colour = P.field(colour_).data();
     double* delta = P.field(delta_).data();
-    const double C = delta_lattice_, inv_bulk = inv_bulk_colour_;
-    const bool deficiency = s_.share == SurfaceMeasure::Deficiency;
-    auto measure = [&](std::uint32_t j) {
-      return deficiency ? colour_deficiency(colour[j], inv_bulk) : nmag[j];
-    };
+    const double C = delta_lattice_;
+    const double* measure = s_.share == SurfaceMeasure::Deficiency ? deficiencies(P) : nmag;
     const Kernel line(c.mp.h, c.mp.kernel);
 #pragma omp parallel for schedule(static)
     for (std::size_t i = 0; i < P.nf; ++i) {
@@ -561,11 +556,23 @@ class SurfaceTension final : public Term {
         if (!(nx[i] * nx[j] + ny[i] * ny[j] > 0)) continue;
         const double t =
             (P.x[j] - P.x[i]) * ny[i] - (P.y[j] - P.y[i]) * nx[i];  // along the surface
-        J += P.vol[j] * measure(j) * line.w_line(t);
+        J += P.vol[j] * measure[j] * line.w_line(t);
       }
-      const double m = measure(static_cast<std::uint32_t>(i));
+      const double m = measure[i];
       delta[i] = m > 0 ? C * m / J : 0.0;  // J >= V_i m_i w_line(0) > 0
     }
+  }
+
+  // pair_share = "deficiency": every particle's colour_deficiency (the ghosts' from their
+  // refreshed colour; the walls', whose colour is 1, 0), once per evaluation.
+  const double* deficiencies(const ParticleArrays& P) {
+    const double* colour = P.field(colour_).data();
+    deficiency_.resize(P.size());
+    const double inv_bulk = inv_bulk_colour_;
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < P.size(); ++i)
+      deficiency_[i] = colour_deficiency(colour[i], inv_bulk);
+    return deficiency_.data();
   }
 
   // The surface stress (7) phi_i = sigma delta_i (I - n^_i n^_i) from the stored normals, added to
@@ -596,6 +603,17 @@ class SurfaceTension final : public Term {
   static bool bulk_pair(const ParticleArrays& P, const double* delta, std::size_t i,
                         std::uint32_t j) {
     return other_fluid(P, i, j) && delta[j] == 0.0;
+  }
+  // The pairs under the bulk core: two bulk particles, and with pair_share = "deficiency" a band
+  // particle and a bulk one too (band_core).
+  bool bulk_core_pair(const ParticleArrays& P, const double* delta, std::size_t i,
+                      std::uint32_t j) const {
+    if (delta[i] == 0.0) return core_floor() > 0 ? other_fluid(P, i, j) : bulk_pair(P, delta, i, j);
+    return core_floor() > 0 && bulk_pair(P, delta, i, j);
+  }
+  // deficiency: the bulk core's epsilon on every pair of fluid particles (band_core), else 0.
+  double core_floor() const {
+    return s_.share == SurfaceMeasure::Deficiency ? s_.bulk_core : 0.0;
   }
 
   // pairwise: each band particle's b_i = a_i^(2/3), a_i = V_i delta_i / d0; needs the ghosts'
@@ -691,7 +709,7 @@ class SurfaceTension final : public Term {
     }
   }
 
-  // pairwise: the surface core of a band pair, at least the bulk core's where core_floor_ is set.
+  // pairwise: the surface core of a band pair, at least the bulk core's where core_floor() is set.
   // pair_share = "deficiency" gives the band's second row a share near 0, and so next to no core
   // of its own; with the band's pairs to the bulk also left without one, the square drop at L/40
   // broke at 24 ms and the disc at R/d0 = 23 at 55 ms, from pairs in the second and third rows
@@ -699,7 +717,8 @@ class SurfaceTension final : public Term {
   // pair forms (nearest neighbour 0.84 d0 at 60 ms). docs/validation.md section 10.
   double band_core(double bb, double w_ratio, double d0h) const {
     const double core = pair_core(bb, w_ratio, d0h);
-    return core_floor_ > 0 ? std::max(core, core_floor_ * core_profile(w_ratio)) : core;
+    const double floor = core_floor();
+    return floor > 0 ? std::max(core, floor * core_profile(w_ratio)) : core;
   }
 
   // pairwise: the force on band particle i from the other band particles (and, with pair_share =
@@ -716,8 +735,9 @@ class SurfaceTension final : public Term {
     for (std::uint32_t q = nl.first[i]; q < nl.last[i]; ++q) {
       const std::uint32_t j = nl.j[q];
       if (!band_pair(P, delta, i, j)) {
-        if (core_floor_ > 0 && other_fluid(P, i, j))  // deficiency: the bulk core, band to bulk
-          add_core_push(P, i, j, core_floor_ * sigma, nl.w[q] * inv_w0_, fx, fy);
+        const double ratio = nl.w[q] * inv_w0_;
+        if (ratio > 1.0 && bulk_core_pair(P, delta, i, j))  // deficiency: band to bulk
+          add_core_push(P, i, j, s_.bulk_core * sigma, ratio, fx, fy);
         continue;
       }
       const double dx = P.x[j] - P.x[i], dy = P.y[j] - P.y[i];
@@ -740,9 +760,7 @@ class SurfaceTension final : public Term {
     double fx = 0, fy = 0;
     for (std::uint32_t q = nl.first[i]; q < nl.last[i]; ++q) {
       const double ratio = nl.w[q] * inv_w0_;
-      if (!(ratio > 1.0) ||
-          !(core_floor_ > 0 ? other_fluid(P, i, nl.j[q]) : bulk_pair(P, delta, i, nl.j[q])))
-        continue;
+      if (!(ratio > 1.0) || !bulk_core_pair(P, delta, i, nl.j[q])) continue;
       add_core_push(P, i, nl.j[q], bulk, ratio, fx, fy);
     }
     return {fx, fy};
@@ -816,11 +834,11 @@ class SurfaceTension final : public Term {
   double scale_;          // multiplies |n|: 1, or 1 / (band integral) with surface_delta = "flat"
   double delta_lattice_;  // interface: C of interface_delta_constant
   PairCalibration pairs_{};
-  double inv_bulk_colour_;      // 1 / the lattice bulk's colour, for the deficiency
-  double core_floor_ = 0;       // deficiency: the bulk core's epsilon on every pair (band_core)
-  double inv_w0_;               // pairwise: 1 / W(d0), where the core starts
-  std::vector<double> pair_w_;  // pairwise: each pair's attraction over r, by list entry, from
-                                // fields to rates of one evaluation
+  double inv_bulk_colour_;           // 1 / the lattice bulk's colour, for the deficiency
+  std::vector<double> deficiency_;   // deficiency: each particle's, by index (deficiencies)
+  double inv_w0_;                    // pairwise: 1 / W(d0), where the core starts
+  std::vector<double> pair_w_;       // pairwise: each pair's attraction over r, by list entry, from
+                                     // fields to rates of one evaluation
   std::vector<std::uint8_t> close_;  // bulk core: fluid particle i has a pair closer than d0
   ParticleArrays::FieldId colour_, nx_ = 0, ny_ = 0, nmag_ = 0, delta_ = 0, kappa_ = 0,
                                    kappa_prev_ = 0, share_ = 0, lambda_ = 0;
