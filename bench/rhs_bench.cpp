@@ -247,6 +247,13 @@ void register_all() {
                    {"physics.surface_form=pairwise"},
                    false,
                    2.5e-4});
+  // ... and with the deficiency share (one more pass over the particles, the bulk core on the
+  // band's pairs with the bulk).
+  cases.push_back({"paper_case2_all_terms_pairwise_deficiency",
+                   "paper_case2",
+                   {"physics.surface_form=pairwise", "physics.pair_share=deficiency"},
+                   false,
+                   2.5e-4});
   for (const auto& c : cases) {
     for (int threads : {1, 2}) {
       const std::string suffix = "/threads:" + std::to_string(threads);

@@ -174,6 +174,28 @@ TEST(Scene, SuspiciousValuesWarnOnce) {
   EXPECT_EQ(t.warnings[0], "film has only 3 particle rows (fewer than 4)");
 }
 
+TEST(Scene, DeficiencyShareWarnsOfSlowSound) {
+  // rho0 c^2 d0 / sigma, kBase's d0 = 1 mm with water's sigma: 34 000 at c = 50 m/s; 13.7 at
+  // c = 1 m/s, under the 24 below the least at which the square drop held (docs/validation.md
+  // section 10).
+  const std::string pairwise =
+      replace(kBase, "c = 50.0", "c = 50.0\nsigma = 0.0728") +
+      "[physics]\nsurface_form = \"pairwise\"\npair_share = \"deficiency\"\n";
+  EXPECT_TRUE(load_scene_text(pairwise, "t.toml").warnings.empty());
+  const std::string slow = replace(pairwise, "c = 50.0", "c = 1.0");
+  const Scene s = load_scene_text(slow, "t.toml");
+  ASSERT_FALSE(s.warnings.empty());
+  EXPECT_EQ(s.warnings.back().rfind("physics.pair_share (t.toml:22): \"deficiency\" with rho0 c^2 "
+                                    "d0 / sigma = 13.7, under 24",
+                                    0),
+            0u)
+      << s.warnings.back();
+  // The gradient share spreads the tension over three rows: no such warning (the one left is c
+  // against the drop's speed).
+  const Scene g = load_scene_text(replace(slow, "\"deficiency\"", "\"gradient\""), "t.toml");
+  EXPECT_EQ(g.warnings.size(), s.warnings.size() - 1);
+}
+
 TEST(Scene, OverridesFromTheCommandLine) {
   const Scene s = load_scene_text(
       kBase, "t.toml",

@@ -114,6 +114,9 @@ struct TermType {
   std::vector<std::string> keys;
   // Makes it for a run, adding the arrays it owns to P.
   std::unique_ptr<Term> (*make)(const TermSettings& settings, const Scene& s, ParticleArrays& P);
+  // After the whole scene is read, if the term is on: legal but suspicious values, each a line
+  // naming its key (none if null).
+  std::vector<std::string> (*warnings)(const Scene& s, const TermSettings& settings) = nullptr;
 };
 
 // The registered terms, in the order of src/terms/registry.def (the order f applies them).

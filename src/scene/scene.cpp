@@ -435,6 +435,8 @@ void check_unused_physics_keys(Scene& s, TableReader& t) {
     const auto [key, because] = c.type->off(s, *c.settings);
     c.on = key.empty();
     for (const std::string& k : c.type->keys) unused(t, k, c.on, t, key, because);
+    if (c.on && c.type->warnings)
+      for (std::string& w : c.type->warnings(s, *c.settings)) s.warnings.push_back(std::move(w));
   }
   unused(t, "mls_every", p.mls, t, "mls", "physics.mls = false");
   unused(t, "mls_interval", p.mls, t, "mls", "physics.mls = false");

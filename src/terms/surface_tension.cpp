@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <numbers>
 #include <vector>
 
@@ -887,6 +888,28 @@ std::pair<std::string, std::string> off(const Scene& scene, const TermSettings& 
   return {};
 }
 
+// pair_share = "deficiency" puts the tension into the outer row, whose own stress, sigma / d0, its
+// compression carries: the square drop at L/40 and L/80 broke at its start (a density 10 % off
+// next to a corner, 0.1-0.4 ms) at rho0 c^2 d0 / sigma = 17 and 8.6, and held at 24.7 and 34
+// (docs/validation.md section 10); the gradient share, over three rows, held at 17. The warning
+// is below the least that held, rounded down.
+constexpr double kDeficiencyStiffness = 24.0;
+std::vector<std::string> warnings(const Scene& scene, const TermSettings& t) {
+  const auto& s = static_cast<const Settings&>(t);
+  if (s.form != Form::Pairwise || s.share != SurfaceMeasure::Deficiency) return {};
+  const FluidProps& f = scene.fluid;
+  const double stiffness = f.rho0 * f.c * f.c * scene.d0 / f.sigma;  // sigma > 0: the term is on
+  if (stiffness >= kDeficiencyStiffness) return {};
+  const Place p = scene.place_of("physics.pair_share");
+  char what[320];
+  std::snprintf(what, sizeof what,
+                "physics.pair_share (%s:%d): \"deficiency\" with rho0 c^2 d0 / sigma = %.3g, "
+                "under %.0f: its outer row compresses by ~sigma / (rho0 c^2 d0), and the square "
+                "drop broke at its start at 17 (docs/validation.md section 10): raise fluid.c",
+                p.file.c_str(), p.line, stiffness, kDeficiencyStiffness);
+  return {what};
+}
+
 std::unique_ptr<Term> make(const TermSettings& t, const Scene& scene, ParticleArrays& P) {
   return std::make_unique<SurfaceTension>(static_cast<const Settings&>(t), scene, P);
 }
@@ -900,6 +923,7 @@ extern const TermType kSurfaceTensionTerm{
     off,
     {"surface_form", "surface_delta", "normal_threshold", "curvature_smoothing", "bulk_core",
      "pair_calibration", "tolman_correction", "pair_share"},
-    make};
+    make,
+    warnings};
 
 }  // namespace crownsph
