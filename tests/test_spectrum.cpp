@@ -87,17 +87,22 @@ TEST(Spectrum, LargestStableStepOfKnownCases) {
   EXPECT_GT(dt, largest_stable_step(pc, {{0.0, 1000.0}}));
 }
 
-TEST(Spectrum, PairwiseTensionsStiffestModeIsWithinItsStepBound) {
-  // cases/laplace_disc.toml at d0 = 200 um (80 particles), relaxed for 5 ms (the lattice's
-  // staircase puts particles on the normal threshold, where f jumps), then sigma 1e4 times
-  // water's, so that capillarity, not sound, sets the spectrum's radius (sigma / h = 2.4 MPa
-  // against rho c^2 = 0.4 MPa): the pair tension's stiffest mode, |lambda| = 3.08 sqrt(sigma /
-  // (rho h^3)) here, 3.85 at d0 = 100 um (docs/integrators.md, "The capillary bound"). The form's
-  // bound, kPairStep = 0.5 times MODEL.md's k sqrt(rho h^3 / (2 pi sigma)) at k = 0.25, must keep
-  // pc's growth over 10 ms under 1e4 on these eigenvalues (crownsph spectrum --horizon's test).
-  const auto c = run_case("laplace_disc", {"resolution.d0=2e-4", "output.end_time=0.005"});
+// The pair tension's stiffest mode and its step bound, kPairStep (or kPairStepDeficiency) times
+// MODEL.md's k sqrt(rho h^3 / (2 pi sigma)) at k = 0.25: cases/laplace_disc.toml at d0 = 200 um
+// (80 particles), relaxed for 5 ms (the lattice's staircase puts particles on the normal
+// threshold, where f jumps), then sigma 1e4 times water's, so that capillarity, not sound, sets
+// the spectrum's radius (sigma / h = 2.4 MPa against rho c^2 = 0.4 MPa). The bound must keep pc's
+// growth over 10 ms under 1e4 on these eigenvalues (crownsph spectrum --horizon's test).
+static void expect_stiffest_mode_within_bound(const std::string& share, double measured,
+                                              double step_factor) {
+  const std::vector<std::string> sets{"resolution.d0=2e-4", "physics.pair_share=" + share};
+  auto relax = sets;
+  relax.push_back("output.end_time=0.005");
+  const auto c = run_case("laplace_disc", relax);
   ASSERT_EQ(c.result.status, "finished") << c.result.message;
-  const Scene s = load_scene(case_path("laplace_disc"), {"resolution.d0=2e-4", "fluid.sigma=728"});
+  auto stiff = sets;
+  stiff.push_back("fluid.sigma=728");
+  const Scene s = load_scene(case_path("laplace_disc"), stiff);
   const Layout L = make_layout(s);
   RightHandSide rhs(s, L);
   std::vector<double> y(rhs.state_size());
@@ -108,14 +113,29 @@ TEST(Spectrum, PairwiseTensionsStiffestModeIsWithinItsStepBound) {
   ASSERT_TRUE(sp.converged);
   const double h = s.derived.h, rho = s.fluid.rho0, sigma = s.fluid.sigma;
   const double radius = std::abs(sp.eigenvalues.front()) / std::sqrt(sigma / (rho * h * h * h));
-  // Capillary, not acoustic (c/h is 0.13 of this radius); within 30 % of 3.07 (measured).
-  std::printf("|lambda|max = %.3f sqrt(sigma / (rho h^3))\n", radius);
-  EXPECT_NEAR(radius, 3.07, 0.9);
-  const double bound = 0.5 * 0.25 * std::sqrt(rho * h * h * h / (2 * std::numbers::pi * sigma));
+  // Capillary, not acoustic (c/h is a tenth of this radius); within 30 % of the measured.
+  std::printf("%s: |lambda|max = %.3f sqrt(sigma / (rho h^3))\n", share.c_str(), radius);
+  EXPECT_NEAR(radius, measured, 0.3 * measured);
+  const double bound =
+      step_factor * 0.25 * std::sqrt(rho * h * h * h / (2 * std::numbers::pi * sigma));
+  std::vector<double> ydot(y.size());
+  f(y.data(), ydot.data());  // stable_dt is the bound at the last evaluation's state
+  // The capillary bound binds here (the acoustic one is 20 times as large): crownsph's own
+  // bound at this state must be the form's.
+  EXPECT_NEAR(pb.stable_dt() / bound, 1.0, 1e-9);
   const double stable =
       largest_stable_step(stability_polynomial(pc_table()), sp.eigenvalues, 0.01, 1e4);
   std::printf("pc stable to %.3g s; the pairwise bound %.3g s\n", stable, bound);
   EXPECT_GT(stable, bound);
+}
+
+TEST(Spectrum, PairwiseTensionsStiffestModeIsWithinItsStepBound) {
+  // The gradient share: 3.07 sqrt(sigma / (rho h^3)) here, 3.85 at d0 = 100 um
+  // (docs/integrators.md, "The capillary bound"); kPairStep = 0.5.
+  expect_stiffest_mode_within_bound("gradient", 3.07, 0.5);
+  // The deficiency share, its tension in the outer row: 4.20 here, 4.95 at d0 = 100 um;
+  // kPairStepDeficiency = 0.39, the same |lambda| dt.
+  expect_stiffest_mode_within_bound("deficiency", 4.20, 0.39);
 }
 
 TEST(Spectrum, GrowingModesOfAKnownLinearSystem) {

@@ -355,6 +355,10 @@ PairCalibration pair_calibration(const Kernel& kernel, double normal_threshold,
 // sqrt(rho c^2 h / (2 pi sigma)), 3.4 on laplace_disc, 24 on paper_case2 (docs/integrators.md,
 // "The capillary bound").
 constexpr double kPairStep = 0.5;
+// pair_share = "deficiency", whose tension sits in the outer row: its stiffest mode is 4.95
+// sqrt(sigma / (rho h^3)) on the same disc (4.20 at d0 = 200 um, against 3.07), 1.285 times the
+// gradient share's, so its bound is smaller by as much: |lambda| dt = 0.19 again.
+constexpr double kPairStepDeficiency = 0.39;
 
 // The pairwise form's default normal_threshold (zeta h), as the csf square drop's (read below).
 constexpr double kPairThreshold = 0.03;
@@ -464,7 +468,10 @@ class SurfaceTension final : public Term {
   // MODEL.md's capillary bound dt <= k sqrt(rho0 h^3 / (2 pi sigma)), k = capillary_coeff; the
   // pairwise form's times kPairStep (docs/integrators.md, "The capillary bound").
   double step_bound(const ModelParams& mp, const IntegratorSpec& ig) const override {
-    const double h = mp.h, k = s_.form == Form::Pairwise ? kPairStep : 1.0;
+    const double h = mp.h;
+    const double k = s_.form != Form::Pairwise                ? 1.0
+                     : s_.share == SurfaceMeasure::Deficiency ? kPairStepDeficiency
+                                                              : kPairStep;
     return k * ig.capillary_coeff *
            std::sqrt(mp.rho0 * h * h * h / (2.0 * std::numbers::pi * mp.sigma));
   }
