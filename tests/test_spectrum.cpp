@@ -120,7 +120,7 @@ static void expect_stiffest_mode_within_bound(const std::string& share, double m
       step_factor * 0.25 * std::sqrt(rho * h * h * h / (2 * std::numbers::pi * sigma));
   std::vector<double> ydot(y.size());
   f(y.data(), ydot.data());  // stable_dt is the bound at the last evaluation's state
-  // The capillary bound binds here (the acoustic one is 20 times as large): crownsph's own
+  // The capillary bound binds here (the acoustic one is 15-19 times as large): crownsph's own
   // bound at this state must be the form's.
   EXPECT_NEAR(pb.stable_dt() / bound, 1.0, 1e-9);
   const double stable =
