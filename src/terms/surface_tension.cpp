@@ -908,13 +908,12 @@ std::vector<std::string> warnings(const Scene& scene, const TermSettings& t) {
   const double stiffness = f.rho0 * f.c * f.c * scene.d0 / f.sigma;  // sigma > 0: the term is on
   if (stiffness >= kDeficiencyStiffness) return {};
   const Place p = scene.place_of("physics.pair_share");
-  char what[320];
-  std::snprintf(what, sizeof what,
-                "physics.pair_share (%s:%d): \"deficiency\" with rho0 c^2 d0 / sigma = %.3g, "
-                "under %.0f: its outer row compresses by ~sigma / (rho0 c^2 d0), and the square "
-                "drop broke at its start at 17 (docs/validation.md section 10): raise fluid.c",
-                p.file.c_str(), p.line, stiffness, kDeficiencyStiffness);
-  return {what};
+  char numbers[64];  // the file's name goes outside the fixed buffer, whatever its length
+  std::snprintf(numbers, sizeof numbers, "%.3g, under %.0f", stiffness, kDeficiencyStiffness);
+  return {"physics.pair_share (" + p.file + ":" + std::to_string(p.line) +
+          "): \"deficiency\" with rho0 c^2 d0 / sigma = " + numbers +
+          ": its outer row compresses by ~sigma / (rho0 c^2 d0), and the square drop broke at its "
+          "start at 17 (docs/validation.md section 10): raise fluid.c"};
 }
 
 std::unique_ptr<Term> make(const TermSettings& t, const Scene& scene, ParticleArrays& P) {
