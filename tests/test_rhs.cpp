@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -12,6 +13,7 @@
 #include "crownsph/layout.hpp"
 #include "crownsph/rhs.hpp"
 #include "crownsph/scene.hpp"
+#include "crownsph/terms/pair_tension.hpp"
 #include "crownsph/walls.hpp"
 
 using namespace crownsph;
@@ -334,6 +336,29 @@ static double pairwise_disc_pull_over_flat(bool tolman, const std::string& share
   std::printf("tolman %d: disc pull %.4f sigma, flat face %.4f sigma: ratio %.4f\n", tolman, pull,
               flat, pull / flat);
   return pull / flat;
+}
+
+TEST(Rhs, PairLambdaStaysWithinItsClipWhereTauCrossesZero) {
+  // lambda_i = a_i / tau_i within [lo, hi]. The values are those of the particle whose pairs
+  // kicked nine particles by up to 42 m/s in one step of paper_case1_st with pair_share =
+  // "deficiency" at 6.62 ms: lo, hi = 0.5, 1.5 lambda_flat, a_i < 0 (its core's virial), and
+  // tau_i falling from 1.3e-5 through 0 to -4.5e-6 over three evaluations; at -1.76e-8 the form
+  // as first shipped gave a / tau = 9.7e5.
+  const double flat = 0.54497, lo = 0.5 * flat, hi = 1.5 * flat;
+  EXPECT_EQ(pair_lambda_clipped(-1.7069e-2, -1.7634e-8, lo, hi), lo);
+  for (const double a : {-1.7e-2, -1e-9, 0.0, 1e-9, 1.7e-2, 0.4}) {
+    for (double tau = -1e-3; tau <= 1e-3; tau += 1.37e-6) {
+      const double l = pair_lambda_clipped(a, tau, lo, hi);
+      ASSERT_GE(l, lo) << "a " << a << " tau " << tau;
+      ASSERT_LE(l, hi) << "a " << a << " tau " << tau;
+      if (tau > 0) {
+        ASSERT_DOUBLE_EQ(l, std::clamp(a / tau, lo, hi)) << "a " << a << " tau " << tau;
+      }
+    }
+    // Continuous where tau crosses 0: the limit from above, a / tau -> -inf or +inf.
+    EXPECT_EQ(pair_lambda_clipped(a, 1e-300, lo, hi), pair_lambda_clipped(a, -1e-300, lo, hi));
+    EXPECT_EQ(pair_lambda_clipped(a, 0.0, lo, hi), a > 0 ? hi : lo);
+  }
 }
 
 TEST(Rhs, PairwiseTensionIsTheSameOnACurvedLatticeSurface) {

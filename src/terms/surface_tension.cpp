@@ -15,6 +15,7 @@
 
 #include "crownsph/ghosts.hpp"
 #include "crownsph/term.hpp"
+#include "crownsph/terms/pair_tension.hpp"
 
 namespace crownsph {
 
@@ -688,7 +689,7 @@ class SurfaceTension final : public Term {
         kappa += band_core(b[i] * b[j], nl.w[q] * inv_w0, d0h) * v;
       }
       const double a = P.vol[i] * delta[i] * inv_d0 + kappa * inv_k;
-      lam[i] = tau * hi > a ? std::max(lo, a / tau) : hi;
+      lam[i] = pair_lambda_clipped(a, tau, lo, hi);
       // The Tolman correction (pair_calibration), from i's curvature: its pairs' mean, weighed
       // as they pull (a single pair's, at the steps of a lattice disc, kicked it apart). Outside
       // tau, which would give it back.
