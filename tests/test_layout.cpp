@@ -151,3 +151,38 @@ TEST(Layout, IsolatedParticlesHaveNoFluidNeighbourWithinTwoH) {
   EXPECT_EQ(count_isolated(mirrored, x.data(), y.data(), n, 2 * L.h), 0u);
   EXPECT_EQ(count_isolated(L, x.data(), y.data(), n, 2 * L.h), 1u);
 }
+
+// A density beyond the limit near a wall names the wall (a splash droplet striking a side wall
+// is compressed by about V/c, which can pass the limit with no instability); in the bulk not.
+TEST(Layout, BlowUpNearAWallNamesTheWall) {
+  const Scene s = load_scene_text(kTank, "tank.toml");
+  const Layout L = make_layout(s);
+  const std::size_t n = L.fluid.size();
+  std::vector<double> y(5 * n, 0.0);
+  std::copy(L.fluid.x.begin(), L.fluid.x.end(), y.begin());
+  std::copy(L.fluid.y.begin(), L.fluid.y.end(), y.begin() + n);
+  std::fill(y.begin() + 4 * n, y.end(), s.fluid.rho0);
+  EXPECT_FALSE(find_blow_up(L, y.data(), s.fluid.rho0, 0.1).has_value());
+  // The rightmost particle at the block's mid-height: one spacing in from the right wall line,
+  // and far from the bottom one.
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    if (std::abs(y[n + i] - 0.025) < 0.5 * L.d0 &&
+        (std::abs(y[n + k] - 0.025) >= 0.5 * L.d0 || y[i] > y[k]))
+      k = i;
+  y[4 * n + k] = 1.2 * s.fluid.rho0;
+  const auto at_wall = find_blow_up(L, y.data(), s.fluid.rho0, 0.1);
+  ASSERT_TRUE(at_wall.has_value());
+  EXPECT_NE(at_wall->find("density deviation"), std::string::npos) << *at_wall;
+  EXPECT_NE(at_wall->find("from the right wall line"), std::string::npos) << *at_wall;
+  y[4 * n + k] = s.fluid.rho0;
+  // A particle in the block's middle, more than 2h from every wall line.
+  std::size_t mid = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    if (std::hypot(y[i] - 0.05, y[n + i] - 0.025) < std::hypot(y[mid] - 0.05, y[n + mid] - 0.025))
+      mid = i;
+  y[4 * n + mid] = 0.8 * s.fluid.rho0;
+  const auto inside = find_blow_up(L, y.data(), s.fluid.rho0, 0.1);
+  ASSERT_TRUE(inside.has_value());
+  EXPECT_EQ(inside->find("wall"), std::string::npos) << *inside;
+}

@@ -1,7 +1,11 @@
 #include "crownsph/diagnostics.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <iomanip>
+#include <iterator>
 #include <sstream>
+#include <utility>
 
 #include "crownsph/neighbours.hpp"
 
@@ -49,6 +53,27 @@ std::size_t count_isolated(const Layout& L, const double* x, const double* y, st
   return alone;
 }
 
+namespace {
+// Where the particle that passes the density limit is within 2h of a wall line, say so: liquid
+// that strikes a wall at speed V is compressed by about V/c (the water hammer, more at the
+// contact's edge), so a fast splash droplet reaching a side wall can pass the limit without any
+// instability (case 2 at D/80: a droplet at 7.2 m/s, c = 102 m/s, reached 0.106).
+std::string near_wall(const Layout& L, double x, double y) {
+  const auto& w = L.lines;
+  const std::pair<double, const char*> sides[] = {
+      {x - w.left, "left"}, {w.right - x, "right"}, {y - w.bottom, "bottom"}, {w.top - y, "top"}};
+  const auto& [gap, side] =
+      *std::min_element(std::begin(sides), std::end(sides),
+                        [](const auto& a, const auto& b) { return a.first < b.first; });
+  if (!(gap < 2.0 * L.h)) return {};
+  std::ostringstream s;
+  s << "; it is " << std::setprecision(3) << gap / L.d0 << " d0 from the " << side
+    << " wall line, and liquid striking a wall at speed V is compressed by about V/c: if a "
+       "droplet or jet hit the wall there, widen the domain or raise the limit";
+  return s.str();
+}
+}  // namespace
+
 std::optional<std::string> find_blow_up(const Layout& L, const double* y, double rho0,
                                         double max_dev, const std::vector<std::size_t>* ids) {
   const std::size_t n = L.fluid.size();
@@ -70,7 +95,7 @@ std::optional<std::string> find_blow_up(const Layout& L, const double* y, double
     if (d > max_dev) {
       std::ostringstream s;
       s << where(i) << ": density deviation |rho/rho0 - 1| = " << d
-        << " exceeds limits.max_density_deviation = " << max_dev;
+        << " exceeds limits.max_density_deviation = " << max_dev << near_wall(L, y[i], y[n + i]);
       return s.str();
     }
   }
