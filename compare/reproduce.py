@@ -72,8 +72,12 @@ def surface_variants(n):
     """Case 2 at d0 = D/n with MODEL.md's stress form (7) (the production model, the same run as
     model_variants' first) and with the pair tension (issue 18, cases/paper_case2_coarse_st.toml)."""
     seven = model_variants(n)["MLS every 20 steps"]
+    # At D/80 a splash droplet of the pairwise run strikes the right wall at 7.2 m/s (6.05 ms):
+    # liquid that hits a wall at V is compressed by about V/c, here 0.07 and 0.106 at the
+    # contact's edge, past the default stop at 0.1, though nothing is unstable (docs/reproduction.md).
+    wall_splash = [*seven[1], "limits.max_density_deviation=0.2"]
     return {"stress (7)": seven,
-            "pairwise": ("paper_case2_coarse_st", seven[1],
+            "pairwise": ("paper_case2_coarse_st", wall_splash,
                          os.path.join(common.ROOT, "runs", "paper", "variants", f"D{n}_pairwise"))}
 
 
