@@ -24,13 +24,14 @@ def frame_events(fr, d0, k):
     speed = np.hypot(u, v)
     radius = math.sqrt(x.size * d0 * d0 / math.pi)  # area-equivalent: each particle holds d0^2
     xc, yc = x.mean(), y.mean()
-    fastest = np.argsort(speed)[::-1][:k]
+    order = np.argsort(speed)
+    fastest, rest = order[::-1][:k], order[:speed.size - k]
     angles = np.arctan2(y[fastest] - yc, x[fastest] - xc)
     mean = math.atan2(np.sin(angles).sum(), np.cos(angles).sum())  # circular mean
     off = np.angle(np.exp(1j * (angles - mean)))  # each one's offset from it, in (-pi, pi]
     return {"t [s]": float(fr["time"]),
             "rms speed [m/s]": float(np.sqrt(np.mean(speed ** 2))),
-            f"rms speed without the {k} fastest [m/s]": float(np.sqrt(np.sum(np.sort(speed)[:-k] ** 2) / speed.size)),
+            f"rms speed without the {k} fastest [m/s]": float(np.sqrt(np.sum(speed[rest] ** 2) / speed.size)),
             "fastest speeds [m/s]": [float(s) for s in speed[fastest]],
             "fastest depths [d0]": [float((radius - math.hypot(x[i] - xc, y[i] - yc)) / d0) for i in fastest],
             "fastest angles [deg]": [float(math.degrees(a)) for a in angles],

@@ -1,11 +1,8 @@
 #include "crownsph/diagnostics.hpp"
 
-#include <algorithm>
 #include <cmath>
 #include <iomanip>
-#include <iterator>
 #include <sstream>
-#include <utility>
 
 #include "crownsph/neighbours.hpp"
 
@@ -59,12 +56,7 @@ namespace {
 // contact's edge), so a fast splash droplet reaching a side wall can pass the limit without any
 // instability (case 2 at D/80: a droplet at 7.2 m/s, c = 102 m/s, reached 0.106).
 std::string near_wall(const Layout& L, double x, double y) {
-  const auto& w = L.lines;
-  const std::pair<double, const char*> sides[] = {
-      {x - w.left, "left"}, {w.right - x, "right"}, {y - w.bottom, "bottom"}, {w.top - y, "top"}};
-  const auto& [gap, side] =
-      *std::min_element(std::begin(sides), std::end(sides),
-                        [](const auto& a, const auto& b) { return a.first < b.first; });
+  const auto [gap, side] = nearest_wall_line(L, x, y);
   if (!(gap < 2.0 * L.h)) return {};
   std::ostringstream s;
   s << "; it is " << std::setprecision(3) << gap / L.d0 << " d0 from the " << side

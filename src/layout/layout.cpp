@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <limits>
 #include <map>
 #include <numbers>
@@ -254,11 +255,18 @@ std::size_t count_past_walls(const Layout& L, const double* x, const double* y, 
   return c;
 }
 
-double wall_clearance(const Layout& L, const double* x, const double* y, std::size_t n) {
+WallGap nearest_wall_line(const Layout& L, double x, double y) {
   const auto& w = L.lines;
+  const WallGap sides[] = {
+      {x - w.left, "left"}, {w.right - x, "right"}, {y - w.bottom, "bottom"}, {w.top - y, "top"}};
+  return *std::min_element(
+      std::begin(sides), std::end(sides),
+      [](const WallGap& a, const WallGap& b) { return a.distance < b.distance; });
+}
+
+double wall_clearance(const Layout& L, const double* x, const double* y, std::size_t n) {
   double c = std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i < n; ++i)
-    c = std::min({c, x[i] - w.left, w.right - x[i], y[i] - w.bottom, w.top - y[i]});
+  for (std::size_t i = 0; i < n; ++i) c = std::min(c, nearest_wall_line(L, x[i], y[i]).distance);
   return c;
 }
 
