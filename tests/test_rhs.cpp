@@ -315,6 +315,55 @@ TEST(Rhs, PairwiseBulkCorePartsAPressedPairAsItsFormulaSays) {
   }
 }
 
+TEST(Rhs, PairwiseBandBulkCorePushesWithinItsRangeOnly) {
+  // The free drop's lattice along +x: its rows 1-3 from the edge are band (the gradient share
+  // spreads |n| over three rows), row 4 is bulk. Row 4's particle moved 0.2 d0 outwards is 0.8 d0
+  // from row 3's. physics.band_bulk_core = 0.9 changes f by one push, epsilon sigma ((W(0.8
+  // d0)/W(0.9 d0))^4 - 1) along that pair, equal and opposite, and nothing elsewhere (the gradient
+  // share's default, 0, has no band-bulk core); at 0.75 < 0.8 it changes nothing.
+  auto evaluate = [](const std::string& range, std::size_t& i, std::size_t& j) {
+    const Scene s =
+        load_scene_text(kFreeDrop, "drop.toml",
+                        {"physics.surface_form=pairwise", "physics.band_bulk_core=" + range});
+    const Layout L = make_layout(s);
+    RightHandSide f(s, L);
+    const std::size_t n = L.fluid.size();
+    std::vector<double> y(5 * n), yd(5 * n);
+    pack_initial_state(L.fluid, y.data());
+    std::size_t edge = 0;  // the outermost particle on the +x axis
+    for (std::size_t k = 0; k < n; ++k)
+      if (std::abs(y[n + k]) < 0.6 * L.d0 && y[k] > y[edge]) edge = k;
+    i = j = n;
+    for (std::size_t k = 0; k < n; ++k) {
+      const double dx = y[edge] - y[k], dy = y[n + k] - y[n + edge];
+      if (std::abs(dy) > 1e-3 * L.d0) continue;
+      if (std::abs(dx - 2 * L.d0) < 1e-3 * L.d0) j = k;  // row 3 (band)
+      if (std::abs(dx - 3 * L.d0) < 1e-3 * L.d0) i = k;  // row 4 (bulk)
+    }
+    EXPECT_LT(i, n);
+    EXPECT_LT(j, n);
+    y[i] += 0.2 * L.d0;
+    f.evaluate(0, y.data(), yd.data());
+    return yd;
+  };
+  std::size_t i = 0, j = 0;
+  const std::vector<double> off = evaluate("0", i, j), on = evaluate("0.9", i, j),
+                            short_range = evaluate("0.75", i, j);
+  const Scene s = load_scene_text(kFreeDrop, "drop.toml");
+  const std::size_t n = off.size() / 5;
+  const Kernel k(s.derived.h, KernelKind::cubic_spline);
+  const double ratio = k.w(0.8 * s.d0) / k.w(0.9 * s.d0), m = make_layout(s).fluid.mass;
+  const double push = 0.25 * s.fluid.sigma * (std::pow(ratio, 4) - 1);  // bulk_core's default
+  std::printf("push %.4e N/m, (W(0.8 d0)/W(0.9 d0))^4 - 1 = %.3f\n", push, std::pow(ratio, 4) - 1);
+  for (std::size_t q = 0; q < n; ++q) {
+    const double expect_x = q == i ? -push / m : q == j ? push / m : 0.0;  // j lies outwards
+    EXPECT_NEAR(on[2 * n + q] - off[2 * n + q], expect_x, 1e-9 * push / m) << q;
+    EXPECT_NEAR(on[3 * n + q] - off[3 * n + q], 0.0, 1e-9 * push / m) << q;
+    EXPECT_EQ(short_range[2 * n + q], off[2 * n + q]) << q;
+    EXPECT_EQ(short_range[3 * n + q], off[3 * n + q]) << q;
+  }
+}
+
 // The pull of the pairwise form on the lattice disc of the free drop (R = 10 d0, a staircase) at
 // the first evaluation, before the pressure answers, over 2 pi times the tension a flat 10-row
 // sheet carries per face then.

@@ -133,6 +133,16 @@ TEST(Scene, ImpossibleValues) {
                              "pair_share = \"deficiency\"\n"),
             "t.toml:21: physics.bulk_core: physics.pair_share = \"deficiency\" needs the bulk "
             "core (> 0): it keeps the band's second row from pairing up (docs/model.md)");
+  // The band-bulk core's range: refused with another form, checked (a range in d0, at most d0,
+  // where the bulk core starts), and refused without the bulk core whose epsilon it uses.
+  EXPECT_EQ(error_of(kBase + "[physics]\nsurface_form = \"csf\"\nband_bulk_core = 0.9\n"),
+            "t.toml:21: physics.band_bulk_core: not used by physics.surface_form = \"csf\"");
+  EXPECT_EQ(error_of(kBase + "[physics]\nsurface_form = \"pairwise\"\nband_bulk_core = 1.5\n"),
+            "t.toml:21: physics.band_bulk_core: must lie in [0, 1], got 1.5");
+  EXPECT_EQ(error_of(kBase + "[physics]\nsurface_form = \"pairwise\"\nbulk_core = 0\n"
+                             "band_bulk_core = 0.9\n"),
+            "t.toml:22: physics.band_bulk_core: needs the bulk core (physics.bulk_core > 0), "
+            "whose epsilon it uses");
   EXPECT_EQ(error_of(kBase + "[physics]\nnormal_threshold = 0.0\n"),
             "t.toml:20: physics.normal_threshold: must be a positive number, got 0");
 }

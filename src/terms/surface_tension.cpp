@@ -174,7 +174,10 @@ constexpr double kCore = 1.0;
 // Taylor-Culick's speed. The band keeps the surface's own core, whose virial the renormalisation
 // counts: with the bulk core also between band particles the drop turned elastic (0.85 sigma/R),
 // and also between the band and the bulk it bore part of the surface's pull on the coarse disc
-// (0.74 sigma/R at R/d0 = 11; docs/validation.md section 10).
+// (0.74 sigma/R at R/d0 = 11; docs/validation.md section 10). physics.band_bulk_core = r_bb / d0
+// puts it between the band and the bulk where closer than r_bb (the deficiency share's default 1):
+// with the gradient share, 0.9 brought the square at L/80 to rest and broke the disc at R/d0 = 45,
+// 0.95 took 5 % off the square at L/40, so its default stays 0 (docs/validation.md section 10).
 // The profile of both cores: (W_ij/W(d0))^4 - 1 when W_ij > W(d0) (closer than d0), else 0;
 // w_ratio = W_ij / W(d0).
 double core_profile(double w_ratio) {
@@ -380,6 +383,7 @@ struct Settings : TermSettings {
   double threshold = 0.01;  // zeta h: a particle has a normal where |n| > zeta (MODEL.md: 0.01)
   int smoothing = 0;        // csf: Shepard passes over the curvature
   double bulk_core = 0.25;  // pairwise: epsilon of the bulk core (bulk_core above), 0 for none
+  double band_bulk = 0.0;   // pairwise: r_bb / d0, the bulk core between band and bulk within r_bb
   bool pressure_k = false;  // pairwise: k with the band's pressures (pair_calibration)
   bool tolman = false;      // pairwise: the Tolman correction (pair_calibration, pair_lambda)
   SurfaceMeasure share = SurfaceMeasure::Gradient;  // pairwise: physics.pair_share
@@ -402,6 +406,9 @@ class SurfaceTension final : public Term {
                    : PairCalibration{}),
         inv_bulk_colour_(1.0 / lattice_bulk_colour(lattice_kernel(scene))),
         inv_w0_(1.0 / Kernel(scene.derived.h, scene.kernel).w(scene.d0)),
+        inv_wbb_(s.band_bulk > 0
+                     ? 1.0 / Kernel(scene.derived.h, scene.kernel).w(s.band_bulk * scene.d0)
+                     : 0.0),
         colour_(P.add_field("colour")) {
     if (!stored_) return;
     nx_ = P.add_field("normal_x");
@@ -613,12 +620,16 @@ class SurfaceTension final : public Term {
                         std::uint32_t j) {
     return other_fluid(P, i, j) && delta[j] == 0.0;
   }
-  // The pairs under the bulk core: two bulk particles, and with pair_share = "deficiency" a band
-  // particle and a bulk one too (band_core).
-  bool bulk_core_pair(const ParticleArrays& P, const double* delta, std::size_t i,
-                      std::uint32_t j) const {
-    if (delta[i] == 0.0) return core_floor() > 0 ? other_fluid(P, i, j) : bulk_pair(P, delta, i, j);
-    return core_floor() > 0 && bulk_pair(P, delta, i, j);
+  // The bulk core's W_ij / W(r0) for the pair (i, j), w = W_ij: r0 = d0 between two bulk
+  // particles, r_bb (band_bulk_core) between a band particle and a bulk one, none (0) between two
+  // band particles (their surface core, band_core) or with a wall. It pushes where the ratio > 1.
+  // r_bb <= d0, so a pair not closer than d0 (w <= W(d0)) is never pushed.
+  double bulk_core_ratio(const ParticleArrays& P, const double* delta, std::size_t i,
+                         std::uint32_t j, double w) const {
+    if (!other_fluid(P, i, j)) return 0.0;
+    const bool band_i = delta[i] != 0.0, band_j = delta[j] != 0.0;
+    if (band_i == band_j) return band_i ? 0.0 : w * inv_w0_;
+    return w * inv_wbb_;  // 0 without the band-bulk core
   }
   // deficiency: the bulk core's epsilon on every pair of fluid particles (band_core), else 0.
   double core_floor() const {
@@ -700,7 +711,7 @@ class SurfaceTension final : public Term {
 
   // pairwise: a_i += sum_j F_ij / m_i: between band particles the attraction (pair_w_) and the
   // surface core, between two particles of the bulk the bulk core (j a fluid particle or its
-  // ghost); none between the band and the bulk.
+  // ghost), and between the band and the bulk within band_bulk_core (bulk_core_ratio).
   void pair_rates(TermContext& c, double* ydot) const {
     const ParticleArrays& P = c.P;
     const std::size_t nf = P.nf;
@@ -730,8 +741,8 @@ class SurfaceTension final : public Term {
     return floor > 0 ? std::max(core, floor * core_profile(w_ratio)) : core;
   }
 
-  // pairwise: the force on band particle i from the other band particles (and, with pair_share =
-  // "deficiency", the bulk core's from the bulk).
+  // pairwise: the force on band particle i from the other band particles, and the bulk core's from
+  // the bulk within band_bulk_core.
   Eigen::Vector2d band_force(const TermContext& c, std::size_t i) const {
     const ParticleArrays& P = c.P;
     const NeighbourList& nl = c.nl;
@@ -744,9 +755,8 @@ class SurfaceTension final : public Term {
     for (std::uint32_t q = nl.first[i]; q < nl.last[i]; ++q) {
       const std::uint32_t j = nl.j[q];
       if (!band_pair(P, delta, i, j)) {
-        const double ratio = nl.w[q] * inv_w0_;
-        if (ratio > 1.0 && bulk_core_pair(P, delta, i, j))  // deficiency: band to bulk
-          add_core_push(P, i, j, s_.bulk_core * sigma, ratio, fx, fy);
+        const double ratio = bulk_core_ratio(P, delta, i, j, nl.w[q]);
+        if (ratio > 1.0) add_core_push(P, i, j, s_.bulk_core * sigma, ratio, fx, fy);  // the bulk's
         continue;
       }
       const double dx = P.x[j] - P.x[i], dy = P.y[j] - P.y[i];
@@ -759,18 +769,18 @@ class SurfaceTension final : public Term {
     return {fx, fy};
   }
 
-  // pairwise: the bulk core's force on bulk particle i, bulk = epsilon sigma, from the bulk (and,
-  // with pair_share = "deficiency", from the band too). Only the pairs closer than d0 (W_ij >
-  // W(d0)) count, so that test comes first.
+  // pairwise: the bulk core's force on bulk particle i, bulk = epsilon sigma, from the bulk and,
+  // within band_bulk_core, from the band. Only the pairs closer than d0 (W_ij > W(d0)) can count,
+  // so that test comes first.
   Eigen::Vector2d bulk_force(const TermContext& c, std::size_t i, double bulk) const {
     const ParticleArrays& P = c.P;
     const NeighbourList& nl = c.nl;
     const double* delta = P.field(delta_).data();
     double fx = 0, fy = 0;
     for (std::uint32_t q = nl.first[i]; q < nl.last[i]; ++q) {
-      const double ratio = nl.w[q] * inv_w0_;
-      if (!(ratio > 1.0) || !bulk_core_pair(P, delta, i, nl.j[q])) continue;
-      add_core_push(P, i, nl.j[q], bulk, ratio, fx, fy);
+      if (!(nl.w[q] * inv_w0_ > 1.0)) continue;
+      const double ratio = bulk_core_ratio(P, delta, i, nl.j[q], nl.w[q]);
+      if (ratio > 1.0) add_core_push(P, i, nl.j[q], bulk, ratio, fx, fy);
     }
     return {fx, fy};
   }
@@ -846,6 +856,7 @@ class SurfaceTension final : public Term {
   double inv_bulk_colour_;           // 1 / the lattice bulk's colour, for the deficiency
   std::vector<double> deficiency_;   // deficiency: each particle's, by index (deficiencies)
   double inv_w0_;                    // pairwise: 1 / W(d0), where the core starts
+  double inv_wbb_;                   // pairwise: 1 / W(r_bb), the band-bulk core's; 0 for none
   std::vector<double> pair_w_;       // pairwise: each pair's attraction over r, by list entry, from
                                      // fields to rates of one evaluation
   std::vector<std::uint8_t> close_;  // bulk core: fluid particle i has a pair closer than d0
@@ -884,7 +895,14 @@ std::shared_ptr<const TermSettings> read(KeyReader& k) {
     k.fail("bulk_core",
            "physics.pair_share = \"deficiency\" needs the bulk core (> 0): it keeps "
            "the band's second row from pairing up (docs/model.md)");
-  for (const char* key : {"bulk_core", "pair_calibration", "tolman_correction", "pair_share"})
+  // The band-bulk core's range in d0: the deficiency share's from d0 (its second row has next to
+  // no surface core of its own), the gradient share's none (docs/validation.md section 10).
+  s->band_bulk = k.in_range("band_bulk_core",
+                            s->share == SurfaceMeasure::Deficiency ? 1.0 : s->band_bulk, 0.0, 1.0);
+  if (s->band_bulk > 0 && !(s->bulk_core > 0))
+    k.fail("band_bulk_core", "needs the bulk core (physics.bulk_core > 0), whose epsilon it uses");
+  for (const char* key :
+       {"bulk_core", "pair_calibration", "tolman_correction", "pair_share", "band_bulk_core"})
     k.unused(key, pairwise, "surface_form", "physics.surface_form = \"" + form + "\"");
   return s;
 }
@@ -929,7 +947,7 @@ extern const TermType kSurfaceTensionTerm{
     read,
     off,
     {"surface_form", "surface_delta", "normal_threshold", "curvature_smoothing", "bulk_core",
-     "pair_calibration", "tolman_correction", "pair_share"},
+     "pair_calibration", "tolman_correction", "pair_share", "band_bulk_core"},
     make,
     warnings};
 
