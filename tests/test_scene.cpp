@@ -108,43 +108,43 @@ TEST(Scene, ImpossibleValues) {
   EXPECT_EQ(error_of(kBase + "[physics]\nsurface_form = \"pairwise\"\nsurface_delta = \"flat\"\n"),
             "t.toml:21: physics.surface_delta: physics.surface_form = \"pairwise\" weighs its "
             "pairs by the per-interface delta: must be \"interface\" (or left out)");
-  // The bulk core belongs to the pairwise form: refused with another, checked with it.
-  EXPECT_EQ(error_of(kBase + "[physics]\nsurface_form = \"csf\"\nbulk_core = 1e-3\n"),
-            "t.toml:21: physics.bulk_core: not used by physics.surface_form = \"csf\"");
-  EXPECT_EQ(error_of(kBase + "[physics]\nsurface_form = \"pairwise\"\nbulk_core = -1e-3\n"),
-            "t.toml:21: physics.bulk_core: must lie in [0, 10], got -0.001");
-  // So do the calibration and the Tolman correction: refused with another form, and checked.
-  EXPECT_EQ(
-      error_of(kBase + "[physics]\nsurface_form = \"csf\"\npair_calibration = \"pressure\"\n"),
-      "t.toml:21: physics.pair_calibration: not used by physics.surface_form = \"csf\"");
-  EXPECT_EQ(error_of(kBase + "[physics]\nsurface_form = \"pairwise\"\npair_calibration = \"p\"\n"),
-            "t.toml:21: physics.pair_calibration: 'p' is not one of: virial, pressure");
-  EXPECT_EQ(error_of(kBase + "[physics]\ntolman_correction = false\n"),
-            "t.toml:20: physics.tolman_correction: not used by physics.surface_form = \"stress\"");
-  EXPECT_EQ(error_of(kBase + "[physics]\nsurface_form = \"pairwise\"\ntolman_correction = 1\n"),
-            "t.toml:21: physics.tolman_correction: expected true or false, got 1");
-  // And the share's measure: refused with another form, checked, and the deficiency refused
-  // without the bulk core that keeps its second row from pairing up.
-  EXPECT_EQ(error_of(kBase + "[physics]\nsurface_form = \"csf\"\npair_share = \"deficiency\"\n"),
-            "t.toml:21: physics.pair_share: not used by physics.surface_form = \"csf\"");
-  EXPECT_EQ(error_of(kBase + "[physics]\nsurface_form = \"pairwise\"\npair_share = \"colour\"\n"),
-            "t.toml:21: physics.pair_share: 'colour' is not one of: gradient, deficiency");
-  EXPECT_EQ(error_of(kBase + "[physics]\nsurface_form = \"pairwise\"\nbulk_core = 0\n"
-                             "pair_share = \"deficiency\"\n"),
-            "t.toml:21: physics.bulk_core: physics.pair_share = \"deficiency\" needs the bulk "
-            "core (> 0): it keeps the band's second row from pairing up (docs/model.md)");
-  // The band-bulk core's range: refused with another form, checked (a range in d0, at most d0,
-  // where the bulk core starts), and refused without the bulk core whose epsilon it uses.
-  EXPECT_EQ(error_of(kBase + "[physics]\nsurface_form = \"csf\"\nband_bulk_core = 0.9\n"),
-            "t.toml:21: physics.band_bulk_core: not used by physics.surface_form = \"csf\"");
-  EXPECT_EQ(error_of(kBase + "[physics]\nsurface_form = \"pairwise\"\nband_bulk_core = 1.5\n"),
-            "t.toml:21: physics.band_bulk_core: must lie in [0, 1], got 1.5");
-  EXPECT_EQ(error_of(kBase + "[physics]\nsurface_form = \"pairwise\"\nbulk_core = 0\n"
-                             "band_bulk_core = 0.9\n"),
-            "t.toml:22: physics.band_bulk_core: needs the bulk core (physics.bulk_core > 0), "
-            "whose epsilon it uses");
   EXPECT_EQ(error_of(kBase + "[physics]\nnormal_threshold = 0.0\n"),
             "t.toml:20: physics.normal_threshold: must be a positive number, got 0");
+}
+
+// The pairwise form's own keys: each refused with another form (not ignored), checked with it,
+// and refused without what it needs.
+TEST(Scene, PairwiseKeysAreRefusedElsewhereAndChecked) {
+  const std::pair<std::string, std::string> cases[] = {
+      {"surface_form = \"csf\"\nbulk_core = 1e-3\n",
+       "t.toml:21: physics.bulk_core: not used by physics.surface_form = \"csf\""},
+      {"surface_form = \"pairwise\"\nbulk_core = -1e-3\n",
+       "t.toml:21: physics.bulk_core: must lie in [0, 10], got -0.001"},
+      {"surface_form = \"csf\"\npair_calibration = \"pressure\"\n",
+       "t.toml:21: physics.pair_calibration: not used by physics.surface_form = \"csf\""},
+      {"surface_form = \"pairwise\"\npair_calibration = \"p\"\n",
+       "t.toml:21: physics.pair_calibration: 'p' is not one of: virial, pressure"},
+      {"tolman_correction = false\n",
+       "t.toml:20: physics.tolman_correction: not used by physics.surface_form = \"stress\""},
+      {"surface_form = \"pairwise\"\ntolman_correction = 1\n",
+       "t.toml:21: physics.tolman_correction: expected true or false, got 1"},
+      {"surface_form = \"csf\"\npair_share = \"deficiency\"\n",
+       "t.toml:21: physics.pair_share: not used by physics.surface_form = \"csf\""},
+      {"surface_form = \"pairwise\"\npair_share = \"colour\"\n",
+       "t.toml:21: physics.pair_share: 'colour' is not one of: gradient, deficiency"},
+      {"surface_form = \"pairwise\"\nbulk_core = 0\npair_share = \"deficiency\"\n",
+       "t.toml:21: physics.bulk_core: physics.pair_share = \"deficiency\" needs the bulk core (> "
+       "0): it keeps the band's second row from pairing up (docs/model.md)"},
+      {"surface_form = \"csf\"\nband_bulk_core = 0.9\n",
+       "t.toml:21: physics.band_bulk_core: not used by physics.surface_form = \"csf\""},
+      {"surface_form = \"pairwise\"\nband_bulk_core = 1.5\n",
+       "t.toml:21: physics.band_bulk_core: must lie in [0, 1], got 1.5"},
+      {"surface_form = \"pairwise\"\nbulk_core = 0\nband_bulk_core = 0.9\n",
+       "t.toml:22: physics.band_bulk_core: needs the bulk core (physics.bulk_core > 0), whose "
+       "epsilon it uses"},
+  };
+  for (const auto& [physics, error] : cases)
+    EXPECT_EQ(error_of(kBase + "[physics]\n" + physics), error) << physics;
 }
 
 TEST(Scene, DropOverlapsFilmOrWall) {
