@@ -374,6 +374,11 @@ Kernel lattice_kernel(const Scene& s) {
   return Kernel(s.h_over_d0, s.kernel);
 }
 
+// 1 / W(r d0) [m^2] of the scene's kernel: where a core starts, r in d0.
+double inverse_w_at(const Scene& s, double r) {
+  return 1.0 / Kernel(s.derived.h, s.kernel).w(r * s.d0);
+}
+
 enum class Form { Stress, Csf, Pairwise };  // (7), Morris' curvature force, the pair tension
 
 struct Settings : TermSettings {
@@ -405,10 +410,8 @@ class SurfaceTension final : public Term {
                    ? pair_calibration(lattice_kernel(scene), s.threshold, s.share)
                    : PairCalibration{}),
         inv_bulk_colour_(1.0 / lattice_bulk_colour(lattice_kernel(scene))),
-        inv_w0_(1.0 / Kernel(scene.derived.h, scene.kernel).w(scene.d0)),
-        inv_wbb_(s.band_bulk > 0
-                     ? 1.0 / Kernel(scene.derived.h, scene.kernel).w(s.band_bulk * scene.d0)
-                     : 0.0),
+        inv_w0_(inverse_w_at(scene, 1.0)),
+        inv_wbb_(s.band_bulk > 0 ? inverse_w_at(scene, s.band_bulk) : 0.0),
         colour_(P.add_field("colour")) {
     if (!stored_) return;
     nx_ = P.add_field("normal_x");
@@ -623,10 +626,11 @@ class SurfaceTension final : public Term {
   // The bulk core's W_ij / W(r0) for the pair (i, j), w = W_ij: r0 = d0 between two bulk
   // particles, r_bb (band_bulk_core) between a band particle and a bulk one, none (0) between two
   // band particles (their surface core, band_core) or with a wall. It pushes where the ratio > 1.
-  // r_bb <= d0, so a pair not closer than d0 (w <= W(d0)) is never pushed.
+  // r_bb <= d0, so a pair not closer than d0 (w <= W(d0), most of any list) is never pushed: that
+  // cheap test comes first.
   double bulk_core_ratio(const ParticleArrays& P, const double* delta, std::size_t i,
                          std::uint32_t j, double w) const {
-    if (!other_fluid(P, i, j)) return 0.0;
+    if (!(w * inv_w0_ > 1.0) || !other_fluid(P, i, j)) return 0.0;
     const bool band_i = delta[i] != 0.0, band_j = delta[j] != 0.0;
     if (band_i == band_j) return band_i ? 0.0 : w * inv_w0_;
     return w * inv_wbb_;  // 0 without the band-bulk core
@@ -770,15 +774,13 @@ class SurfaceTension final : public Term {
   }
 
   // pairwise: the bulk core's force on bulk particle i, bulk = epsilon sigma, from the bulk and,
-  // within band_bulk_core, from the band. Only the pairs closer than d0 (W_ij > W(d0)) can count,
-  // so that test comes first.
+  // within band_bulk_core, from the band.
   Eigen::Vector2d bulk_force(const TermContext& c, std::size_t i, double bulk) const {
     const ParticleArrays& P = c.P;
     const NeighbourList& nl = c.nl;
     const double* delta = P.field(delta_).data();
     double fx = 0, fy = 0;
     for (std::uint32_t q = nl.first[i]; q < nl.last[i]; ++q) {
-      if (!(nl.w[q] * inv_w0_ > 1.0)) continue;
       const double ratio = bulk_core_ratio(P, delta, i, nl.j[q], nl.w[q]);
       if (ratio > 1.0) add_core_push(P, i, nl.j[q], bulk, ratio, fx, fy);
     }
