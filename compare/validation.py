@@ -8,7 +8,7 @@ usage: /usr/bin/python3 compare/validation.py [--quick] [--force] [--only SCENE 
   --force   rerun what the cache holds (runs are cached by content: compare/sweep.py)
   --scheduler, --workers  where the runs go (default: a LocalCluster of one worker per core)
   --only    these scenes only (hydrostatic_tank dam_break elliptical_drop square_drop poiseuille
-            couette taylor_green taylor_culick laplace_disc capillary_times); their entries in validation.json are replaced, the others kept
+            couette taylor_green taylor_culick laplace_disc capillary_times laplace_realisations); their entries in validation.json are replaced, the others kept
   --set KEY=VALUE  an override for every run (repeatable), e.g. --set physics.bulk_core=0.1: the
             entries go to validation.json as "SCENE [KEY=VALUE]", runs and figures to runs/validation/
 """
@@ -291,6 +291,45 @@ def laplace_disc(eng, quick):
     return out
 
 
+# The integrator's Courant numbers of laplace_realisations: a change of the time step alone, whose
+# own error is far below 1 %, that sends the square's chaotic settling into another arrangement.
+REALISATION_CFL = {40: [0.27, 0.29, 0.30, 0.31, 0.33], 80: [0.27, 0.30, 0.31, 0.33]}
+
+
+def laplace_realisations(eng, quick):
+    """The square drop (cases/laplace_square.toml) at L/40 and L/80, each run at several Courant
+    numbers (REALISATION_CFL; --quick: L/20, three): the relaxed drop's particles settle into an
+    arrangement that a sub-percent change of the step changes, and its inside pressure with it.
+    Reports each run's p_inside / (sigma/R) over 30-60 ms, and their mean, standard deviation
+    and the standard error of the mean, the measure for a bound on p_inside."""
+    R = R_DROP
+    laplace = SIGMA_DROP / R
+    cfl = {20: [0.27, 0.30, 0.33]} if quick else REALISATION_CFL
+    runs = {f"L/{n}, cfl {c}": ("laplace_square", f"square_pairwise_{n}_cfl{c}",
+                                [f"resolution.d0={2e-3 / n:.6g}", f"integrator.cfl={c}"])
+            for n in sorted(cfl, reverse=True) for c in cfl[n]}  # the longest first
+    done = series_of(eng, runs)
+    out = {}
+    for n in sorted(cfl):
+        values = {}
+        for c in cfl[n]:
+            s, path = done[f"L/{n}, cfl {c}"]
+            if s.get("status") != "finished":
+                values[str(c)] = s.get("status")
+                continue
+            t, p_in, _, _, _ = inside_pressure(path, R)
+            w = (t >= 0.03 - 1e-9) & (t <= 0.06 + 1e-9)
+            values[str(c)] = float(np.nanmean(p_in[w]) / laplace)
+        p = np.array([v for v in values.values() if isinstance(v, float)])
+        res = {"30-60 ms: p_inside / (sigma/R), by cfl": values}
+        if len(p) > 1:
+            res.update({"mean": float(p.mean()), "std": float(p.std(ddof=1)),
+                        "standard error of the mean": float(p.std(ddof=1) / np.sqrt(len(p))),
+                        "min, max": [float(p.min()), float(p.max())]})
+        out[f"square, pairwise, L/{n}"] = res
+    return out
+
+
 # Exact start-up profiles of the viscous scenes (the references, not the solver): Morris, Fox &
 # Zhu 1997 eq. (21) for Poiseuille flow, and the sine series of Couette flow. The same series
 # are in tests/test_validation.cpp.
@@ -548,7 +587,7 @@ def main():
     scenes = {"hydrostatic_tank": hydrostatic, "dam_break": dam_break, "elliptical_drop": elliptical,
               "square_drop": square, "poiseuille": poiseuille, "couette": couette,
               "taylor_green": taylor_green, "taylor_culick": taylor_culick, "laplace_disc": laplace_disc,
-              "capillary_times": capillary_times}
+              "capillary_times": capillary_times, "laplace_realisations": laplace_realisations}
     ap.add_argument("--only", nargs="+", choices=sorted(scenes))
     ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                     help="an override for every run (repeatable): the results go to validation.json "
