@@ -188,6 +188,11 @@ def inside_pressure(path, R):
     return tuple(np.asarray(a) for a in (r.times, p_in, rms, rmax, median))
 
 
+def frames_in(t, a, b=np.inf):
+    """The frames whose times t [s] lie in [a, b], within the frames' rounding of 1 ns."""
+    return (t >= a - 1e-9) & (t <= b + 1e-9)
+
+
 def square(eng, quick):
     """Laplace pressure: cases/square_drop.toml at L/20, L/40, L/80 (the test runs L/20), and the
     stress form of MODEL.md as written at L/40 for comparison. Reports the time mean of the
@@ -210,7 +215,7 @@ def square(eng, quick):
         t, p_in, rms, _, _ = inside_pressure(path, R)
         res = {"status": s["status"], "message": s["message"], "t_end": float(t[-1]), "laplace": laplace}
         for a, b in windows:
-            w = (t >= a - 1e-9) & (t <= b + 1e-9)
+            w = frames_in(t, a, b)
             if w.sum() < 2:
                 continue
             key = f"{a * 1e3:.0f}-{b * 1e3:.0f} ms"
@@ -265,8 +270,7 @@ def laplace_disc(eng, quick):
             out[label] = {"status": s.get("status"), "message": s.get("message")}
             continue
         t, p_in, rms, rmax, median = inside_pressure(path, R)
-        late = t >= 0.03 - 1e-9
-        window = late & (t <= 0.06 + 1e-9)
+        late, window = frames_in(t, 0.03), frames_in(t, 0.03, 0.06)
         res = {"status": s["status"], "message": s["message"], "t_end [s]": float(t[-1])}
         if late.sum() > 1:
             res.update({"30-60 ms: p_inside / (sigma/R)": float(np.nanmean(p_in[window]) / laplace),
@@ -318,8 +322,7 @@ def laplace_realisations(eng, quick):
                 values[str(c)] = s.get("status")
                 continue
             t, p_in, _, _, _ = inside_pressure(path, R)
-            w = (t >= 0.03 - 1e-9) & (t <= 0.06 + 1e-9)
-            values[str(c)] = float(np.nanmean(p_in[w]) / laplace)
+            values[str(c)] = float(np.nanmean(p_in[frames_in(t, 0.03, 0.06)]) / laplace)
         p = np.array([v for v in values.values() if isinstance(v, float)])
         res = {"30-60 ms: p_inside / (sigma/R), by cfl": values}
         if len(p) > 1:
