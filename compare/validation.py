@@ -452,11 +452,9 @@ def rim_tip(x, d0):
     return xs[gap[0]] if len(gap) else xs[-1]
 
 
-def rim_centre(x, y, d0, e):
-    """The rim's centre: the end of the sheet minus the radius of a disc of the rim's area, the
-    rim being the liquid from the end inwards, in columns 2 d0 wide, that is thicker than 1.5 e
-    (the end itself may be thinner). The end of the sheet moves slower than the rim's centre by
-    the rim's growth dR/dt, about a tenth of Taylor-Culick's speed after 2 mm of travel."""
+def rim_extent(x, y, d0, e):
+    """(the end of the sheet, the inner edge of its rim) [m]: the rim is the liquid from the end
+    inwards, in columns 2 d0 wide, that is thicker than 1.5 e (the end itself may be thinner)."""
     tip = rim_tip(x, d0)
     on = x <= tip
     x, y = x[on], y[on]
@@ -470,7 +468,48 @@ def rim_centre(x, y, d0, e):
         elif thick:
             break
         lo = hi - 2 * d0
-    return tip - np.sqrt((x > lo).sum() * d0 * d0 / np.pi)
+    return tip, lo
+
+
+def rim_centre(x, y, d0, e):
+    """The rim's centre: the end of the sheet minus the radius of a disc of the rim's area
+    (rim_extent). The end of the sheet moves slower than the rim's centre by the rim's growth
+    dR/dt, about a tenth of Taylor-Culick's speed after 2 mm of travel."""
+    tip, lo = rim_extent(x, y, d0, e)
+    return tip - np.sqrt(((x > lo) & (x <= tip)).sum() * d0 * d0 / np.pi)
+
+
+TC_FIT_FROM = 3e-3  # [s] the rim's speeds are fitted from here on: its start-up has passed
+
+
+def taylor_culick_measures(path, e, d0):
+    """The measures of docs/validation.md section 9 for the run in `path`, a sheet e [m] thick at
+    spacing d0 [m], in units of 2 sigma and of V = sqrt(2 sigma / (rho e)):
+    - the tension: the half-sheet's x-momentum falls at it (the pull of the other half);
+    - the speeds of the sheet's end and of the rim's centre, fitted from TC_FIT_FROM on;
+    - the share of the half-sheet's x-momentum in the sheet ahead of the rim at the end (zero in
+      Taylor-Culick's picture, where the sheet ahead is at rest);
+    - the jumps of the sheet's end by more than 1 mm between frames (the rim or the sheet broke
+      off), and the particles with no other within 2h at the end."""
+    V = np.sqrt(2 * SIGMA_TC / (RHO_TC * e))
+    r, d = Run(os.path.join(path, "particles.h5")), Run(path).diagnostics()
+    m = d["mass [kg/m]"][0] / (d["n_fluid"][0] * (2 if r.symmetric else 1))  # whole-domain mass
+    t = np.asarray(r.times)
+    frames = [r.frame(i) for i in range(len(t))]
+    tip = np.array([rim_tip(fr["x"], d0) for fr in frames])
+    centre = np.array([rim_centre(fr["x"], fr["y"], d0, e) for fr in frames])
+    px = np.array([m * fr["u"].sum() for fr in frames])
+    last = frames[-1]
+    _, lo = rim_extent(last["x"], last["y"], d0, e)
+    late = t >= TC_FIT_FROM - 1e-9
+    fit = (lambda z: float(-np.polyfit(t[late], z[late], 1)[0] / V)) if late.sum() > 2 else (lambda z: None)
+    return {"t_end [s]": float(t[-1]), "V_TC [m/s]": float(V),
+            "tension / (2 sigma)": float(-np.polyfit(t, px, 1)[0] / (2 * SIGMA_TC)),
+            "rim speed / V_TC": fit(tip), "rim centre speed / V_TC": fit(centre),
+            "momentum share ahead of the rim at the end": float(last["u"][last["x"] <= lo].sum() / last["u"].sum()),
+            "sheet end jumps over 1 mm": int((np.abs(np.diff(tip)) > 1e-3).sum()),
+            "isolated particles at the end (none within 2h)": isolated(last["x"], last["y"], 3 * d0),
+            "_t": t, "_centre": centre}
 
 
 def isolated(x, y, reach):
@@ -480,64 +519,70 @@ def isolated(x, y, reach):
     return int((d2.min(axis=1) > reach ** 2).sum())
 
 
+TC_CFL = (0.27, 0.3, 0.33)  # the pair tension's realisations (as laplace_realisations')
+
+
 def taylor_culick(eng, quick):
     """The rim of a free sheet retracting under surface tension, against the Taylor-Culick speed
     sqrt(2 sigma / (rho e)), at e = 4, 6, 10 d0, for the stress form (7) as written, with the flat
-    and the per-interface surface delta, and the square drop's csf settings. Two measures: the
-    tension the flat sheet carries (the half-sheet's x-momentum falls at that rate: the only
-    force on it is the pull of the other half across the symmetry plane), and the speeds of the
-    rim's centre and of the sheet's end, fitted over the second half of the run. The interface delta at e = 300 um also at d0 = 25 um
-    (12 rows): the resolution study."""
-    T = 3e-3 if quick else 6e-3
-    forms = {"(7) as written": ["physics.surface_delta=none"],
-             "(7), flat delta": ["physics.surface_delta=flat"],
-             "(7), interface delta": ["physics.surface_delta=interface"],
-             "csf (square drop's)": ["physics.surface_form=csf", "physics.surface_delta=flat",
+    and the per-interface surface delta and the square drop's csf settings (these at MODEL.md's
+    alpha_pi = 1), and the pair tension (the scene's form, at its alpha_pi = 0.1): its default, the
+    gradient share it replaced, and the default at alpha_pi = 1. The pair tension's runs at three Courant numbers each (TC_CFL): a realisation moves
+    the rim's speed as it moves the Laplace drop's pressure. taylor_culick_measures gives the
+    numbers. The interface delta at e = 300 um also at d0 = 25 um (12 rows): a resolution study."""
+    T = 4e-3 if quick else 9e-3
+    # (7) and csf at MODEL.md's alpha_pi = 1: at the scene's 0.1 (7) with the interface delta tore
+    # the sheet at every thickness (docs/validation.md section 9).
+    old = ["physics.surface_form=stress", "physics.alpha_pi=1"]
+    forms = {"(7) as written": old + ["physics.surface_delta=none"],
+             "(7), flat delta": old + ["physics.surface_delta=flat"],
+             "(7), interface delta": old + ["physics.surface_delta=interface"],
+             "csf (square drop's)": ["physics.surface_form=csf", "physics.alpha_pi=1", "physics.surface_delta=flat",
                                      "physics.normal_threshold=0.03", "physics.curvature_smoothing=6"],
-             "pairwise": ["physics.surface_form=pairwise"]}
+             "pairwise": ["physics.surface_form=pairwise"],
+             "pairwise, gradient share": ["physics.surface_form=pairwise", "physics.pair_share=gradient"],
+             "pairwise, alpha_pi = 1": ["physics.surface_form=pairwise", "physics.alpha_pi=1"]}
     thick = [6] if quick else [4, 6, 10]
-    variants = {(f, e, D0_TC): (f"tc_{re.sub(r'[^A-Za-z0-9]+', '_', f).strip('_')}_e{e}",
-                                [sheet_block(e * D0_TC), f"output.end_time={T}"] + sets)
-                for f, sets in forms.items() for e in thick if e == 6 or f != "csf (square drop's)"}
+    variants = {}
+    for f, sets in forms.items():
+        for e in thick:
+            if f == "csf (square drop's)" and e != 6:
+                continue
+            for cfl in (TC_CFL if f.startswith("pairwise") and not quick else (0.3,)):
+                name = f"tc_{re.sub(r'[^A-Za-z0-9]+', '_', f).strip('_')}_e{e}" + (f"_cfl{cfl:g}" if cfl != 0.3 else "")
+                variants[(f, e, D0_TC, cfl)] = (name, [sheet_block(e * D0_TC), f"output.end_time={T}",
+                                                       f"integrator.cfl={cfl}"] + sets)
     if not quick:  # the same 300 um sheet at half the spacing
-        variants[("(7), interface delta", 12, D0_TC / 2)] = (
+        variants[("(7), interface delta", 12, D0_TC / 2, 0.3)] = (
             "tc_7_interface_delta_e12_d0_25um",
             [sheet_block(6 * D0_TC), f"output.end_time={T}", f"resolution.d0={D0_TC / 2}"] + forms["(7), interface delta"])
     done = series(eng, "taylor_culick", variants)
     out = {}
     fig, axs = plt.subplots(1, 2, figsize=(11, 4))
-    for (f, e, d0), (s, path) in done.items():
-        V = np.sqrt(2 * SIGMA_TC / (RHO_TC * e * d0))
-        r, d = Run(os.path.join(path, "particles.h5")), Run(path).diagnostics()
-        m = d["mass [kg/m]"][0] / (d["n_fluid"][0] * (2 if r.symmetric else 1))  # whole-domain mass
-        t = np.asarray(r.times)
-        frames = [r.frame(i) for i in range(len(t))]
-        tip = np.array([rim_tip(fr["x"], d0) for fr in frames])
-        centre = np.array([rim_centre(fr["x"], fr["y"], d0, e * d0) for fr in frames])
-        px = np.array([m * fr["u"].sum() for fr in frames])
-        late = t >= T / 2 - 1e-9
-        res = {"status": s["status"], "message": s["message"], "t_end [s]": float(t[-1]), "V_TC [m/s]": float(V),
-               "tension / (2 sigma)": float(-np.polyfit(t, px, 1)[0] / (2 * SIGMA_TC)),
-               "rim speed / V_TC": float(-np.polyfit(t[late], tip[late], 1)[0] / V) if late.sum() > 2 else None,
-               "rim centre speed / V_TC": float(-np.polyfit(t[late], centre[late], 1)[0] / V) if late.sum() > 2 else None,
-               "isolated particles at the end (none within 2h)": isolated(frames[-1]["x"], frames[-1]["y"], 3 * d0)}
+    for (f, e, d0, cfl), (s, path) in done.items():
+        res = {"status": s["status"], "message": s["message"], "integrator.cfl": cfl}
+        if os.path.exists(os.path.join(path, "particles.h5")):
+            res.update(taylor_culick_measures(path, e * d0, d0))
+        t, centre = res.pop("_t", None), res.pop("_centre", None)
         fine = d0 < D0_TC
-        out[f"{f}, e = {e} d0" + (f", d0 = {d0 * 1e6:g} um" if fine else "")] = res
+        key = f"{f}, e = {e} d0" + (f", d0 = {d0 * 1e6:g} um" if fine else "") + (f", cfl {cfl:g}" if cfl != 0.3 else "")
+        out[key] = res
         colour = f"C{list(forms).index(f)}"
-        if e * d0 == 6 * D0_TC:
+        if e * d0 == 6 * D0_TC and cfl == 0.3 and t is not None:
             axs[0].plot(t * 1e3, (centre[0] - centre) * 1e3, ls=":" if fine else "-", color=colour,
                         label=f + (f", d0 = {d0 * 1e6:g} um" if fine else ""))
-        if not fine:  # filled: the rim's centre; open: the end of the sheet
-            axs[1].plot([e], [res["rim centre speed / V_TC"] or np.nan], "o", color=colour,
-                        label=f if e == thick[0] else None)
-            axs[1].plot([e], [res["rim speed / V_TC"] or np.nan], "o", mfc="none", color=colour)
+        if not fine and res.get("rim centre speed / V_TC") is not None:  # the pair tension's cfl side by side
+            dx = 0.25 * (cfl - 0.3) / 0.03 + 0.08 * (list(forms).index(f) - 3)
+            axs[1].plot([e + dx], [res["rim centre speed / V_TC"]], "o", color=colour,
+                        label=f if e == thick[0] and cfl == 0.3 else None)
     tt = np.linspace(0, T, 50)
     axs[0].plot(tt * 1e3, np.sqrt(2 * SIGMA_TC / (RHO_TC * 6 * D0_TC)) * tt * 1e3, "k--", label="Taylor-Culick")
     common.finish_axes(axs[0], "t [ms]", "travel of the rim's centre [mm]", "Taylor-Culick, e = 300 um", 7)
     axs[1].axhspan(0.9, 1.1, color="0.9")
     axs[1].axhline(1.0, color="k", ls="--")
-    common.finish_axes(axs[1], "sheet thickness e [d0]", "rim speed / sqrt(2 sigma / (rho e))",
-                       f"over {T / 2 * 1e3:g}-{T * 1e3:g} ms: rim centre (filled), sheet end (open)", 7)
+    axs[1].set_ylim(0, 1.5)
+    common.finish_axes(axs[1], "sheet thickness e [d0]", "rim centre speed / sqrt(2 sigma / (rho e))",
+                       f"from {TC_FIT_FROM * 1e3:g} to {T * 1e3:g} ms (pair tension: cfl 0.27, 0.3, 0.33)", 7)
     common.save_figure(fig, figure("validation_taylor_culick.png"), dpi=120)
     return out
 

@@ -273,18 +273,19 @@ TEST(Rhs, PairwiseSurfaceTensionConservesMomentumAndAngularMomentum) {
 }
 
 TEST(Rhs, PairwiseBulkCorePartsAPressedPairAsItsFormulaSays) {
-  // The free drop's lattice with one particle near the centre moved 0.3 d0 towards its neighbour
-  // on the right: that pair, both of the bulk, is the only one closer than d0 (the diagonal ones
-  // are 1.22 d0 apart). physics.bulk_core = epsilon changes f by the bulk core alone, a push
-  // epsilon sigma ((W(0.7 d0)/W(d0))^4 - 1) along the pair, equal and opposite on the two,
+  // The gradient share's (the deficiency share's default needs epsilon > 0 and adds the
+  // band-bulk core). The free drop's lattice with one particle near the centre moved 0.3 d0 towards
+  // its neighbour on the right: that pair, both of the bulk, is the only one closer than d0 (the
+  // diagonal ones are 1.22 d0 apart). physics.bulk_core = epsilon changes f by the bulk core alone,
+  // a push epsilon sigma ((W(0.7 d0)/W(d0))^4 - 1) along the pair, equal and opposite on the two,
   // and nothing anywhere else (the other pairs' forces and the band do not depend on epsilon).
   // At MODEL.md's normal threshold 0.01, or at 0.5 d0 even at the pairwise form's default 0.03,
   // one of the pair gets a colour gradient above the threshold and counts as band, where the bulk
   // core does not act.
   auto evaluate = [](double epsilon, std::size_t& i, std::size_t& j) {
-    const Scene s = load_scene_text(
-        kFreeDrop, "drop.toml",
-        {"physics.surface_form=pairwise", "physics.bulk_core=" + std::to_string(epsilon)});
+    const Scene s = load_scene_text(kFreeDrop, "drop.toml",
+                                    {"physics.surface_form=pairwise", "physics.pair_share=gradient",
+                                     "physics.bulk_core=" + std::to_string(epsilon)});
     const Layout L = make_layout(s);
     RightHandSide f(s, L);
     const std::size_t n = L.fluid.size();
@@ -320,11 +321,12 @@ TEST(Rhs, PairwiseBandBulkCorePushesWithinItsRangeOnly) {
   // spreads |n| over three rows), row 4 is bulk. Row 4's particle moved 0.2 d0 outwards is 0.8 d0
   // from row 3's. physics.band_bulk_core = 0.9 changes f by one push, epsilon sigma ((W(0.8
   // d0)/W(0.9 d0))^4 - 1) along that pair, equal and opposite, and nothing elsewhere (the gradient
-  // share's default, 0, has no band-bulk core); at 0.75 < 0.8 it changes nothing.
+  // share's default, 0, has no band-bulk core); at 0.75 < 0.8 it changes nothing. The gradient
+  // share is set: the deficiency share (the default) has other rows in its band.
   auto evaluate = [](const std::string& range, std::size_t& i, std::size_t& j) {
-    const Scene s =
-        load_scene_text(kFreeDrop, "drop.toml",
-                        {"physics.surface_form=pairwise", "physics.band_bulk_core=" + range});
+    const Scene s = load_scene_text(kFreeDrop, "drop.toml",
+                                    {"physics.surface_form=pairwise", "physics.pair_share=gradient",
+                                     "physics.band_bulk_core=" + range});
     const Layout L = make_layout(s);
     RightHandSide f(s, L);
     const std::size_t n = L.fluid.size();

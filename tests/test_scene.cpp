@@ -139,9 +139,14 @@ TEST(Scene, PairwiseKeysAreRefusedElsewhereAndChecked) {
        "t.toml:21: physics.band_bulk_core: not used by physics.surface_form = \"csf\""},
       {"surface_form = \"pairwise\"\nband_bulk_core = 1.5\n",
        "t.toml:21: physics.band_bulk_core: must lie in [0, 1], got 1.5"},
-      {"surface_form = \"pairwise\"\nbulk_core = 0\nband_bulk_core = 0.9\n",
-       "t.toml:22: physics.band_bulk_core: needs the bulk core (physics.bulk_core > 0), whose "
+      {"surface_form = \"pairwise\"\npair_share = \"gradient\"\nbulk_core = 0\nband_bulk_core = "
+       "0.9\n",
+       "t.toml:23: physics.band_bulk_core: needs the bulk core (physics.bulk_core > 0), whose "
        "epsilon it uses"},
+      // The default share is the deficiency's, which needs the core.
+      {"surface_form = \"pairwise\"\nbulk_core = 0\n",
+       "t.toml:21: physics.bulk_core: physics.pair_share = \"deficiency\" needs the bulk core (> "
+       "0): it keeps the band's second row from pairing up (docs/model.md)"},
   };
   for (const auto& [physics, error] : cases)
     EXPECT_EQ(error_of(kBase + "[physics]\n" + physics), error) << physics;

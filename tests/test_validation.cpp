@@ -306,13 +306,13 @@ TEST(Validation, PairwiseSurfaceTensionHoldsADiscAtTheLaplacePressure) {
   // Round: no particle beyond R + d0 (the lattice disc's outermost centres lie at 0.99 R); a
   // spike or a flung particle would stand out by several d0.
   EXPECT_LT(rmax, R + d0);
-  // At rest: under 2 mm/s (measured 0.57 mm/s at 24 ms, falling from 3.5 at 10 ms; sigma/mu =
-  // 1.5 m/s, the spikes of the stress form reach 40 mm/s within 1 ms).
+  // At rest: under 2 mm/s (measured 1.32 mm/s at 24 ms; the gradient share 0.57, falling from 3.5
+  // at 10 ms; sigma/mu = 1.5 m/s, the spikes of the stress form reach 40 mm/s within 1 ms).
   EXPECT_LT(rms, 2e-3);
   // Laplace: the mean pressure over r < R/2, averaged over the frames from 10 ms on, against
   // sigma/R = 64.5 Pa. Single frames ring by +-10 % (an acoustic-capillary mode, 10 ms period),
-  // and the window holds one and a half periods: measured -4.4 % here, +3.7 % over 30-60 ms
-  // (docs/validation.md). Bound 12 %.
+  // and the window holds one and a half periods: measured -2.4 % here (the gradient share -4.4 %),
+  // +2.8 % over 30-60 ms (docs/validation.md). Bound 12 %.
   const auto [p_in, frames] = inside_pressure(c, R, 0.01);
   ASSERT_GT(frames, 5);
   std::printf("p_in / (sigma/R) = %.4f over %d frames; rms speed %.2e m/s; r_max / R = %.4f\n",
@@ -326,9 +326,10 @@ TEST(Validation, WendlandKernelHoldsTheCoarseDiscAtTheLaplacePressure) {
   // bears part of the surface's pull there; docs/validation.md section 10); with Wendland's C2,
   // whose positive Fourier transform rules out pairing, measured 0.948 over the frames from 30 ms
   // (single frames 0.91-0.99, the acoustic-capillary ringing). Bound 12 %, as the disc test above:
-  // the spline misses it by 0.19.
+  // the spline misses it by 0.19. With the gradient share, as measured there (the deficiency
+  // share, the default, reads 0.897 with Wendland's kernel and 0.775 with the spline).
   const auto c = run_case("laplace_disc", {"resolution.kernel=wendland_c2", "resolution.d0=1e-4",
-                                           "output.end_time=0.06"});
+                                           "physics.pair_share=gradient", "output.end_time=0.06"});
   ASSERT_EQ(c.result.status, "finished") << c.result.message;
   const double R = 2.2568e-3 / 2, laplace = 0.0728 / R, d0 = c.scene.d0;
   const Frame& last = c.frames.back();
@@ -356,12 +357,14 @@ TEST(Validation, PairwiseSquareDropRelaxesToTheLaplacePressure) {
   double rmax = 0;
   for (auto i : fluid_where(last, [](std::size_t) { return true; }))
     rmax = std::max(rmax, std::hypot(last.x[i], last.y[i]));
-  // Round: the square's corners stood out at 1.25 R; measured 1.07 R at 40 ms (a corner particle
-  // that stays a little proud); a flung particle would stand out by many d0.
+  // Round: the square's corners stood out at 1.25 R; measured 1.008 R at 40 ms (the gradient
+  // share: 1.07 R, a corner particle that stays a little proud); a flung particle would stand out
+  // by many d0.
   EXPECT_LT(rmax, R + d0);
   // Laplace: the mean pressure over r < R/2 from 20 ms (round and rung down) to 40 ms: measured
-  // +5.1 % here; -0.6 % at L/40 and -3.1 % at L/80 over 30-60 ms (docs/validation.md section 10).
-  // Bound 15 % at this coarse resolution (the disc at rest holds +3 % to +10 % at R/d0 = 11).
+  // -9.3 % here (the gradient share +5.1 %); -1.1 % and -1.65 % at L/40 and L/80, the means over
+  // Courant numbers 0.27-0.33 over 30-60 ms (docs/validation.md section 10). Bound 15 % at this
+  // coarse resolution, where R/d0 = 11 (the disc of that size reads -22 % with this share).
   const auto [p_in, frames] = inside_pressure(c, R, 0.02);
   ASSERT_GT(frames, 5);
   std::printf("p_in / (sigma/R) = %.4f over %d frames; r_max / R = %.4f\n", p_in / laplace, frames,
@@ -395,20 +398,21 @@ static double pairwise_sheet_tension(const std::string& calibration,
 }
 
 TEST(Validation, PairwiseSheetPullsWithTwiceSigma) {
-  // The default calibration makes the pairs' Kirkwood-Buff tension sigma, which assumes that the
-  // band's pressure takes up their normal virial exactly; the discrete pressure of (8) transmits
-  // more along the face: 0.942 here (0.94-0.96 at 4, 6 and 10 rows over 6 ms; 0.933 on the
-  // lattice, pair_calibration). Bound 10 %: a rim within 10 % of Taylor-Culick's speed needs the
-  // tension within 20 %.
+  // The virial calibration (the gradient share's default) makes the pairs' Kirkwood-Buff tension
+  // sigma, which assumes that the band's pressure takes up their normal virial exactly; the
+  // discrete pressure of (8) transmits more along the face: 0.933 here (0.94-0.95 at 4, 6 and 10
+  // rows over 9 ms; 0.933 on the lattice, pair_calibration). Bound 10 %: a rim within 10 % of
+  // Taylor-Culick's speed needs the tension within 20 %.
   EXPECT_NEAR(pairwise_sheet_tension("virial"), 1.0, 0.1);
   // physics.pair_calibration = "pressure" solves for the band's pressures and counts what they
-  // transmit: 1.007 here (1.004-1.018 at 4, 6 and 10 rows over 6 ms). Bound 5 %: that
-  // calibration is exact on a deep lattice face, and a 4-row sheet's faces overlap by a row; the
-  // default's 0.94 misses it.
+  // transmit: 1.000 here (1.004-1.018 at 4, 6 and 10 rows over 6 ms at alpha_pi = 1). Bound 5 %:
+  // that calibration is exact on a deep lattice face, and a 4-row sheet's faces overlap by a row;
+  // the virial calibration's 0.93 misses it. (The form's default, the deficiency share with this
+  // calibration: tests/python/test_taylor_culick.py.)
   EXPECT_NEAR(pairwise_sheet_tension("pressure"), 1.0, 0.05);
   // pair_share = "deficiency" puts the shares in the outer two rows, where the band's pressures
   // take up nearly all of the pairs' normal virial: the lattice face carries 0.984 sigma with the
-  // default calibration (pair_calibration), and this sheet 0.983. Bound 3 %: the gradient
+  // virial calibration (pair_calibration), and this sheet 0.984. Bound 3 %: the gradient
   // share's 0.94 misses it.
   EXPECT_NEAR(pairwise_sheet_tension("virial", "deficiency"), 1.0, 0.03);
 }

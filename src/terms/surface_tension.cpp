@@ -175,10 +175,10 @@ constexpr double kCore = 1.0;
 // counts: with the bulk core also between band particles the drop turned elastic (0.85 sigma/R),
 // and also between the band and the bulk it bore part of the surface's pull on the coarse disc
 // (0.74 sigma/R at R/d0 = 11; docs/validation.md section 10). physics.band_bulk_core = r_bb / d0
-// puts it between the band and the bulk where closer than r_bb (the deficiency share's default 1):
-// with the gradient share, 0.9 brought the square at L/80 to rest and broke the disc at R/d0 = 45,
-// 0.95 took 5 % off the square at L/40, so its default stays 0 (docs/validation.md section 10).
-// The profile of both cores: (W_ij/W(d0))^4 - 1 when W_ij > W(d0) (closer than d0), else 0;
+// puts it between the band and the bulk where closer than r_bb (the deficiency share's default
+// 0.95): with the gradient share, 0.9 brought the square at L/80 to rest and broke the disc at R/d0
+// = 45, 0.95 took 5 % off the square at L/40, so its default stays 0 (docs/validation.md section
+// 10). The profile of both cores: (W_ij/W(d0))^4 - 1 when W_ij > W(d0) (closer than d0), else 0;
 // w_ratio = W_ij / W(d0).
 double core_profile(double w_ratio) {
   const double f2 = w_ratio * w_ratio, f4 = f2 * f2;
@@ -366,6 +366,7 @@ constexpr double kPairStepDeficiency = 0.39;
 
 // The pairwise form's default normal_threshold (zeta h), as the csf square drop's (read below).
 constexpr double kPairThreshold = 0.03;
+constexpr double kDeficiencyBandBulk = 0.95;  // r_bb / d0 of the deficiency share (read below)
 
 namespace {
 
@@ -391,7 +392,7 @@ struct Settings : TermSettings {
   double band_bulk = 0.0;   // pairwise: r_bb / d0, the bulk core between band and bulk within r_bb
   bool pressure_k = false;  // pairwise: k with the band's pressures (pair_calibration)
   bool tolman = false;      // pairwise: the Tolman correction (pair_calibration, pair_lambda)
-  SurfaceMeasure share = SurfaceMeasure::Gradient;  // pairwise: physics.pair_share
+  SurfaceMeasure share = SurfaceMeasure::Gradient;  // physics.pair_share (pairwise only)
 };
 
 class SurfaceTension final : public Term {
@@ -888,19 +889,28 @@ std::shared_ptr<const TermSettings> read(KeyReader& k) {
   // With --set surface_form over a file's csf scene, its curvature_smoothing is only a warning.
   k.unused("curvature_smoothing", s->form == Form::Csf, "surface_form",
            "physics.surface_form = \"" + form + "\"");
-  s->pressure_k = k.choice("pair_calibration", "virial", {"virial", "pressure"}) == "pressure";
-  s->tolman = k.boolean("tolman_correction", s->tolman);
-  s->share = k.choice("pair_share", "gradient", {"gradient", "deficiency"}) == "deficiency"
+  // The defaults are the combination that meets issue 18's Laplace and Taylor-Culick bounds
+  // (docs/validation.md section 10, "The default"): the deficiency share with the pressure
+  // calibration and r_bb = 0.95 d0. pair_share = "gradient" alone gives back the earlier default
+  // (the virial calibration, no band-bulk core). The other forms' interface delta keeps |n|.
+  s->share = k.choice("pair_share", pairwise ? "deficiency" : "gradient",
+                      {"gradient", "deficiency"}) == "deficiency"
                  ? SurfaceMeasure::Deficiency
                  : SurfaceMeasure::Gradient;
-  if (s->share == SurfaceMeasure::Deficiency && !(s->bulk_core > 0))
+  const bool deficiency = s->share == SurfaceMeasure::Deficiency;
+  s->pressure_k = k.choice("pair_calibration", deficiency ? "pressure" : "virial",
+                           {"virial", "pressure"}) == "pressure";
+  s->tolman = k.boolean("tolman_correction", s->tolman);
+  if (deficiency && !(s->bulk_core > 0))
     k.fail("bulk_core",
            "physics.pair_share = \"deficiency\" needs the bulk core (> 0): it keeps "
            "the band's second row from pairing up (docs/model.md)");
-  // The band-bulk core's range in d0: the deficiency share's from d0 (its second row has next to
-  // no surface core of its own), the gradient share's none (docs/validation.md section 10).
-  s->band_bulk = k.in_range("band_bulk_core",
-                            s->share == SurfaceMeasure::Deficiency ? 1.0 : s->band_bulk, 0.0, 1.0);
+  // The band-bulk core's range in d0: the deficiency share's 0.95 (its second row has next to no
+  // surface core of its own; at 1 the square at L/40 read 0.964 sigma/R, at 0.9 the disc at
+  // R/d0 = 45 0.996 but the square at L/80 0.980), the gradient share's none (docs/validation.md
+  // section 10).
+  s->band_bulk =
+      k.in_range("band_bulk_core", deficiency ? kDeficiencyBandBulk : s->band_bulk, 0.0, 1.0);
   if (s->band_bulk > 0 && !(s->bulk_core > 0))
     k.fail("band_bulk_core", "needs the bulk core (physics.bulk_core > 0), whose epsilon it uses");
   for (const char* key :
