@@ -524,7 +524,7 @@ TC_CFL = (0.27, 0.3, 0.33)  # the pair tension's realisations (as laplace_realis
 
 def taylor_culick(eng, quick):
     """The rim of a free sheet retracting under surface tension, against the Taylor-Culick speed
-    sqrt(2 sigma / (rho e)), at e = 4, 6, 10 d0, for the stress form (7) as written, with the flat
+    sqrt(2 sigma / (rho e)), at e = 4, 6, 10 d0 (the pair tension also at 3), for the stress form (7) as written, with the flat
     and the per-interface surface delta and the square drop's csf settings (these at MODEL.md's
     alpha_pi = 1), and the pair tension (the scene's form, at its alpha_pi = 0.1): its default, the
     gradient share it replaced, and the default at alpha_pi = 1. The pair tension's runs at three Courant numbers each (TC_CFL): a realisation moves
@@ -542,11 +542,11 @@ def taylor_culick(eng, quick):
              "pairwise": ["physics.surface_form=pairwise"],
              "pairwise, gradient share": ["physics.surface_form=pairwise", "physics.pair_share=gradient"],
              "pairwise, alpha_pi = 1": ["physics.surface_form=pairwise", "physics.alpha_pi=1"]}
-    thick = [6] if quick else [4, 6, 10]
+    thick = [6] if quick else [3, 4, 6, 10]
     variants = {}
     for f, sets in forms.items():
         for e in thick:
-            if f == "csf (square drop's)" and e != 6:
+            if (f == "csf (square drop's)" and e != 6) or (e == 3 and not f.startswith("pairwise")):
                 continue
             for cfl in (TC_CFL if f.startswith("pairwise") and not quick else (0.3,)):
                 name = f"tc_{re.sub(r'[^A-Za-z0-9]+', '_', f).strip('_')}_e{e}" + (f"_cfl{cfl:g}" if cfl != 0.3 else "")
@@ -557,7 +557,7 @@ def taylor_culick(eng, quick):
             "tc_7_interface_delta_e12_d0_25um",
             [sheet_block(6 * D0_TC), f"output.end_time={T}", f"resolution.d0={D0_TC / 2}"] + forms["(7), interface delta"])
     done = series(eng, "taylor_culick", variants)
-    out = {}
+    out, labelled = {}, set()
     fig, axs = plt.subplots(1, 2, figsize=(11, 4))
     for (f, e, d0, cfl), (s, path) in done.items():
         res = {"status": s["status"], "message": s["message"], "integrator.cfl": cfl}
@@ -573,8 +573,10 @@ def taylor_culick(eng, quick):
                         label=f + (f", d0 = {d0 * 1e6:g} um" if fine else ""))
         if not fine and res.get("rim centre speed / V_TC") is not None:  # the pair tension's cfl side by side
             dx = 0.25 * (cfl - 0.3) / 0.03 + 0.08 * (list(forms).index(f) - 3)
-            axs[1].plot([e + dx], [res["rim centre speed / V_TC"]], "o", color=colour,
-                        label=f if e == thick[0] and cfl == 0.3 else None)
+            torn = res["sheet end jumps over 1 mm"] > 0  # the sheet tore or the rim broke off: x
+            axs[1].plot([e + dx], [res["rim centre speed / V_TC"]], "x" if torn else "o", color=colour,
+                        label=None if f in labelled else f)
+            labelled.add(f)
     tt = np.linspace(0, T, 50)
     axs[0].plot(tt * 1e3, np.sqrt(2 * SIGMA_TC / (RHO_TC * 6 * D0_TC)) * tt * 1e3, "k--", label="Taylor-Culick")
     common.finish_axes(axs[0], "t [ms]", "travel of the rim's centre [mm]", "Taylor-Culick, e = 300 um", 7)
@@ -582,7 +584,7 @@ def taylor_culick(eng, quick):
     axs[1].axhline(1.0, color="k", ls="--")
     axs[1].set_ylim(0, 1.5)
     common.finish_axes(axs[1], "sheet thickness e [d0]", "rim centre speed / sqrt(2 sigma / (rho e))",
-                       f"from {TC_FIT_FROM * 1e3:g} to {T * 1e3:g} ms (pair tension: cfl 0.27, 0.3, 0.33)", 7)
+                       f"from {TC_FIT_FROM * 1e3:g} to {T * 1e3:g} ms (pair tension: cfl 0.27, 0.3, 0.33; x: torn)", 7)
     common.save_figure(fig, figure("validation_taylor_culick.png"), dpi=120)
     return out
 

@@ -906,9 +906,9 @@ std::shared_ptr<const TermSettings> read(KeyReader& k) {
            "physics.pair_share = \"deficiency\" needs the bulk core (> 0): it keeps "
            "the band's second row from pairing up (docs/model.md)");
   // The band-bulk core's range in d0: the deficiency share's 0.95 (its second row has next to no
-  // surface core of its own; at 1 the square at L/40 read 0.964 sigma/R, at 0.9 the disc at
-  // R/d0 = 45 0.996 but the square at L/80 0.980), the gradient share's none (docs/validation.md
-  // section 10).
+  // surface core of its own; at 1 the square at L/40 read 0.964 sigma/R; 0.9 read as 0.95 within
+  // a realisation's spread, and the realisations were run at 0.95), the gradient share's none
+  // (docs/validation.md section 10).
   s->band_bulk =
       k.in_range("band_bulk_core", deficiency ? kDeficiencyBandBulk : s->band_bulk, 0.0, 1.0);
   if (s->band_bulk > 0 && !(s->bulk_core > 0))
