@@ -604,11 +604,12 @@ def capillary_times(eng, quick):
                    [f"output.end_time={end['square']:.4g}", "output.interval=0.01"]),
         "disc": ("laplace_disc", f"disc_pairwise_23_{n}tc",
                  [f"output.end_time={end['disc']:.4g}", "output.interval=0.01"]),
-        # The retracted sheet is a blob of radius 1.4 mm that oscillates: a domain 2 mm high lost it
-        # at 15 ms (25 capillary times).
+        # The retracted sheet is a blob of radius 1.4 mm that oscillates. At the scene's alpha_pi =
+        # 0.1 its rims meet at the symmetry plane at 13 ms and throw jets up and down that shed
+        # droplets at up to 1.9 m/s: they reach 91 mm by 61 ms (a domain 6 mm high lost one at 17 ms).
         "sheet": ("taylor_culick", f"tc_pairwise_e6_{n}tc",
                   ["physics.surface_form=pairwise", f"output.end_time={end['sheet']:.4g}", "output.interval=0.001",
-                   "domain.y_min=-6e-3", "domain.y_max=6e-3"]),
+                   "domain.y_min=-0.1", "domain.y_max=0.1"]),
     }
     out = {}
     for label, (s, path) in series_of(eng, variants).items():
