@@ -471,11 +471,10 @@ def rim_extent(x, y, d0, e):
     return tip, lo
 
 
-def rim_centre(x, y, d0, e):
-    """The rim's centre: the end of the sheet minus the radius of a disc of the rim's area
-    (rim_extent). The end of the sheet moves slower than the rim's centre by the rim's growth
-    dR/dt, about a tenth of Taylor-Culick's speed after 2 mm of travel."""
-    tip, lo = rim_extent(x, y, d0, e)
+def rim_centre(x, tip, lo, d0):
+    """The rim's centre: the end of the sheet minus the radius of a disc of the rim's area, the
+    rim's extent (tip, lo) from rim_extent. The end of the sheet moves slower than the rim's centre
+    by the rim's growth dR/dt, about a tenth of Taylor-Culick's speed after 2 mm of travel."""
     return tip - np.sqrt(((x > lo) & (x <= tip)).sum() * d0 * d0 / np.pi)
 
 
@@ -490,17 +489,18 @@ def taylor_culick_measures(path, e, d0):
     - the share of the half-sheet's x-momentum in the sheet ahead of the rim at the end (zero in
       Taylor-Culick's picture, where the sheet ahead is at rest);
     - the jumps of the sheet's end by more than 1 mm between frames (the rim or the sheet broke
-      off), and the particles with no other within 2h at the end."""
+      off), and the particles with no other within 2h at the end.
+    Returns (those numbers, {"t": frame times [s], "centre": the rim's centre [m]})."""
     V = np.sqrt(2 * SIGMA_TC / (RHO_TC * e))
     r, d = Run(os.path.join(path, "particles.h5")), Run(path).diagnostics()
     m = d["mass [kg/m]"][0] / (d["n_fluid"][0] * (2 if r.symmetric else 1))  # whole-domain mass
     t = np.asarray(r.times)
     frames = [r.frame(i) for i in range(len(t))]
-    tip = np.array([rim_tip(fr["x"], d0) for fr in frames])
-    centre = np.array([rim_centre(fr["x"], fr["y"], d0, e) for fr in frames])
+    extent = [rim_extent(fr["x"], fr["y"], d0, e) for fr in frames]  # (tip, lo) of each frame
+    tip = np.array([a for a, _ in extent])
+    centre = np.array([rim_centre(fr["x"], a, b, d0) for fr, (a, b) in zip(frames, extent)])
     px = np.array([m * fr["u"].sum() for fr in frames])
-    last = frames[-1]
-    _, lo = rim_extent(last["x"], last["y"], d0, e)
+    last, lo = frames[-1], extent[-1][1]
     late = t >= TC_FIT_FROM - 1e-9
     fit = (lambda z: float(-np.polyfit(t[late], z[late], 1)[0] / V)) if late.sum() > 2 else (lambda z: None)
     return {"t_end [s]": float(t[-1]), "V_TC [m/s]": float(V),
@@ -508,8 +508,8 @@ def taylor_culick_measures(path, e, d0):
             "rim speed / V_TC": fit(tip), "rim centre speed / V_TC": fit(centre),
             "momentum share ahead of the rim at the end": float(last["u"][last["x"] <= lo].sum() / last["u"].sum()),
             "sheet end jumps over 1 mm": int((np.abs(np.diff(tip)) > 1e-3).sum()),
-            "isolated particles at the end (none within 2h)": isolated(last["x"], last["y"], 3 * d0),
-            "_t": t, "_centre": centre}
+            "isolated particles at the end (none within 2h)": isolated(last["x"], last["y"], 3 * d0)}, \
+        {"t": t, "centre": centre}
 
 
 def isolated(x, y, reach):
@@ -533,10 +533,10 @@ def taylor_culick(eng, quick):
     T = 4e-3 if quick else 9e-3
     # (7) and csf at MODEL.md's alpha_pi = 1: at the scene's 0.1 (7) with the interface delta tore
     # the sheet at every thickness (docs/validation.md section 9).
-    old = ["physics.surface_form=stress", "physics.alpha_pi=1"]
-    forms = {"(7) as written": old + ["physics.surface_delta=none"],
-             "(7), flat delta": old + ["physics.surface_delta=flat"],
-             "(7), interface delta": old + ["physics.surface_delta=interface"],
+    stress = ["physics.surface_form=stress", "physics.alpha_pi=1"]
+    forms = {"(7) as written": stress + ["physics.surface_delta=none"],
+             "(7), flat delta": stress + ["physics.surface_delta=flat"],
+             "(7), interface delta": stress + ["physics.surface_delta=interface"],
              "csf (square drop's)": ["physics.surface_form=csf", "physics.alpha_pi=1", "physics.surface_delta=flat",
                                      "physics.normal_threshold=0.03", "physics.curvature_smoothing=6"],
              "pairwise": ["physics.surface_form=pairwise"],
@@ -560,10 +560,11 @@ def taylor_culick(eng, quick):
     out, labelled = {}, set()
     fig, axs = plt.subplots(1, 2, figsize=(11, 4))
     for (f, e, d0, cfl), (s, path) in done.items():
-        res = {"status": s["status"], "message": s["message"], "integrator.cfl": cfl}
+        res, t = {"status": s["status"], "message": s["message"], "integrator.cfl": cfl}, None
         if os.path.exists(os.path.join(path, "particles.h5")):
-            res.update(taylor_culick_measures(path, e * d0, d0))
-        t, centre = res.pop("_t", None), res.pop("_centre", None)
+            numbers, track = taylor_culick_measures(path, e * d0, d0)
+            res.update(numbers)
+            t, centre = track["t"], track["centre"]
         fine = d0 < D0_TC
         key = f"{f}, e = {e} d0" + (f", d0 = {d0 * 1e6:g} um" if fine else "") + (f", cfl {cfl:g}" if cfl != 0.3 else "")
         out[key] = res
