@@ -65,6 +65,7 @@ struct ModelParams {
   // to wall_cover_flat, the coverage of a flat wall under a liquid at rest (walls.hpp).
   double wall_tension_cover, wall_cover_flat;
   KernelKind kernel;                                                  // resolution.kernel
+  bool adami_walls;  // physics.wall_model = "adami": every wall particle's own extrapolation
   double p_of_rho(double rho) const { return c * c * (rho - rho0); }  // (1)
   double rho_of_p(double p) const { return rho0 + p / (c * c); }      // inverse of (1)
 };

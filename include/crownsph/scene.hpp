@@ -71,6 +71,10 @@ struct PhysicsSpec {
   // (docs/model.md, "Walls under tension"): none at or below this coverage, all at 1. 0 gives
   // MODEL.md's walls as written; 0.5 by default, so that no shipped scene needs a clamp.
   double wall_tension_cover = 0.5;
+  // How wall particles take their pressure (docs/model.md, "Walls"): "paper", MODEL.md section 3
+  // (the Shepard mean (11) at R-particles, extrapolated to I-particles); "adami", the generalised
+  // wall of Adami, Hu & Adams 2012, each wall particle's Shepard mean of p_f + rho_f g . r_wf.
+  std::string wall_model = "paper";
 };
 
 struct TermType;

@@ -51,7 +51,8 @@ ModelParams model_params(const Scene& s, const Layout& L) {
           s.physics.wall_tension,
           s.physics.wall_tension_cover,
           flat_wall_cover(L.h, L.d0, s.kernel),
-          s.kernel};
+          s.kernel,
+          s.physics.wall_model == "adami"};
 }
 
 long PassStats::runs_of(const std::string& name) const {

@@ -273,6 +273,8 @@ void read_physics(TableReader& t, Scene& s) {
     positive(t, "mls_interval", p.mls_interval);
   }
   p.wall_tension = t.boolean("wall_tension", p.wall_tension);
+  p.wall_model = t.string("wall_model", p.wall_model);
+  one_of(t, "wall_model", p.wall_model, {"paper", "adami"});
   if (t.has("wall_tension_cover")) {
     p.wall_tension_cover = t.number("wall_tension_cover");
     if (!(p.wall_tension_cover >= 0 && p.wall_tension_cover < 1))
@@ -442,7 +444,7 @@ void check_unused_physics_keys(Scene& s, TableReader& t) {
   unused(t, "mls_interval", p.mls, t, "mls", "physics.mls = false");
   const auto& d = s.domain;
   const bool walls = d.wall_bottom || d.wall_left || d.wall_right || d.wall_top;
-  for (const char* key : {"wall_tension", "wall_tension_cover"})
+  for (const char* key : {"wall_tension", "wall_tension_cover", "wall_model"})
     unused(t, key, walls, t, key, "a domain without walls");
   unused(t, "wall_tension_cover", p.wall_tension, t, "wall_tension",
          "physics.wall_tension = false");
@@ -475,7 +477,7 @@ void derive(Scene& s, const Paper& paper, TableReader& fluid_t) {
     const double surface = s.film.present ? film_top(s) : s.domain.y_min;
     s.drop.center[1] = surface + s.d0 + 0.5 * D;
   }
-  // Reference speed: impact speed, or the largest initial or free-fall speed.
+  // Reference speed: impact speed, or the largest initial, free-fall or wall speed.
   double U = std::hypot(s.drop.velocity[0], s.drop.velocity[1]);
   const auto& g = s.drop.velocity_gradient;
   {  // largest speed of the linear field on the drop: R times the spectral norm of grad u
@@ -490,6 +492,9 @@ void derive(Scene& s, const Paper& paper, TableReader& fluid_t) {
     U = std::max({U, std::hypot(b.velocity[0], b.velocity[1]), b.taylor_green});
   }
   if (s.physics.gravity) U = std::max(U, std::sqrt(2.0 * std::abs(f.gravity) * height));
+  const auto& dm = s.domain;  // a sliding wall drives the flow (the lid of a cavity)
+  for (const auto& w : {dm.bottom_velocity, dm.top_velocity, dm.left_velocity, dm.right_velocity})
+    U = std::max(U, std::hypot(w[0], w[1]));
   s.derived.U = U;
   s.derived.h = s.h_over_d0 * s.d0;
   if (s.drop.present && f.sigma > 0) {

@@ -57,6 +57,44 @@ double flat_wall_cover(double h, double d0, KernelKind kernel) {
   return sum;
 }
 
+namespace {
+
+// The generalised wall (Adami, Hu & Adams 2012, J. Comput. Phys. 231:7057, eq. 27): every wall
+// particle w, R or I, takes the Shepard mean over its own fluid neighbours of the pressure the
+// fluid would have at w under the body force g, p_w = sum_f V_f W_wf [p_f + rho_f g . r_wf] /
+// sum_f V_f W_wf, r_wf = r_w - r_f (the walls never accelerate: a_w = 0). Liquid at rest under
+// gravity then meets a wall whose pressure continues its own hydrostatic gradient, and an I-row
+// deep in the wall is no longer a copy of the row next to the fluid. The velocities stay the
+// paper's (R: the wall's; I: the linear mirror through R, 2 u_wall - u_f at ratio 1).
+void adami_pressures(ParticleArrays& P, const WallSet& walls, const NeighbourList& nl,
+                     const ModelParams& mp) {
+  const std::size_t nf = P.nf, nw = P.nw;
+  const double gx = mp.gravity_on ? mp.gravity_x : 0.0, gy = mp.gravity_on ? mp.gravity : 0.0;
+#pragma omp parallel for schedule(static)
+  for (std::size_t k = 0; k < nw; ++k) {
+    const std::size_t i = nf + k;
+    const double xw = P.x[i], yw = P.y[i];
+    double sw = 0, sp = 0;
+    for (std::uint32_t q = nl.first[i]; q < nl.last[i]; ++q) {
+      const std::uint32_t j = nl.j[q];
+      if (P.kind[j] != Kind::Fluid) continue;
+      const double vw = P.vol[j] * nl.w[q];
+      sw += vw;
+      sp += vw * (P.p[j] + P.rho[j] * (gx * (xw - P.x[j]) + gy * (yw - P.y[j])));
+    }
+    P.p[i] = sw > 0 ? sp / sw : 0.0;  // dry wall: p = 0
+  }
+  // Tension fades with the coverage of the R-particle each wall particle extrapolates through
+  // (P.rho holds that share until update_walls sets the densities).
+#pragma omp parallel for schedule(static)
+  for (std::size_t k = 0; k < nw; ++k) {
+    const std::size_t i = nf + k;
+    P.p[i] = faded(P.p[i], P.rho[nf + static_cast<std::size_t>(walls.foot[k])]);
+  }
+}
+
+}  // namespace
+
 void update_walls(ParticleArrays& P, const WallSet& walls, const NeighbourList& nl,
                   const NeighbourList& probes, const ModelParams& mp) {
   const std::size_t nf = P.nf, nw = P.nw;
@@ -88,9 +126,10 @@ void update_walls(ParticleArrays& P, const WallSet& walls, const NeighbourList& 
     P.u[i] = s.u + a * (P.u[r] - s.u);
     P.v[i] = s.v + a * (P.v[r] - s.v);
   }
+  if (mp.adami_walls) adami_pressures(P, walls, nl, mp);  // the pressures anew, faded
   for (std::size_t k = 0; k < nw; ++k) {
     const std::size_t i = nf + k;
-    if (walls.kind[k] == Kind::WallR) P.p[i] = faded(P.p[i], P.rho[i]);
+    if (walls.kind[k] == Kind::WallR && !mp.adami_walls) P.p[i] = faded(P.p[i], P.rho[i]);
     // Without wall tension a wall pushes and never pulls: under tension (p < 0) the fluid
     // next to it is otherwise drawn into the fixed wall lattice (docs/reproduction.md, case 1).
     if (!mp.wall_tension) P.p[i] = std::max(P.p[i], 0.0);

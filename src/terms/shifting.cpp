@@ -1,0 +1,169 @@
+// Particle shifting as a transport velocity inside f (beyond MODEL.md; docs/model.md, "Particle
+// shifting"): the particles move with u_i + du_i instead of u_i, where du_i is a smooth function
+// of the state, so the model stays an ODE and every integrator keeps its order (a post-step
+// displacement would not). The form is the delta+-SPH shift of Sun, Colagrossi, Marrone & Zhang
+// (2017, CMAME 315:25) written as a velocity: their displacement per step,
+// CFL Ma (2h)^2 sum(...), over the step CFL h / c, is the velocity 4 h U sum(...) with U = Ma c:
+//   du_i = -A h U P_i sum_j V_j [1 + R (W_ij / W(d0))^4] grad_i W_ij,   R = 0.2,
+// capped at |du_i| <= U. The sum runs over every neighbour (fluid, walls, images), so a wall is
+// no free surface to it. P_i handles free surfaces by the smallest eigenvalue lambda_i of the
+// renormalisation matrix M_i = sum_j V_j r_ji (x) grad_i W_ij (Marrone et al. 2010): 1 inside,
+// about 0.5 at a flat free surface, near 0 at an isolated particle:
+//   P_i = a(lambda) [I - (1 - b(lambda)) n n^T],  n the eigenvector of lambda_i (the normal),
+//   a = smoothstep over [0.2, 0.4] (no shift at isolated particles and thin filaments),
+//   b = smoothstep over [0.75, 0.9] (only tangential shifts in the rows next to a surface),
+// both C1, so that f stays smooth. With physics.shifting_ale (default on) the moving particle
+// carries the ALE terms of the material derivative along du (Lind et al. 2012's Taylor
+// correction as a rate): drho_i/dt += du_i . grad rho_i, du_i/dt += (du_i . grad) u_i, with the
+// difference gradients sum_j V_j (phi_j - phi_i) grad_i W_ij (rho over the fluid only, u over
+// every neighbour: wall particles carry the no-slip velocity).
+// Keys: physics.shifting = "none" | "delta_plus", shifting_coefficient A [-] (default 4, Sun et
+// al.'s), shifting_speed U [m/s] (default c / 10: Mach 0.1, the weakly compressible design
+// speed), shifting_ale (on/off). Step bound "shifting": viscous_coeff h^2 / (A h U), the
+// bound of a diffusion of the particle positions with coefficient A h U.
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+
+#include "crownsph/term.hpp"
+
+namespace crownsph {
+
+namespace {
+
+struct Settings : TermSettings {
+  std::string form = "none";
+  double coefficient = 4.0;
+  double speed = 0.0;  // 0: c / 10, set when the term is made
+  bool ale = true;
+};
+
+constexpr double kTensileR = 0.2;  // Sun et al. 2017's anti-pairing term
+// 0 below lo, 1 above hi, C1 in between.
+double smoothstep(double x, double lo, double hi) {
+  const double t = std::clamp((x - lo) / (hi - lo), 0.0, 1.0);
+  return t * t * (3.0 - 2.0 * t);
+}
+
+class Shifting final : public Term {
+ public:
+  Shifting(const Settings& s, double speed, double h, double w_d0)
+      : s_(s), speed_(speed), d_(s.coefficient * h * speed), inv_w_d0_(1.0 / w_d0) {}
+
+  TermNeeds needs() const override { return {.fluid_lists = true}; }
+
+  void rates(TermContext& c, double* ydot) override {
+    const ParticleArrays& P = c.P;
+    const NeighbourList& nl = c.nl;
+    const std::size_t nf = P.nf;
+    long surface = 0;
+#pragma omp parallel for schedule(static) reduction(+ : surface)
+    for (std::size_t i = 0; i < nf; ++i) {
+      Sums a = sums(P, nl, i);
+      const Eigen::Vector2d du = shift(a, surface);
+      ydot[i] += du.x();
+      ydot[nf + i] += du.y();
+      if (!s_.ale) continue;
+      ydot[2 * nf + i] += du.dot(a.grad_u);
+      ydot[3 * nf + i] += du.dot(a.grad_v);
+      ydot[4 * nf + i] += du.dot(a.grad_rho);
+    }
+    surface_ += surface;
+  }
+
+  double step_bound(const ModelParams& mp, const IntegratorSpec& ig) const override {
+    return ig.viscous_coeff * mp.h * mp.h / d_;
+  }
+
+  // Particle evaluations with only a tangential (or no) shift: near a free surface.
+  std::vector<std::pair<std::string, long>> counters() const override {
+    return {{"surface_evaluations", surface_}};
+  }
+
+ private:
+  struct Sums {
+    Eigen::Matrix2d m = Eigen::Matrix2d::Zero();  // M_i
+    Eigen::Vector2d shift = Eigen::Vector2d::Zero();
+    Eigen::Vector2d grad_rho = Eigen::Vector2d::Zero(), grad_u = Eigen::Vector2d::Zero(),
+                    grad_v = Eigen::Vector2d::Zero();
+  };
+
+  Sums sums(const ParticleArrays& P, const NeighbourList& nl, std::size_t i) const {
+    Sums a;
+    const double xi = P.x[i], yi = P.y[i], ri = P.rho[i], ui = P.u[i], vi = P.v[i];
+    for (std::uint32_t q = nl.first[i]; q < nl.last[i]; ++q) {
+      const std::uint32_t j = nl.j[q];
+      if (j == i) continue;
+      const double xij = xi - P.x[j], yij = yi - P.y[j], vf = P.vol[j] * nl.f[q];
+      const Eigen::Vector2d g(vf * xij, vf * yij);  // V_j grad_i W_ij = V_j F r_ij
+      a.m -= Eigen::Vector2d(xij, yij) * g.transpose();  // r_ji (x) V_j grad_i W_ij
+      const double k = nl.w[q] * inv_w_d0_, k2 = k * k;
+      a.shift += (1.0 + kTensileR * k2 * k2) * g;
+      a.grad_u += (P.u[j] - ui) * g;
+      a.grad_v += (P.v[j] - vi) * g;
+      if (P.kind[j] == Kind::Fluid) a.grad_rho += (P.rho[j] - ri) * g;
+    }
+    return a;
+  }
+
+  // du_i from its sums: the free-surface projection, then the cap |du| <= U. The smallest
+  // eigenvalue and its eigenvector of the symmetric part of M in closed form (2 x 2).
+  Eigen::Vector2d shift(const Sums& a, long& surface) const {
+    Eigen::Vector2d du = -d_ * a.shift;
+    const double mxx = a.m(0, 0), myy = a.m(1, 1), mxy = 0.5 * (a.m(0, 1) + a.m(1, 0));
+    const double mean = 0.5 * (mxx + myy), half = 0.5 * (mxx - myy);
+    const double lambda = mean - std::hypot(half, mxy);
+    const double keep = smoothstep(lambda, 0.2, 0.4), normal = smoothstep(lambda, 0.75, 0.9);
+    if (normal < 1.0) {
+      // (M - lambda I) n = 0: either row's orthogonal vector; the longer one is the better
+      // conditioned. Equal eigenvalues (an isotropic neighbourhood) leave no normal to keep.
+      const Eigen::Vector2d n1(mxy, lambda - mxx), n2(lambda - myy, mxy);
+      const Eigen::Vector2d n = n1.squaredNorm() > n2.squaredNorm() ? n1 : n2;
+      const double n2norm = n.squaredNorm();
+      if (n2norm > 0) du -= (1.0 - normal) * (n.dot(du) / n2norm) * n;
+      ++surface;
+    }
+    du *= keep;
+    const double speed = du.norm();
+    return speed > speed_ ? Eigen::Vector2d(du * (speed_ / speed)) : du;
+  }
+
+  Settings s_;
+  double speed_, d_, inv_w_d0_;  // U [m/s], A h U [m^2/s], 1 / W(d0) [m^2]
+  long surface_ = 0;
+};
+
+std::shared_ptr<const TermSettings> read(KeyReader& k) {
+  auto s = std::make_shared<Settings>();
+  s->form = k.choice("shifting", "none", {"none", "delta_plus"});
+  s->coefficient = k.positive("shifting_coefficient", s->coefficient);
+  if (k.has("shifting_speed")) s->speed = k.positive("shifting_speed", 1.0);
+  s->ale = k.boolean("shifting_ale", s->ale);
+  return s;
+}
+
+std::pair<std::string, std::string> off(const Scene& scene, const TermSettings& t) {
+  if (static_cast<const Settings&>(t).form == "none")
+    return {"shifting", "physics.shifting = \"none\""};
+  // XSPH (9) changes the transport velocity too: two corrections of it would model it twice.
+  if (scene.term_on("xsph"))
+    scene.fail("physics.shifting",
+               "particle shifting replaces XSPH (9): set physics.xsph = false, or shifting = "
+               "\"none\"");
+  return {};
+}
+
+std::unique_ptr<Term> make(const TermSettings& t, const Scene& scene, ParticleArrays& /*P*/) {
+  const auto& s = static_cast<const Settings&>(t);
+  const double h = scene.h_over_d0 * scene.d0;
+  const double speed = s.speed > 0 ? s.speed : 0.1 * scene.fluid.c;
+  return std::make_unique<Shifting>(s, speed, h, Kernel(h, scene.kernel).w(scene.d0));
+}
+
+}  // namespace
+
+extern const TermType kShiftingTerm{
+    "shifting", "shifting", read, off, {"shifting_coefficient", "shifting_speed", "shifting_ale"},
+    make};
+
+}  // namespace crownsph
