@@ -59,8 +59,9 @@ std::vector<double> reference(Drop& d) {
   return {ref.state(), ref.state() + d.y0.size()};
 }
 
+// `fine`, when given, receives the error at the finer step.
 double observed_order(const std::function<std::unique_ptr<Integrator>(double dt)>& make, Drop& d,
-                      const std::vector<double>& ref, int n_coarse) {
+                      const std::vector<double>& ref, int n_coarse, double* fine = nullptr) {
   double e[2];
   for (int k = 0; k < 2; ++k) {
     auto in = make(kT / (n_coarse << k));
@@ -68,6 +69,7 @@ double observed_order(const std::function<std::unique_ptr<Integrator>(double dt)
     e[k] = position_error(in->state(), ref, d.layout.fluid.size(), d.scene.d0);
   }
   std::printf("  errors %.3e %.3e\n", e[0], e[1]);
+  if (fine) *fine = e[1];
   return std::log2(e[0] / e[1]);
 }
 
@@ -134,6 +136,17 @@ TEST(Integrators, PredictorCorrectorIsSecondOrderWithDensityDiffusion) {
   }
 }
 
+TEST(Integrators, PredictorCorrectorIsSecondOrderWithShifting) {
+  Drop d({"physics.shifting=delta_plus", "physics.xsph=false"});
+  const auto ref = reference(d);
+  const double p = observed_order(
+      [&](double dt) {
+        return std::make_unique<PredictorCorrector>(d.problem(), d.y0.data(), 0.0, dt);
+      },
+      d, ref, 8);
+  EXPECT_NEAR(p, 2.0, 0.2);
+}
+
 TEST(Integrators, PredictorCorrectorIsSecondOrder) {
   Drop d;
   const auto ref = reference(d);
@@ -169,7 +182,8 @@ double order_bound(const TableCase& tc) {
 
 namespace {
 // The observed order of table tc at fixed steps n and 2n on the drop with `sets`.
-double erk_order(const TableCase& tc, const std::vector<std::string>& sets, int n) {
+double erk_order(const TableCase& tc, const std::vector<std::string>& sets, int n,
+                 double* fine = nullptr) {
   Drop d(sets);
   const auto ref = reference(d);
   ErkOptions o;
@@ -179,7 +193,7 @@ double erk_order(const TableCase& tc, const std::vector<std::string>& sets, int 
         o.dt_fixed = dt;
         return std::make_unique<ArkodeErk>(d.problem(), d.y0.data(), 0.0, o);
       },
-      d, ref, n);
+      d, ref, n, fine);
 }
 }  // namespace
 
@@ -217,6 +231,23 @@ TEST_P(ErkOrder, FixedStepConvergesAtDesignOrderWithDensityDiffusion) {
   const double p = erk_order(tc, {"physics.density_diffusion=molteni"}, tc.order == 8 ? 3 : tc.n);
   std::printf("%s with delta-SPH: observed order %.2f (design %d)\n", tc.name, p, tc.order);
   EXPECT_GT(p, order_bound(tc));  // as without it (above)
+}
+
+// Particle shifting is a transport velocity inside f (issue 46): the model stays an ODE. On the
+// drop, whose 80 particles all lie in the free-surface zones, pc and every table of order 3
+// keep their order. Above it the errors stop at a floor of 1e-9 to 5e-8 d0 (the cubic spline's
+// gradient is only C1, and the shift, c/10 = 140 m/s here, moves pairs across its kink at
+// r = h faster than the flow): measured, the same with a reference of 8000 steps. The bound
+// therefore reads: the design order's bound, or a finer error below 5e-8 d0. Before the
+// projection faded with the eigenvalue gap (a normal that turns fast at near-equal eigenvalues)
+// the errors were 1e-3 d0 and no table converged.
+TEST_P(ErkOrder, FixedStepConvergesAtDesignOrderWithShifting) {
+  const auto tc = GetParam();
+  double fine = 0;
+  const double p = erk_order(tc, {"physics.shifting=delta_plus", "physics.xsph=false"},
+                             tc.order == 8 ? 3 : tc.n, &fine);
+  std::printf("%s with shifting: observed order %.2f (design %d)\n", tc.name, p, tc.order);
+  EXPECT_TRUE(p > order_bound(tc) || fine < 5e-8) << "order " << p << ", error " << fine;
 }
 
 INSTANTIATE_TEST_SUITE_P(

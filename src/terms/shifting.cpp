@@ -39,16 +39,22 @@ struct Settings : TermSettings {
 };
 
 constexpr double kTensileR = 0.2;  // Sun et al. 2017's anti-pairing term
-// 0 below lo, 1 above hi, C1 in between.
-double smoothstep(double x, double lo, double hi) {
-  const double t = std::clamp((x - lo) / (hi - lo), 0.0, 1.0);
-  return t * t * (3.0 - 2.0 * t);
+// 0 below lo, 1 above hi, and infinitely differentiable everywhere (exp(-1/t) / (exp(-1/t) +
+// exp(-1/(1-t)))): a C1 ramp cost the fifth- to eighth-order tables their order on the
+// elliptical drop (tests/test_integrators.cpp), whose particles cross the ramps' ends.
+double ramp(double x, double lo, double hi) {
+  const double t = (x - lo) / (hi - lo);
+  if (!(t > 0.0)) return 0.0;
+  if (t >= 1.0) return 1.0;
+  const double a = std::exp(-1.0 / t), b = std::exp(-1.0 / (1.0 - t));
+  return a / (a + b);
 }
 
 class Shifting final : public Term {
  public:
   Shifting(const Settings& s, double speed, double h, double w_d0)
-      : s_(s), speed_(speed), d_(s.coefficient * h * speed), inv_w_d0_(1.0 / w_d0) {}
+      : s_(s), inv_speed2_(1.0 / (speed * speed)), d_(s.coefficient * h * speed),
+        inv_w_d0_(1.0 / w_d0) {}
 
   TermNeeds needs() const override { return {.fluid_lists = true}; }
 
@@ -106,30 +112,34 @@ class Shifting final : public Term {
     return a;
   }
 
-  // du_i from its sums: the free-surface projection, then the cap |du| <= U. The smallest
-  // eigenvalue and its eigenvector of the symmetric part of M in closed form (2 x 2).
+  // du_i from its sums: the free-surface projection, then the cap |du| < U. The eigenvalues
+  // and the smallest one's eigenvector of M (symmetric, 2 x 2) in closed form.
   Eigen::Vector2d shift(const Sums& a, long& surface) const {
-    Eigen::Vector2d du = -d_ * a.shift;
-    const double mxx = a.m(0, 0), myy = a.m(1, 1), mxy = 0.5 * (a.m(0, 1) + a.m(1, 0));
-    const double mean = 0.5 * (mxx + myy), half = 0.5 * (mxx - myy);
-    const double lambda = mean - std::hypot(half, mxy);
-    const double keep = smoothstep(lambda, 0.2, 0.4), normal = smoothstep(lambda, 0.75, 0.9);
-    if (normal < 1.0) {
-      // (M - lambda I) n = 0: either row's orthogonal vector; the longer one is the better
-      // conditioned. Equal eigenvalues (an isotropic neighbourhood) leave no normal to keep.
+    const Eigen::Vector2d du = -d_ * a.shift;
+    const double mxx = a.m(0, 0), myy = a.m(1, 1), mxy = a.m(0, 1);
+    const double mean = 0.5 * (mxx + myy), radius = std::hypot(0.5 * (mxx - myy), mxy);
+    const double lambda = mean - radius;
+    const double interior = ramp(lambda, 0.75, 0.9);
+    Eigen::Vector2d out = interior * du;
+    if (interior < 1.0) {
+      ++surface;
+      // The normal is the eigenvector of lambda, (M - lambda I) n = 0: the longer of the two
+      // rows' orthogonal vectors. It turns fast where the two eigenvalues are close (a corner,
+      // a droplet), so the tangential part is kept only where they differ by 0.1 to 0.3 (a flat
+      // surface: 0.5); without a normal the particle is not shifted.
       const Eigen::Vector2d n1(mxy, lambda - mxx), n2(lambda - myy, mxy);
       const Eigen::Vector2d n = n1.squaredNorm() > n2.squaredNorm() ? n1 : n2;
-      const double n2norm = n.squaredNorm();
-      if (n2norm > 0) du -= (1.0 - normal) * (n.dot(du) / n2norm) * n;
-      ++surface;
+      const double nn = n.squaredNorm(), clear = ramp(2.0 * radius, 0.1, 0.3);
+      if (nn > 0 && clear > 0)
+        out += (1.0 - interior) * clear * (du - (n.dot(du) / nn) * n);
     }
-    du *= keep;
-    const double speed = du.norm();
-    return speed > speed_ ? Eigen::Vector2d(du * (speed_ / speed)) : du;
+    out *= ramp(lambda, 0.2, 0.4);  // no shift at isolated particles, thin filaments
+    // A smooth cap: |du| < U, and du within 0.5 % of the uncapped value where |du| < U / 10.
+    return out / std::sqrt(1.0 + out.squaredNorm() * inv_speed2_);
   }
 
   Settings s_;
-  double speed_, d_, inv_w_d0_;  // U [m/s], A h U [m^2/s], 1 / W(d0) [m^2]
+  double inv_speed2_, d_, inv_w_d0_;  // 1 / U^2 [s^2/m^2], A h U [m^2/s], 1 / W(d0) [m^2]
   long surface_ = 0;
 };
 
