@@ -8,7 +8,7 @@ usage: /usr/bin/python3 compare/validation.py [--quick] [--force] [--only SCENE 
   --force   rerun what the cache holds (runs are cached by content: compare/sweep.py)
   --scheduler, --workers  where the runs go (default: a LocalCluster of one worker per core)
   --only    these scenes only (hydrostatic_tank dam_break elliptical_drop square_drop poiseuille
-            couette taylor_green taylor_culick laplace_disc capillary_times laplace_realisations); their entries in validation.json are replaced, the others kept
+            couette taylor_green cavity taylor_culick laplace_disc capillary_times laplace_realisations); their entries in validation.json are replaced, the others kept
   --set KEY=VALUE  an override for every run (repeatable), e.g. --set physics.bulk_core=0.1: the
             entries go to validation.json as "SCENE [KEY=VALUE]", runs and figures to runs/validation/
 """
@@ -406,32 +406,115 @@ def couette(eng, quick):
 
 
 def taylor_green(eng, quick):
-    """The Taylor-Green vortex at 50 x 50 and 100 x 100 to 1 s: the kinetic energy against
-    exp(-16 pi^2 nu t / L^2) (from diagnostics.csv), and the decay rate fitted over [0, T] for
-    several T."""
-    ns = [50] if quick else [50, 100]
-    nu, out = 0.01, {}
-    rate = 16 * np.pi ** 2 * nu
-    fig, ax = plt.subplots(figsize=(5.5, 4))
-    done = series(eng, "taylor_green", {n: (f"taylor_green_{n}", [f"resolution.d0={1.0 / n}"]) for n in ns})
-    for n in ns:
-        s, path = done[n]
-        d = Run(path).diagnostics()
+    """The Taylor-Green vortex (cases/taylor_green.toml: shifting on) at 50^2, 100^2 (and 200^2)
+    to 2 s, and at 50^2 and 100^2 with shifting off: the velocity amplitude sqrt(E_k / E_k(0))
+    against exp(-8 pi^2 nu t / L^2), the energy's decay rate fitted over [0, T], and the L1 error
+    of the velocity field against the exact one at 1 s and 2 s, with its observed order."""
+    ns = [50, 100] if quick else [50, 100, 200]
+    nu, U, L, out = 0.01, 1.0, 1.0, {}
+    rate = 8 * np.pi ** 2 * nu / L ** 2  # of the velocity
+    variants = {(n, "shifting"): (f"taylor_green_{n}", [f"resolution.d0={1.0 / n}"]) for n in ns}
+    variants.update({(n, "no shifting"): (f"taylor_green_{n}_noshift",
+                                           [f"resolution.d0={1.0 / n}", "physics.shifting=none"])
+                     for n in ns[:2]})
+    done = series(eng, "taylor_green", variants)
+    fig, ax = plt.subplots(1, 2, figsize=(10, 4))
+    l1 = {}
+    for (n, label), (s, path) in sorted(done.items()):
+        run = Run(path)
+        d = run.diagnostics()
         t, ke = d["t [s]"], d["kinetic_energy [J/m]"]
-        fits = {}
-        for T in (0.1, 0.15, 0.2, 0.5, 1.0):
-            m = t <= T + 1e-9
-            fits[f"[0, {T:g}] s"] = float(-np.polyfit(t[m], np.log(ke[m]), 1)[0] / rate - 1)
-        out[f"{n}x{n}"] = {"status": s["status"], "wall_time_s": s["wall_time_s"], "decay rate error": fits}
-        ax.plot(t, ke / ke[0], "o-", ms=3, label=f"SPH {n} x {n}")
-    tt = np.linspace(0, 1, 100)
-    ax.plot(tt, np.exp(-rate * tt), "k-", label="exact")
-    ax.set_yscale("log")
-    ax.set_xlabel("t [s]")
-    ax.set_ylabel("kinetic energy / initial")
-    ax.set_title("Taylor-Green vortex, Re = 100")
-    ax.legend(fontsize=8)
+        amp = np.sqrt(ke / ke[0]) / np.exp(-rate * t) - 1
+        res = {"status": s["status"], "wall_time_s": s["wall_time_s"], "t_end [s]": float(t[-1]),
+               "largest amplitude error over [0, t_end]": float(np.abs(amp).max()),
+               "amplitude error at t_end": float(amp[-1])}
+        k = 2 * np.pi / L
+        for T in (1.0, 2.0):
+            if t[-1] < T - 1e-9:
+                continue
+            f = run.frame(time=T)
+            fl = f["kind"] == 0
+            x, y = np.mod(f["x"][fl], L), np.mod(f["y"][fl], L)
+            e = U * np.exp(-rate * f["time"])
+            ue, ve = e * np.sin(k * x) * np.cos(k * y), -e * np.cos(k * x) * np.sin(k * y)
+            err = float(np.mean(np.hypot(f["u"][fl] - ue, f["v"][fl] - ve)) / e)
+            res[f"L1 velocity error / amplitude at {T:g} s"] = err
+            if label == "shifting":
+                l1.setdefault(T, []).append((n, err))
+        out[f"{n}x{n} {label}"] = res
+        ax[0].plot(t, amp, "-" if label == "shifting" else ":", label=f"{n}$^2$ {label}")
+    for T, pts in l1.items():
+        pts.sort()
+        for (n0, e0), (n1, e1) in zip(pts, pts[1:]):
+            out[f"observed order of the L1 error at {T:g} s, {n0}^2 -> {n1}^2"] = float(np.log(e0 / e1) / np.log(n1 / n0))
+        ax[1].loglog([1.0 / n for n, _ in pts], [e for _, e in pts], "o-", label=f"t = {T:g} s")
+    ax[0].axhspan(-0.02, 0.02, color="0.9", label="issue 46's bound")
+    ax[0].set_ylim(-0.2, 0.1)
+    ax[0].set_xlabel("t [s]")
+    ax[0].set_ylabel("amplitude / exp(-8 pi^2 nu t) - 1")
+    ax[0].legend(fontsize=7)
+    ax[1].set_xlabel("d0 / L")
+    ax[1].set_ylabel("L1 velocity error / amplitude")
+    ax[1].legend(fontsize=8)
+    fig.suptitle("Taylor-Green vortex, Re = 100")
     common.save_figure(fig, figure("validation_taylor_green.png"), dpi=120)
+    return out
+
+
+GHIA = os.path.join(common.ROOT, "compare", "data", "ghia1982_u_centreline.csv")
+
+
+def centreline_u(run, t_from):
+    """u along x = L/2 averaged over the frames from t_from: the fluid within d0 of the line,
+    binned by d0 in y, and the frames' bins averaged; -> (y, u) [m, m/s]."""
+    d0 = float(run.attrs["d0 [m]"])
+    edges = np.arange(0.0, 1.0 + d0, d0)
+    sums, counts = np.zeros(len(edges) - 1), np.zeros(len(edges) - 1)
+    for i, t in enumerate(run.times):
+        if t < t_from - 1e-9:
+            continue
+        f = run.frame(index=i)
+        m = (f["kind"] == 0) & (np.abs(f["x"] - 0.5) < d0)
+        b = np.clip(np.digitize(f["y"][m], edges) - 1, 0, len(sums) - 1)
+        np.add.at(sums, b, f["u"][m])
+        np.add.at(counts, b, 1)
+    ok = counts > 0
+    return 0.5 * (edges[1:] + edges[:-1])[ok], sums[ok] / counts[ok]
+
+
+def cavity(eng, quick):
+    """The lid-driven cavity (cases/cavity.toml) at Re = 100 (L/25, L/50 and L/100) and 1000
+    (L/50, L/100), to 20 s: u on the vertical centreline over the last 5 s against Ghia, Ghia &
+    Shin 1982's Table I, at its points inside the cavity."""
+    ref = np.loadtxt(GHIA, delimiter=",", skiprows=4)
+    cases = {(100, 25): [], (100, 50): [], (1000, 50): ["fluid.mu=1.0"]}
+    if not quick:
+        cases.update({(100, 100): [], (1000, 100): ["fluid.mu=1.0"]})
+    done = series(eng, "cavity", {k: (f"cavity_re{k[0]}_{k[1]}", [f"resolution.d0={1.0 / k[1]}"] + v)
+                                  for k, v in cases.items()})
+    out = {}
+    fig, ax = plt.subplots(1, 2, figsize=(10, 4.5))
+    for (re_, n), (s, path) in sorted(done.items()):
+        col = 1 if re_ == 100 else 2
+        ax_ = ax[0 if re_ == 100 else 1]
+        res = {"status": s["status"], "wall_time_s": s["wall_time_s"]}
+        if s["status"] == "finished":
+            y, u = centreline_u(Run(path), 15.0)
+            inner = (ref[:, 0] > 0) & (ref[:, 0] < 1)
+            dev = np.interp(ref[inner, 0], y, u) - ref[inner, col]
+            res.update({"largest |u - Ghia| / U": float(np.abs(dev).max()),
+                        "at y / L": float(ref[inner, 0][np.argmax(np.abs(dev))]),
+                        "RMS (u - Ghia) / U": float(np.sqrt(np.mean(dev ** 2)))})
+            ax_.plot(u, y, "-", label=f"L/{n}")
+        out[f"Re = {re_}, L/{n}"] = res
+    for k, re_ in enumerate((100, 1000)):
+        ax[k].plot(ref[:, k + 1], ref[:, 0], "ko", ms=4, mfc="none", label="Ghia et al. 1982")
+        ax[k].set_xlabel("u / U on x = L/2")
+        ax[k].set_ylabel("y / L")
+        ax[k].set_title(f"Re = {re_}")
+        ax[k].legend(fontsize=8)
+    fig.suptitle("Lid-driven cavity, 15-20 s")
+    common.save_figure(fig, figure("validation_cavity.png"), dpi=120)
     return out
 
 
@@ -638,7 +721,7 @@ def main():
     sweep.add_arguments(ap)
     scenes = {"hydrostatic_tank": hydrostatic, "dam_break": dam_break, "elliptical_drop": elliptical,
               "square_drop": square, "poiseuille": poiseuille, "couette": couette,
-              "taylor_green": taylor_green, "taylor_culick": taylor_culick, "laplace_disc": laplace_disc,
+              "taylor_green": taylor_green, "cavity": cavity, "taylor_culick": taylor_culick, "laplace_disc": laplace_disc,
               "capillary_times": capillary_times, "laplace_realisations": laplace_realisations}
     ap.add_argument("--only", nargs="+", choices=sorted(scenes))
     ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",

@@ -152,6 +152,34 @@ TEST(Scene, PairwiseKeysAreRefusedElsewhereAndChecked) {
     EXPECT_EQ(error_of(kBase + "[physics]\n" + physics), error) << physics;
 }
 
+// Particle shifting and the wall model (issue 46): each bad value names its file, line and key.
+TEST(Scene, ShiftingAndWallModelKeysAreChecked) {
+  const std::pair<std::string, std::string> cases[] = {
+      {"shifting = \"lind\"\n",
+       "t.toml:20: physics.shifting: 'lind' is not one of: none, delta_plus"},
+      {"shifting = \"delta_plus\"\nxsph = false\nshifting_coefficient = -1\n",
+       "t.toml:22: physics.shifting_coefficient: must be a positive number, got -1"},
+      {"shifting = \"delta_plus\"\nxsph = false\nshifting_speed = nan\n",
+       "t.toml:22: physics.shifting_speed: must be a positive number, got nan"},
+      {"shifting = \"delta_plus\"\n",
+       "t.toml:20: physics.shifting: particle shifting replaces XSPH (9): set physics.xsph = "
+       "false, or shifting = \"none\""},
+      {"shifting_ale = false\n",
+       "t.toml:20: physics.shifting_ale: not used by physics.shifting = \"none\""},
+      {"wall_model = \"mdbc\"\n",
+       "t.toml:20: physics.wall_model: 'mdbc' is not one of: paper, adami"},
+  };
+  for (const auto& [physics, error] : cases)
+    EXPECT_EQ(error_of(kBase + "[physics]\n" + physics), error) << physics;
+  // A wall velocity on a wall the domain does not have.
+  EXPECT_EQ(error_of(replace(kBase, "walls = [\"bottom\"]", "walls = [\"bottom\"]\ntop_velocity = [1.0, 0.0]")),
+            "t.toml:14: domain.top_velocity: there is no top wall to move (domain.walls)");
+  const std::string dry = replace(replace(kBase, "walls = [\"bottom\"]", "walls = []"),
+                                  "[film]\nthickness = 0.004\n", "");
+  EXPECT_EQ(error_of(dry, {"physics.wall_model=adami"}),
+            "--set[1]:1: physics.wall_model: not used by a domain without walls");
+}
+
 TEST(Scene, DropOverlapsFilmOrWall) {
   EXPECT_EQ(error_of(replace(kBase, "speed = 1.0\n", "speed = 1.0\ncenter = [0.0, 0.008]\n")),
             "t.toml:7: drop.center: the drop overlaps the film");

@@ -641,3 +641,144 @@ TEST(Validation, ReadOnlyHooksCostNoEvaluation) {
     EXPECT_LE(st.rhs_evals, stages * st.steps + 2) << table;  // + the first FSAL stage
   }
 }
+
+// The generalised wall (physics.wall_model = "adami", issue 46) continues the fluid's hydrostatic
+// pressure into the wall rows: at the tank's initial state (liquid at rest, p = rho0 g (H - y)
+// through the density) every wall particle under the liquid should read rho0 g (H - y_w). The
+// paper's walls give the R-row the Shepard mean of the fluid above it, about rho0 g 1.2 d0 short,
+// and copy that gradient into the I-rows.
+TEST(Validation, GeneralisedWallsContinueTheHydrostaticPressure) {
+  auto wall_error = [](const std::string& model) {
+    const Scene s = load_scene(case_path("hydrostatic_tank"),
+                               {"resolution.d0=0.01", "physics.wall_model=" + model});
+    const Layout L = make_layout(s);
+    RightHandSide f(s, L);
+    std::vector<double> y(f.state_size());
+    pack_initial_state(L.fluid, y.data());
+    f.prepare(y.data());
+    const ParticleArrays& P = f.particles();
+    const double g = 9.81, H = 0.2, rho0 = 1000, h = L.h;
+    double se = 0;
+    std::size_t n = 0;
+    for (std::size_t k = 0; k < P.nw; ++k) {
+      const std::size_t i = P.nf + k;
+      if (P.y[i] > H - 2 * h) continue;  // near or above the free surface: not full
+      // Rows deeper than 2h from the liquid are no fluid particle's neighbours (dry, p = 0).
+      const double gx = std::max({L.lines.left + L.d0 - P.x[i], P.x[i] - L.lines.right + L.d0, 0.0});
+      const double gy = std::max(L.lines.bottom + L.d0 - P.y[i], 0.0);
+      if (std::hypot(gx, gy) >= 2 * h) continue;
+      const double pe = rho0 * g * (H - P.y[i]);
+      se += (P.p[i] - pe) * (P.p[i] - pe);
+      ++n;
+    }
+    return std::sqrt(se / static_cast<double>(n)) / (rho0 * g * H);
+  };
+  const double adami = wall_error("adami"), paper = wall_error("paper");
+  std::printf("RMS wall pressure error / (rho0 g H): adami %.4f, paper %.4f\n", adami, paper);
+  // Exact for a linear pressure but for the density's own hydrostatic variation in rho_f g . r_wf
+  // (g H / c^2 = 0.5 %, times the few d0 between wall and fluid): measured 0.0003 against the
+  // paper walls' 0.053 at d0 = 0.01.
+  EXPECT_LT(adami, 0.003);
+  EXPECT_GT(paper, 10 * adami);
+}
+
+// Shifting at a free surface (issue 46): the tank's top row keeps only the tangential shift, so
+// it is not pushed out of the liquid; a particle displaced inside the liquid is pushed back.
+TEST(Validation, ShiftingIsTangentialAtAFreeSurfaceAndRestoresTheLattice) {
+  const Scene s = load_scene(case_path("hydrostatic_tank"),
+                             {"resolution.d0=0.01", "physics.shifting=delta_plus",
+                              "physics.xsph=false", "physics.gravity=false"});
+  const Layout L = make_layout(s);
+  RightHandSide f(s, L);
+  const std::size_t n = L.fluid.size();
+  std::vector<double> y(f.state_size()), yd(y.size());
+  pack_initial_state(L.fluid, y.data());
+  for (std::size_t i = 0; i < n; ++i) y[4 * n + i] = 1000.0;  // uniform: no gravity here
+  const double top = *std::max_element(y.begin() + static_cast<long>(n), y.begin() + 2 * static_cast<long>(n));
+  // One interior particle, far from walls and surface, displaced by 0.2 d0 along x.
+  const double d0 = L.d0, xc = 0.5 * (L.lines.left + L.lines.right);
+  std::size_t moved = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    if (std::hypot(y[i] - xc, y[n + i] - 0.1) < std::hypot(y[moved] - xc, y[n + moved] - 0.1))
+      moved = i;
+  y[moved] += 0.2 * d0;
+  f.evaluate(0, y.data(), yd.data());
+  const double U = 0.1 * s.fluid.c;  // the default shifting speed
+  double top_normal = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    if (y[n + i] > top - 0.5 * d0 && std::abs(y[i] - xc) < 0.2 * (L.lines.right - L.lines.left))
+      top_normal = std::max(top_normal, std::abs(yd[n + i]));
+  std::printf("top row |dy/dt| %.3e m/s; displaced particle dx/dt %.3e m/s (U = %g)\n", top_normal,
+              yd[moved], U);
+  // By symmetry the normal is vertical there and the projection removes the whole vertical part:
+  // round-off only. Without the projection the top row moves out at a fair share of U.
+  EXPECT_LT(top_normal, 1e-12 * U);
+  EXPECT_LT(yd[moved], -1e-3 * U);  // back towards its lattice site
+}
+
+// Lid-driven cavity (issue 46) at L/25 to 10 s: with shifting the scene runs to steady state, and
+// the centreline's u lies near Ghia, Ghia & Shin 1982; without it the lid's corner trips the
+// density limit at once.
+TEST(Validation, CavityReachesGhiaWithShifting) {
+  const auto off = run_case("cavity", {"resolution.d0=0.04", "physics.shifting=none",
+                                       "output.end_time=1.0", "output.interval=0.5"});
+  EXPECT_EQ(off.result.status, "unstable");
+  const auto c = run_case("cavity", {"resolution.d0=0.04", "output.end_time=10.0"});
+  ASSERT_EQ(c.result.status, "finished") << c.result.message;
+  expect_no_wall_crossing(c);
+  // Table I of Ghia et al. at Re = 100, inside the cavity (compare/data/ghia1982_u_centreline.csv).
+  const double yg[] = {0.9766, 0.9688, 0.9609, 0.9531, 0.8516, 0.7344, 0.6172, 0.5000,
+                       0.4531, 0.2813, 0.1719, 0.1016, 0.0703, 0.0625, 0.0547};
+  const double ug[] = {0.84123,  0.78871,  0.73722,  0.68717,  0.23151,  0.00332,  -0.13641, -0.20581,
+                       -0.21090, -0.15662, -0.10150, -0.06434, -0.04775, -0.04192, -0.03717};
+  // u of the fluid within d0 of x = L/2 over the last 5 frames (6-10 s), in bins of d0 along y.
+  const double d0 = 0.04;
+  const int bins = 25;
+  std::vector<double> sum(bins, 0.0), count(bins, 0.0);
+  for (std::size_t k = c.frames.size() - 5; k < c.frames.size(); ++k) {
+    const Frame& f = c.frames[k];
+    for (auto i : fluid_where(f, [&](std::size_t j) { return std::abs(f.x[j] - 0.5) < d0; })) {
+      const int b = std::clamp(static_cast<int>(f.y[i] / d0), 0, bins - 1);
+      sum[b] += f.u[i];
+      count[b] += 1;
+    }
+  }
+  std::vector<double> yb, ub;
+  for (int b = 0; b < bins; ++b)
+    if (count[b] > 0) yb.push_back((b + 0.5) * d0), ub.push_back(sum[b] / count[b]);
+  double worst = 0;
+  for (std::size_t k = 0; k < std::size(yg); ++k) {
+    const auto it = std::lower_bound(yb.begin(), yb.end(), yg[k]);
+    const std::size_t hi = std::clamp<std::size_t>(static_cast<std::size_t>(it - yb.begin()), 1, yb.size() - 1);
+    const double t = (yg[k] - yb[hi - 1]) / (yb[hi] - yb[hi - 1]);
+    const double u = ub[hi - 1] + std::clamp(t, 0.0, 1.0) * (ub[hi] - ub[hi - 1]);
+    worst = std::max(worst, std::abs(u - ug[k]));
+  }
+  std::printf("largest |u - Ghia| / U on the centreline at L/25: %.4f\n", worst);
+  // Measured 0.077 at L/25 over 6-10 s (0.03-0.05 at L/50 and L/100, docs/validation.md); the
+  // bound leaves room for the frames' noise and fails a scheme that loses the primary vortex,
+  // whose centreline speeds are 0.2 U.
+  EXPECT_LT(worst, 0.1);
+}
+
+// Taylor-Green (issue 46): shifting keeps the particles from clumping at the stagnation points.
+// At 50 x 50 the amplitude settles 6-7 % low by 0.3 s and stays there (resolution: 0.9 % at 1 s at
+// 100 x 100); without shifting it is 66 % low at 1 s.
+TEST(Validation, TaylorGreenAmplitudeWithAndWithoutShifting) {
+  auto amplitude_error = [](const std::string& shifting) {
+    const auto c = run_case("taylor_green", {"physics.shifting=" + shifting, "output.end_time=1.0",
+                                             "output.interval=0.25"});
+    EXPECT_EQ(c.result.status, "finished") << c.result.message;
+    auto ke = [](const Frame& f) {
+      double e = 0;
+      for (std::size_t i = 0; i < f.size(); ++i) e += f.u[i] * f.u[i] + f.v[i] * f.v[i];
+      return e;
+    };
+    const double exact = std::exp(-8 * std::numbers::pi * std::numbers::pi * 0.01 * 1.0);
+    return std::sqrt(ke(c.frames.back()) / ke(c.frames.front())) / exact - 1;
+  };
+  const double on = amplitude_error("delta_plus"), off = amplitude_error("none");
+  std::printf("amplitude error at 1 s, 50 x 50: shifting %.4f, none %.4f\n", on, off);
+  EXPECT_LT(std::abs(on), 0.08);
+  EXPECT_LT(off, -0.3);
+}
