@@ -94,21 +94,37 @@ class Shifting final : public Term {
                     grad_v = Eigen::Vector2d::Zero();
   };
 
+  // One pass over i's pairs, in scalars (Eigen's 2-vectors per pair cost a third more). The
+  // self pair adds nothing: r_ii = 0.
   Sums sums(const ParticleArrays& P, const NeighbourList& nl, std::size_t i) const {
-    Sums a;
     const double xi = P.x[i], yi = P.y[i], ri = P.rho[i], ui = P.u[i], vi = P.v[i];
+    double mxx = 0, mxy = 0, myy = 0, sx = 0, sy = 0, rx = 0, ry = 0, uxx = 0, uxy = 0, vxx = 0,
+           vxy = 0;
     for (std::uint32_t q = nl.first[i]; q < nl.last[i]; ++q) {
       const std::uint32_t j = nl.j[q];
-      if (j == i) continue;
       const double xij = xi - P.x[j], yij = yi - P.y[j], vf = P.vol[j] * nl.f[q];
-      const Eigen::Vector2d g(vf * xij, vf * yij);  // V_j grad_i W_ij = V_j F r_ij
-      a.m -= Eigen::Vector2d(xij, yij) * g.transpose();  // r_ji (x) V_j grad_i W_ij
-      const double k = nl.w[q] * inv_w_d0_, k2 = k * k;
-      a.shift += (1.0 + kTensileR * k2 * k2) * g;
-      a.grad_u += (P.u[j] - ui) * g;
-      a.grad_v += (P.v[j] - vi) * g;
-      if (P.kind[j] == Kind::Fluid) a.grad_rho += (P.rho[j] - ri) * g;
+      const double gx = vf * xij, gy = vf * yij;  // V_j grad_i W_ij = V_j F r_ij
+      mxx -= xij * gx;  // r_ji (x) V_j grad_i W_ij
+      mxy -= xij * gy;
+      myy -= yij * gy;
+      const double k = nl.w[q] * inv_w_d0_, k2 = k * k, t = 1.0 + kTensileR * k2 * k2;
+      sx += t * gx;
+      sy += t * gy;
+      const double du = P.u[j] - ui, dv = P.v[j] - vi;
+      uxx += du * gx;
+      uxy += du * gy;
+      vxx += dv * gx;
+      vxy += dv * gy;
+      const double dr = P.kind[j] == Kind::Fluid ? P.rho[j] - ri : 0.0;
+      rx += dr * gx;
+      ry += dr * gy;
     }
+    Sums a;
+    a.m << mxx, mxy, mxy, myy;
+    a.shift = {sx, sy};
+    a.grad_rho = {rx, ry};
+    a.grad_u = {uxx, uxy};
+    a.grad_v = {vxx, vxy};
     return a;
   }
 
@@ -116,7 +132,7 @@ class Shifting final : public Term {
   // and the smallest one's eigenvector of M (symmetric, 2 x 2) in closed form.
   Eigen::Vector2d shift(const Sums& a, long& surface) const {
     const Eigen::Vector2d du = -d_ * a.shift;
-    const double mxx = a.m(0, 0), myy = a.m(1, 1), mxy = a.m(0, 1);
+    const double mxx = a.m(0, 0), myy = a.m(1, 1), mxy = a.m(0, 1);  // symmetric
     const double mean = 0.5 * (mxx + myy), radius = std::hypot(0.5 * (mxx - myy), mxy);
     const double lambda = mean - radius;
     const double interior = ramp(lambda, 0.75, 0.9);
