@@ -256,15 +256,15 @@ void register_all() {
                    2.5e-4});
   // Particle shifting (issue 46), which replaces XSPH, against the same run without XSPH; and the
   // generalised walls.
-  cases.push_back({"paper_case2_all_terms_noxsph", "paper_case2", {"physics.xsph=false"}, false,
-                   2.5e-4});
+  cases.push_back(
+      {"paper_case2_all_terms_noxsph", "paper_case2", {"physics.xsph=false"}, false, 2.5e-4});
   cases.push_back({"paper_case2_all_terms_shifting",
                    "paper_case2",
                    {"physics.xsph=false", "physics.shifting=delta_plus"},
                    false,
                    2.5e-4});
-  cases.push_back({"paper_case2_all_terms_adami", "paper_case2", {"physics.wall_model=adami"},
-                   false, 2.5e-4});
+  cases.push_back(
+      {"paper_case2_all_terms_adami", "paper_case2", {"physics.wall_model=adami"}, false, 2.5e-4});
   for (const auto& c : cases) {
     for (int threads : {1, 2}) {
       const std::string suffix = "/threads:" + std::to_string(threads);

@@ -120,42 +120,33 @@ TEST(Integrators, PredictorCorrectorIsSecondOrderWithMlsAtFixedTimes) {
   EXPECT_NEAR(p, 2.0, 0.2);
 }
 
+namespace {
+// pc's observed order on the drop with `sets`, at 8 and 16 fixed steps.
+double pc_order(const std::vector<std::string>& sets) {
+  Drop d(sets);
+  const auto ref = reference(d);
+  return observed_order(
+      [&](double dt) {
+        return std::make_unique<PredictorCorrector>(d.problem(), d.y0.data(), 0.0, dt);
+      },
+      d, ref, 8);
+}
+}  // namespace
+
 // delta-SPH is continuous in the state: the model stays an ODE and pc keeps its order. Antuono's
 // form: molteni's sum plus the renormalised gradients, and molteni's alone at the free surface,
 // where the renormalisation fails (measured 1.85: errors 7.75e-5, 2.15e-5).
 TEST(Integrators, PredictorCorrectorIsSecondOrderWithDensityDiffusion) {
-  for (const char* form : {"antuono"}) {
-    Drop d({std::string("physics.density_diffusion=") + form});
-    const auto ref = reference(d);
-    const double p = observed_order(
-        [&](double dt) {
-          return std::make_unique<PredictorCorrector>(d.problem(), d.y0.data(), 0.0, dt);
-        },
-        d, ref, 8);
-    EXPECT_NEAR(p, 2.0, 0.2) << form;
-  }
+  EXPECT_NEAR(pc_order({"physics.density_diffusion=antuono"}), 2.0, 0.2);
 }
 
+// Particle shifting (issue 46) is a transport velocity in f: measured 1.97 (errors 1.1e-4, 2.9e-5).
 TEST(Integrators, PredictorCorrectorIsSecondOrderWithShifting) {
-  Drop d({"physics.shifting=delta_plus", "physics.xsph=false"});
-  const auto ref = reference(d);
-  const double p = observed_order(
-      [&](double dt) {
-        return std::make_unique<PredictorCorrector>(d.problem(), d.y0.data(), 0.0, dt);
-      },
-      d, ref, 8);
-  EXPECT_NEAR(p, 2.0, 0.2);
+  EXPECT_NEAR(pc_order({"physics.shifting=delta_plus", "physics.xsph=false"}), 2.0, 0.2);
 }
 
 TEST(Integrators, PredictorCorrectorIsSecondOrder) {
-  Drop d;
-  const auto ref = reference(d);
-  const double p = observed_order(
-      [&](double dt) {
-        return std::make_unique<PredictorCorrector>(d.problem(), d.y0.data(), 0.0, dt);
-      },
-      d, ref, 8);
-  EXPECT_NEAR(p, 2.0, 0.2);
+  EXPECT_NEAR(pc_order({}), 2.0, 0.2);
 }
 
 struct TableCase {

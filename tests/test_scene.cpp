@@ -172,7 +172,8 @@ TEST(Scene, ShiftingAndWallModelKeysAreChecked) {
   for (const auto& [physics, error] : cases)
     EXPECT_EQ(error_of(kBase + "[physics]\n" + physics), error) << physics;
   // A wall velocity on a wall the domain does not have.
-  EXPECT_EQ(error_of(replace(kBase, "walls = [\"bottom\"]", "walls = [\"bottom\"]\ntop_velocity = [1.0, 0.0]")),
+  EXPECT_EQ(error_of(replace(kBase, "walls = [\"bottom\"]",
+                             "walls = [\"bottom\"]\ntop_velocity = [1.0, 0.0]")),
             "t.toml:14: domain.top_velocity: there is no top wall to move (domain.walls)");
   const std::string dry = replace(replace(kBase, "walls = [\"bottom\"]", "walls = []"),
                                   "[film]\nthickness = 0.004\n", "");

@@ -664,7 +664,8 @@ TEST(Validation, GeneralisedWallsContinueTheHydrostaticPressure) {
       const std::size_t i = P.nf + k;
       if (P.y[i] > H - 2 * h) continue;  // near or above the free surface: not full
       // Rows deeper than 2h from the liquid are no fluid particle's neighbours (dry, p = 0).
-      const double gx = std::max({L.lines.left + L.d0 - P.x[i], P.x[i] - L.lines.right + L.d0, 0.0});
+      const double gx =
+          std::max({L.lines.left + L.d0 - P.x[i], P.x[i] - L.lines.right + L.d0, 0.0});
       const double gy = std::max(L.lines.bottom + L.d0 - P.y[i], 0.0);
       if (std::hypot(gx, gy) >= 2 * h) continue;
       const double pe = rho0 * g * (H - P.y[i]);
@@ -694,7 +695,8 @@ TEST(Validation, ShiftingIsTangentialAtAFreeSurfaceAndRestoresTheLattice) {
   std::vector<double> y(f.state_size()), yd(y.size());
   pack_initial_state(L.fluid, y.data());
   for (std::size_t i = 0; i < n; ++i) y[4 * n + i] = 1000.0;  // uniform: no gravity here
-  const double top = *std::max_element(y.begin() + static_cast<long>(n), y.begin() + 2 * static_cast<long>(n));
+  const double top =
+      *std::max_element(y.begin() + static_cast<long>(n), y.begin() + 2 * static_cast<long>(n));
   // One interior particle, far from walls and surface, displaced by 0.2 d0 along x.
   const double d0 = L.d0, xc = 0.5 * (L.lines.left + L.lines.right);
   std::size_t moved = 0;
@@ -729,8 +731,9 @@ TEST(Validation, CavityReachesGhiaWithShifting) {
   // Table I of Ghia et al. at Re = 100, inside the cavity (compare/data/ghia1982_u_centreline.csv).
   const double yg[] = {0.9766, 0.9688, 0.9609, 0.9531, 0.8516, 0.7344, 0.6172, 0.5000,
                        0.4531, 0.2813, 0.1719, 0.1016, 0.0703, 0.0625, 0.0547};
-  const double ug[] = {0.84123,  0.78871,  0.73722,  0.68717,  0.23151,  0.00332,  -0.13641, -0.20581,
-                       -0.21090, -0.15662, -0.10150, -0.06434, -0.04775, -0.04192, -0.03717};
+  const double ug[] = {0.84123,  0.78871,  0.73722,  0.68717,  0.23151,
+                       0.00332,  -0.13641, -0.20581, -0.21090, -0.15662,
+                       -0.10150, -0.06434, -0.04775, -0.04192, -0.03717};
   // u of the fluid within d0 of x = L/2 over the last 5 frames (6-10 s), in bins of d0 along y.
   const double d0 = 0.04;
   const int bins = 25;
@@ -749,7 +752,8 @@ TEST(Validation, CavityReachesGhiaWithShifting) {
   double worst = 0;
   for (std::size_t k = 0; k < std::size(yg); ++k) {
     const auto it = std::lower_bound(yb.begin(), yb.end(), yg[k]);
-    const std::size_t hi = std::clamp<std::size_t>(static_cast<std::size_t>(it - yb.begin()), 1, yb.size() - 1);
+    const std::size_t hi =
+        std::clamp<std::size_t>(static_cast<std::size_t>(it - yb.begin()), 1, yb.size() - 1);
     const double t = (yg[k] - yb[hi - 1]) / (yb[hi] - yb[hi - 1]);
     const double u = ub[hi - 1] + std::clamp(t, 0.0, 1.0) * (ub[hi] - ub[hi - 1]);
     worst = std::max(worst, std::abs(u - ug[k]));

@@ -53,7 +53,9 @@ double ramp(double x, double lo, double hi) {
 class Shifting final : public Term {
  public:
   Shifting(const Settings& s, double speed, double h, double w_d0)
-      : s_(s), inv_speed2_(1.0 / (speed * speed)), d_(s.coefficient * h * speed),
+      : s_(s),
+        inv_speed2_(1.0 / (speed * speed)),
+        d_(s.coefficient * h * speed),
         inv_w_d0_(1.0 / w_d0) {}
 
   TermNeeds needs() const override { return {.fluid_lists = true}; }
@@ -104,7 +106,7 @@ class Shifting final : public Term {
       const std::uint32_t j = nl.j[q];
       const double xij = xi - P.x[j], yij = yi - P.y[j], vf = P.vol[j] * nl.f[q];
       const double gx = vf * xij, gy = vf * yij;  // V_j grad_i W_ij = V_j F r_ij
-      mxx -= xij * gx;  // r_ji (x) V_j grad_i W_ij
+      mxx -= xij * gx;                            // r_ji (x) V_j grad_i W_ij
       mxy -= xij * gy;
       myy -= yij * gy;
       const double k = nl.w[q] * inv_w_d0_, k2 = k * k, t = 1.0 + kTensileR * k2 * k2;
@@ -146,8 +148,7 @@ class Shifting final : public Term {
       const Eigen::Vector2d n1(mxy, lambda - mxx), n2(lambda - myy, mxy);
       const Eigen::Vector2d n = n1.squaredNorm() > n2.squaredNorm() ? n1 : n2;
       const double nn = n.squaredNorm(), clear = ramp(2.0 * radius, 0.1, 0.3);
-      if (nn > 0 && clear > 0)
-        out += (1.0 - interior) * clear * (du - (n.dot(du) / nn) * n);
+      if (nn > 0 && clear > 0) out += (1.0 - interior) * clear * (du - (n.dot(du) / nn) * n);
     }
     out *= ramp(lambda, 0.2, 0.4);  // no shift at isolated particles, thin filaments
     // A smooth cap: |du| < U, and du within 0.5 % of the uncapped value where |du| < U / 10.
