@@ -413,9 +413,9 @@ def taylor_green(eng, quick):
     ns = [50, 100] if quick else [50, 100, 200]
     nu, U, L, out = 0.01, 1.0, 1.0, {}
     rate = 8 * np.pi ** 2 * nu / L ** 2  # of the velocity
-    variants = {(n, "shifting"): (f"taylor_green_{n}", [f"resolution.d0={1.0 / n}"]) for n in ns}
-    variants.update({(n, "no shifting"): (f"taylor_green_{n}_noshift",
-                                           [f"resolution.d0={1.0 / n}", "physics.shifting=none"])
+    sets = lambda n: [f"resolution.d0={1.0 / n}", "output.end_time=2.0"]  # noqa: E731
+    variants = {(n, "shifting"): (f"taylor_green_{n}", sets(n)) for n in ns}
+    variants.update({(n, "no shifting"): (f"taylor_green_{n}_noshift", sets(n) + ["physics.shifting=none"])
                      for n in ns[:2]})
     done = series(eng, "taylor_green", variants)
     fig, ax = plt.subplots(1, 2, figsize=(10, 4))
