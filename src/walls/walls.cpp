@@ -122,7 +122,7 @@ void update_walls(ParticleArrays& P, const WallSet& walls, const NeighbourList& 
     });
     const double a = 1.0 + walls.ratio[k];  // L_I = L_F + (1 + d_I/d_F)(L_R - L_F)
     const std::size_t r = nf + static_cast<std::size_t>(walls.foot[k]);
-    P.p[i] = faded(s.p + a * (P.p[r] - s.p), P.rho[r]);
+    if (!mp.adami_walls) P.p[i] = faded(s.p + a * (P.p[r] - s.p), P.rho[r]);  // adami: below
     P.u[i] = s.u + a * (P.u[r] - s.u);
     P.v[i] = s.v + a * (P.v[r] - s.v);
   }
