@@ -93,6 +93,7 @@ add_library(crownsph_lib
   src/analysis/diagnostics.cpp
   src/analysis/state_diff.cpp
   src/analysis/crown.cpp
+  src/analysis/probes.cpp
   src/analysis/spectrum.cpp
   src/run/simulation.cpp
 )

@@ -86,3 +86,14 @@ def mirrored(frame, symmetric):
         if isinstance(v, np.ndarray) and v.ndim == 1 and len(v) == len(frame["x"]):
             out[k] = np.concatenate([v, -v if k in odd else v])
     return out
+
+
+def probes(run_dir):
+    """The probes.csv of a run folder by column name: "t [s]" and each [[probe]]'s "NAME [Pa]"
+    (docs/running.md), as numpy arrays over its rows."""
+    with open(os.path.join(run_dir, "probes.csv")) as f:
+        rows = list(csv.DictReader(f))
+    out = Columns()
+    for k in (rows[0] if rows else []):
+        out[k] = np.array([float(r[k]) for r in rows])
+    return out

@@ -7,7 +7,7 @@ usage: /usr/bin/python3 compare/validation.py [--quick] [--force] [--only SCENE 
   --quick   coarser resolutions only (a few minutes); default: the resolutions in the docs
   --force   rerun what the cache holds (runs are cached by content: compare/sweep.py)
   --scheduler, --workers  where the runs go (default: a LocalCluster of one worker per core)
-  --only    these scenes only (hydrostatic_tank dam_break elliptical_drop square_drop poiseuille
+  --only    these scenes only (hydrostatic_tank dam_break dam_break_buchner elliptical_drop square_drop poiseuille
             couette taylor_green cavity taylor_culick laplace_disc capillary_times laplace_realisations); their entries in validation.json are replaced, the others kept
   --set KEY=VALUE  an override for every run (repeatable), e.g. --set physics.bulk_core=0.1: the
             entries go to validation.json as "SCENE [KEY=VALUE]", runs and figures to runs/validation/
@@ -24,6 +24,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 import common
+import crownsph_io
 import sweep
 from crownsph_io import Run
 
@@ -518,6 +519,70 @@ def cavity(eng, quick):
     return out
 
 
+BUCHNER = {k: os.path.join(common.ROOT, "compare", "data", f"buchner2002_pressure_{k}.csv") for k in ("P1", "P2")}
+
+
+def windowed(t, p, lo, hi, w=0.1):
+    """Means of p over windows of width w in t from lo to hi, their centres, and the RMS of p
+    about its window's mean (the signal's noise)."""
+    edges = np.arange(lo, hi + 1e-9, w)
+    centres, means, dev2, n = [], [], 0.0, 0
+    for a, b in zip(edges[:-1], edges[1:]):
+        m = (t >= a) & (t < b)
+        if m.sum() < 2:
+            continue
+        centres.append(0.5 * (a + b))
+        means.append(p[m].mean())
+        dev2 += float(((p[m] - p[m].mean()) ** 2).sum())
+        n += int(m.sum())
+    return np.array(centres), np.array(means), float(np.sqrt(dev2 / max(n, 1)))
+
+
+def dam_break_buchner(eng, quick):
+    """The dam break of Buchner 2002 (cases/dam_break_buchner.toml) to t sqrt(g/H) = 7 at H/40
+    (and H/80), with the paper's recipe beside it at H/40: the far-wall pressures P1 and P2
+    against the experiment, as 0.1-wide window means and the noise about them."""
+    H, g = 0.6, 9.81
+    ts, ps = np.sqrt(g / H), 1000 * g * H
+    paper = ["physics.shifting=none", "physics.wall_model=paper", "physics.density_diffusion=none", "physics.mls=true"]
+    variants = {"shifting, adami, H/40": ("buchner_40", []), "paper's recipe, H/40": ("buchner_paper_40", paper)}
+    if not quick:
+        variants["shifting, adami, H/80"] = ("buchner_80", ["resolution.d0=0.0075"])
+    done = series(eng, "dam_break_buchner", variants)
+    ref = {k: np.loadtxt(f, delimiter=",", skiprows=5) for k, f in BUCHNER.items()}
+    fig, ax = plt.subplots(2, 1, figsize=(8, 7), sharex=True)
+    out = {}
+    for label, (s, path) in done.items():
+        pr = crownsph_io.probes(path)
+        t = pr["t [s]"] * ts
+        res = {"status": s["status"], "wall_time_s": s["wall_time_s"], "t_star_reached": float(t[-1]),
+               "max_density_deviation": float(np.nanmax(crownsph_io.diagnostics(path)["max_density_deviation [-]"]))}
+        rise = t[np.argmax(pr["P1 [Pa]"] / ps > 0.1)] if (pr["P1 [Pa]"] / ps > 0.1).any() else np.nan
+        res["P1 rises past 0.1 rho g H at t*"] = float(rise)
+        for i, (k, lo) in enumerate((("P1", 3.0), ("P2", 4.0))):
+            p = pr[f"{k} [Pa]"] / ps
+            c, m, noise = windowed(t, p, lo, min(7.0, t[-1]))
+            dev = m - np.interp(c, ref[k][:, 0], ref[k][:, 1])
+            res[k] = {"mean |window mean - Buchner|": float(np.abs(dev).mean()) if len(dev) else None,
+                      "max |window mean - Buchner|": float(np.abs(dev).max()) if len(dev) else None,
+                      "noise (RMS about the window means)": noise, "from t*": lo}
+            line, = ax[i].plot(t, p, "-", lw=0.4, alpha=0.6)
+            ax[i].plot(c, m, "-", lw=2, color=line.get_color(), label=f"{label} (0.1 means)")
+        out[label] = res
+    rise_exp = float(np.interp(0.1, ref["P1"][20:35, 1], ref["P1"][20:35, 0]))
+    out["Buchner's P1 rises past 0.1 rho g H at t*"] = rise_exp
+    for i, k in enumerate(("P1", "P2")):
+        ax[i].plot(ref[k][:, 0], ref[k][:, 1], "k^", ms=4, label="Buchner 2002 (experiment)")
+        ax[i].set_ylabel(f"{k}: p / (rho g H)")
+        ax[i].set_ylim(-0.3, 1.5 if k == "P1" else 0.6)
+        ax[i].legend(fontsize=7)
+    ax[1].set_xlabel(r"$t\sqrt{g/H}$")
+    ax[1].set_xlim(2, 7.1)
+    fig.suptitle("Dam break: pressure on the far wall (H = 0.6 m, c = 20 sqrt(gH))")
+    common.save_figure(fig, figure("validation_dam_break_buchner.png"), dpi=120)
+    return out
+
+
 # Taylor-Culick (cases/taylor_culick.toml): water, sigma = 0.0728 N/m, d0 = 50 um.
 SIGMA_TC, RHO_TC, D0_TC = 0.0728, 1000.0, 5e-5
 
@@ -719,7 +784,8 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--quick", action="store_true")
     sweep.add_arguments(ap)
-    scenes = {"hydrostatic_tank": hydrostatic, "dam_break": dam_break, "elliptical_drop": elliptical,
+    scenes = {"hydrostatic_tank": hydrostatic, "dam_break": dam_break,
+              "dam_break_buchner": dam_break_buchner, "elliptical_drop": elliptical,
               "square_drop": square, "poiseuille": poiseuille, "couette": couette,
               "taylor_green": taylor_green, "cavity": cavity, "taylor_culick": taylor_culick, "laplace_disc": laplace_disc,
               "capillary_times": capillary_times, "laplace_realisations": laplace_realisations}

@@ -20,7 +20,26 @@ struct CaseRun {
   std::vector<Frame> frames;
   long step_log_rows = -1;  // rows of steps.csv (without the header), -1 without a log
   long step_log_limited = 0, step_log_rejected = 0;  // column sums of steps.csv
+  std::vector<std::vector<double>> probe_rows;       // probes.csv: t [s], then each probe [Pa]
 };
+
+// The rows of a CSV file of numbers with one header line.
+inline std::vector<std::vector<double>> csv_rows(const std::string& path, int header_lines = 1) {
+  std::vector<std::vector<double>> rows;
+  std::ifstream in(path);
+  std::string line;
+  for (int k = 0; k < header_lines; ++k) std::getline(in, line);
+  while (std::getline(in, line)) {
+    std::vector<double> r;
+    for (std::size_t at = 0; at <= line.size();) {
+      const std::size_t comma = std::min(line.find(',', at), line.size());
+      r.push_back(std::stod(line.substr(at, comma - at)));
+      at = comma + 1;
+    }
+    rows.push_back(r);
+  }
+  return rows;
+}
 
 inline std::string case_path(const std::string& name) {
   return std::string(CROWNSPH_SOURCE_DIR) + "/cases/" + name + ".toml";
@@ -53,6 +72,7 @@ inline CaseRun run_case(const std::string& name, const std::vector<std::string>&
       c.step_log_rejected += std::stol(line.substr(last + 1));
     }
   }
+  if (!c.scene.probes.empty()) c.probe_rows = csv_rows(c.dir + "/probes.csv");
   std::filesystem::remove_all(c.dir);
   return c;
 }

@@ -7,6 +7,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -22,9 +23,18 @@ using namespace crownsph;
 namespace {
 
 const std::string kScene = std::string(CROWNSPH_SOURCE_DIR) + "/cases/paper_case2_coarse.toml";
-// 1 ms of the coarse impact on one thread: ~2 s, five output frames.
-const std::vector<std::string> kShort{"--set", "output.end_time=1e-3", "--set",
-                                      "output.interval=2.5e-4"};
+// 1 ms of the coarse impact on one thread: ~2 s, five output frames; two pressure probes (one
+// on the symmetry plane, which reads the mirror images too) write 20 rows of probes.csv.
+const std::vector<std::string> kShort{
+    "--set",
+    "output.end_time=1e-3",
+    "--set",
+    "output.interval=2.5e-4",
+    "--set",
+    "probe=[{name = \"axis\", at = [0.0, 0.0]}, {name = \"side\", from = [0.045, 0.0], to = "
+    "[0.045, 0.004]}]",
+    "--set",
+    "output.probe_interval=5e-5"};
 
 pid_t spawn(std::vector<std::string> args) {
   args.insert(args.begin(), CROWNSPH_BINARY);
@@ -75,6 +85,13 @@ void expect_same_final_state(const fs::path& a, const fs::path& b) {
   EXPECT_EQ(fa.u, fb.u);
   EXPECT_EQ(fa.v, fb.v);
   EXPECT_EQ(fa.rho, fb.rho);
+  // probes.csv: the rows a kill left past the last frame are dropped on resume, and the rows
+  // after it are those of the uninterrupted run.
+  std::ifstream pa(a / "probes.csv"), pb(b / "probes.csv");
+  const std::string ta{std::istreambuf_iterator<char>(pa), std::istreambuf_iterator<char>()};
+  const std::string tb{std::istreambuf_iterator<char>(pb), std::istreambuf_iterator<char>()};
+  EXPECT_EQ(std::count(ta.begin(), ta.end(), '\n'), 22);  // header, t = 0 and 20 intervals
+  EXPECT_EQ(ta, tb);
 }
 
 std::string slurp(const fs::path& p) {

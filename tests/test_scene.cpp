@@ -181,6 +181,31 @@ TEST(Scene, ShiftingAndWallModelKeysAreChecked) {
             "--set[1]:1: physics.wall_model: not used by a domain without walls");
 }
 
+// [[probe]] (pressure sensors): each error names its file, line and key.
+TEST(Scene, ProbeKeysAreChecked) {
+  const std::pair<std::string, std::string> cases[] = {
+      {"[[probe]]\nat = [0.0, 0.0]\n",
+       "t.toml:19: probe[0].name: missing required key (the probes.csv column)"},
+      {"[[probe]]\nname = \"P 1\"\nat = [0.0, 0.0]\n",
+       "t.toml:20: probe[0].name: use letters, digits and '_' only"},
+      {"[[probe]]\nname = \"P1\"\nat = [0.0, 0.0]\n[[probe]]\nname = \"P1\"\nat = [0.0, 0.01]\n",
+       "t.toml:23: probe[1].name: \"P1\" names two probes"},
+      {"[[probe]]\nname = \"P1\"\n",
+       "t.toml:19: probe[0].at: give either at = [x, y] or from and to"},
+      {"[[probe]]\nname = \"P1\"\nfrom = [0.0, 0.0]\n",
+       "t.toml:19: probe[0].to: give both from and to"},
+      {"[[probe]]\nname = \"P1\"\nfrom = [0.0, 0.0]\nto = [0.0, 0.06]\n",
+       "t.toml:22: probe[0].to: the point (0, 0.06) m is outside the domain"},
+  };
+  for (const auto& [probe, error] : cases) EXPECT_EQ(error_of(kBase + probe), error) << probe;
+  EXPECT_EQ(error_of(kBase, {"output.probe_interval=1e-4"}),
+            "--set[1]:1: output.probe_interval: the scene has no [[probe]] to sample");
+  const Scene s = load_scene_text(kBase + "[[probe]]\nname = \"F\"\nat = [0.0, 0.0]\n", "t.toml");
+  ASSERT_EQ(s.probes.size(), 1u);
+  EXPECT_EQ(s.probes[0].from, s.probes[0].to);
+  EXPECT_DOUBLE_EQ(s.output.probe_interval, 1e-5);  // end_time / 1000 by default
+}
+
 TEST(Scene, DropOverlapsFilmOrWall) {
   EXPECT_EQ(error_of(replace(kBase, "speed = 1.0\n", "speed = 1.0\ncenter = [0.0, 0.008]\n")),
             "t.toml:7: drop.center: the drop overlaps the film");

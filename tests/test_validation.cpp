@@ -9,6 +9,7 @@
 #include <numeric>
 #include <vector>
 
+#include "crownsph/analysis/probes.hpp"
 #include "crownsph/layout.hpp"
 #include "crownsph/rhs.hpp"
 #include "run_case.hpp"
@@ -681,6 +682,69 @@ TEST(Validation, GeneralisedWallsContinueTheHydrostaticPressure) {
   // paper walls' 0.053 at d0 = 0.01.
   EXPECT_LT(adami, 0.003);
   EXPECT_GT(paper, 10 * adami);
+}
+
+// Pressure probes (analysis/probes.hpp) on the tank at hydrostatic rest: a floor sensor, a
+// sensor along the side wall and a dry one above the liquid read rho0 g (H - y) and 0.
+TEST(Validation, ProbesReadTheHydrostaticWallPressure) {
+  const Scene s = load_scene(case_path("hydrostatic_tank"), {"resolution.d0=0.01"});
+  const Layout L = make_layout(s);
+  std::vector<double> y(5 * L.fluid.size());
+  pack_initial_state(L.fluid, y.data());
+  const double g = 9.81, H = 0.2, rho0 = 1000, xc = 0.5 * (L.lines.left + L.lines.right);
+  const std::vector<ProbeSpec> specs{{"floor", {xc, L.lines.bottom}, {xc, L.lines.bottom}, 0},
+                                     {"side", {L.lines.left, 0.05}, {L.lines.left, 0.1}, 0},
+                                     {"dry", {xc, 0.28}, {xc, 0.28}, 0}};
+  const Probes probes(specs, L.d0, Kernel(L.h, s.kernel));
+  const std::size_t n = L.fluid.size();
+  const std::vector<double> p = probes.readings(probes.sums(
+      {y.data(), y.data() + n, y.data() + 4 * n, n, rho0, s.fluid.c, 0.0, -g, L.ghosts}));
+  const double pg = rho0 * g * H;
+  std::printf("probes / (rho0 g H): floor %.5f (exact %.5f), side %.5f (exact %.5f), dry %g\n",
+              p[0] / pg, (H - L.lines.bottom) / H, p[1] / pg, (H - 0.075) / H, p[2]);
+  // The extrapolation is exact for a linear pressure but for the density's own variation in
+  // rho_f g . r_sf: at most (g H / c^2) (2h / H) = 0.5 % x 0.15 = 7.5e-4 rho0 g H (measured:
+  // 2.5e-4 on the floor). The side sensor, the mean over its length, is horizontal: exact.
+  EXPECT_NEAR(p[0], rho0 * g * (H - L.lines.bottom), 1e-3 * pg);
+  EXPECT_NEAR(p[1], rho0 * g * (H - 0.075), 1e-4 * pg);
+  EXPECT_EQ(p[2], 0.0);  // no fluid within 2h: the ambient gauge pressure
+}
+
+// The dam break of Buchner 2002 (cases/dam_break_buchner.toml) at H/20: the run goes through
+// the far-wall impact and the plunging jet to t sqrt(g/H) = 7, no particle leaves the tank, and
+// sensor P1's pressure, averaged over t sqrt(g/H) in [3, 7] (after the impact's transient),
+// matches the experiment's average over the same time.
+TEST(Validation, DamBreakWallPressureMatchesBuchner) {
+  const CaseRun c = run_case("dam_break_buchner", {"resolution.d0=0.03", "output.interval=0.25"});
+  ASSERT_EQ(c.result.status, "finished") << c.result.message;
+  const double ts = std::sqrt(9.81 / 0.6), pg = 1000 * 9.81 * 0.6;
+  for (const Frame& f : c.frames) {
+    for (std::size_t i = 0; i < f.size(); ++i) {
+      if (f.kind[i] != 0) continue;
+      ASSERT_TRUE(f.x[i] > 0 && f.x[i] < 3.2196 && f.y[i] > 0) << f.time;
+    }
+  }
+  // Time means over [3, 7] by the trapezoid rule: of the run's P1 (column 1) and of Buchner's
+  // digitised points (compare/data/buchner2002_pressure_P1.csv, t* and p / (rho g H)).
+  auto mean = [](const std::vector<std::vector<double>>& rows, double t_scale, double p_scale) {
+    double area = 0, span = 0;
+    for (std::size_t k = 1; k < rows.size(); ++k) {
+      const double a = std::max(rows[k - 1][0] * t_scale, 3.0),
+                   b = std::min(rows[k][0] * t_scale, 7.0);
+      if (b <= a) continue;
+      area += 0.5 * (rows[k - 1][1] + rows[k][1]) / p_scale * (b - a);
+      span += b - a;
+    }
+    return area / span;
+  };
+  const double sim = mean(c.probe_rows, ts, pg);
+  const double exp = mean(
+      csv_rows(std::string(CROWNSPH_SOURCE_DIR) + "/compare/data/buchner2002_pressure_P1.csv", 5),
+      1.0, 1.0);
+  std::printf("P1 mean over t* in [3, 7]: %.3f rho g H, Buchner %.3f\n", sim, exp);
+  // At H/20 the liquid's depth over the sensor is known to about d0 = H/20, i.e. 0.05 rho g H of
+  // hydrostatic pressure; twice that is the bound (measured: 0.605 against 0.55).
+  EXPECT_NEAR(sim, exp, 0.1);
 }
 
 // Shifting at a free surface (issue 46): the tank's top row keeps only the tangential shift, so

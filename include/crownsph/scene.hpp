@@ -104,6 +104,14 @@ struct IntegratorSpec {
 struct OutputSpec {
   double end_time = 0.0;      // [s]
   std::vector<double> times;  // output times [s], ascending, the last one is end_time
+  double probe_interval = 0;  // [s] between rows of probes.csv (end_time / 1000 by default)
+};
+
+// A pressure sensor on the segment [from, to] (analysis/probes.hpp), one probes.csv column.
+struct ProbeSpec {
+  std::string name;
+  std::array<double, 2> from{0, 0}, to{0, 0};  // [m]
+  int line = 0;                                // scene-file line, for error messages
 };
 
 struct LimitsSpec {
@@ -133,6 +141,7 @@ struct Scene {
   DropSpec drop;
   FilmSpec film;
   std::vector<BlockSpec> blocks;
+  std::vector<ProbeSpec> probes;
   DomainSpec domain;
   double d0 = 0.0, h_over_d0 = 1.5;              // lattice spacing [m], h/d0
   KernelKind kernel = KernelKind::cubic_spline;  // resolution.kernel (MODEL.md's spline)

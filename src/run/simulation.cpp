@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -12,6 +13,7 @@
 #include <optional>
 #include <sstream>
 
+#include "crownsph/analysis/probes.hpp"
 #include "crownsph/diagnostics.hpp"
 #include "crownsph/error.hpp"
 #include "crownsph/io/file.hpp"
@@ -239,13 +241,15 @@ class RunInProgress {
         t_start_(t_start),
         make_frame_(make_frame),
         mls_every_(scene.physics.mls && !(scene.physics.mls_interval > 0) ? scene.physics.mls_every
-                                                                          : 0) {}
+                                                                          : 0),
+        probes_(scene.probes, layout.d0, Kernel(layout.h, scene.kernel)) {}
 
   // OdeProblem::after_step: the hooks in order; true if MLS edited the state.
   bool after_step(double t, double* y, long step) {
     check_limits(t, step);
     check_blow_up(t, y, step);
     const bool edited = reinitialise_density(y, step);
+    sample_probes(t, y);
     report_progress(t, step);
     check_signal();
     return edited;
@@ -267,6 +271,44 @@ class RunInProgress {
           "t [s],dt [s],error_estimate [-],stability_limited [0/1],rejected_before [-]\n");
   }
 
+  // probes.csv (analysis/probes.hpp): a row at the first accepted step at or after each
+  // k probe_interval, at that step's own time, so that sampling never shortens a step.
+  // Collective. A resumed run drops the rows after the frame it resumes from.
+  void open_probe_log(double t_resume) {
+    const double dt = scene_.output.probe_interval;
+    if (t_resume > 0) next_probe_ = (std::floor(t_resume / dt * (1 + 1e-12)) + 1) * dt;
+    if (probes_.size() == 0 || !out_) return;
+    const std::string path = opt_.out_dir + "/probes.csv";
+    std::string header = "t [s]";
+    for (const auto& p : scene_.probes) header += "," + p.name + " [Pa]";
+    std::string kept = header + "\n";
+    if (t_resume > 0) {
+      std::ifstream in(path);
+      std::string line;
+      std::getline(in, line);
+      while (std::getline(in, line) && !in.eof())
+        if (std::strtod(line.c_str(), nullptr) <= t_resume * (1 + 1e-12)) kept += line + "\n";
+    }
+    write_file_atomically(path, kept);
+    probe_log_ = AppendFile(path, false);
+  }
+  void sample_probes(double t, const double* y) {
+    const double dt = scene_.output.probe_interval;
+    if (probes_.size() == 0 || t < next_probe_ * (1 - 1e-12)) return;
+    next_probe_ = (std::floor(t / dt * (1 + 1e-12)) + 1) * dt;
+    const bool g = scene_.physics.gravity;
+    const std::size_t nf = share_.layout().fluid.size();
+    std::vector<double> sums = probes_.sums({y, y + nf, y + 4 * nf, nf, scene_.fluid.rho0,
+                                             scene_.fluid.c, g ? scene_.fluid.gravity_x : 0.0,
+                                             g ? scene_.fluid.gravity : 0.0, layout_.ghosts});
+    share_.comm().sum(sums);
+    if (!out_) return;
+    std::ostringstream r;
+    r << std::setprecision(10) << t;
+    for (double p : probes_.readings(sums)) r << ',' << p;
+    probe_rows_ += r.str() + '\n';
+  }
+
   // A frame and its diagnostics row, of this process's part y of the state. Collective: a
   // write that fails on the root stops every process.
   void frame(const double* y, double t, long step, double dt) {
@@ -275,6 +317,8 @@ class RunInProgress {
     if (out_) {
       try {
         flush_step_log();
+        if (!probe_rows_.empty()) probe_log_.append(probe_rows_);
+        probe_rows_.clear();
         out_->write_frame(make_frame_(g, t, step, dt));
         out_->write_diagnostics(diagnostics(g, t, step, dt));
       } catch (const SystemError& e) {
@@ -367,6 +411,10 @@ class RunInProgress {
   int mls_every_;
   AppendFile step_log_;
   std::string steps_;  // rows not yet appended
+  Probes probes_;
+  double next_probe_ = 0;  // [s]
+  AppendFile probe_log_;
+  std::string probe_rows_;  // rows not yet appended
 };
 
 // The message and exit status of a run that stopped early.
@@ -457,11 +505,13 @@ RunResult Simulation::run(const RunOptions& opt) {
     };
   }
   pb.after_step = [&run](double t, double* y, long step) { return run.after_step(t, y, step); };
+  run.open_probe_log(start.t);
 
   std::vector<double> y = share.part(y0.data());
   auto integrator = make_integrator(scene_, pb, y.data(), start);
   const double mls_interval = scene_.physics.mls ? scene_.physics.mls_interval : 0.0;
   try {
+    if (!resume) run.sample_probes(0.0, y.data());
     if (!resume) run.frame(y.data(), 0.0, 0, 0.0);
     const std::vector<Stop> stops = stop_schedule(scene_.output.times, mls_interval, start.t);
     for (const Stop& stop : stops) {

@@ -2,6 +2,7 @@
 #include "crownsph/scene.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -343,6 +344,39 @@ void read_output(TableReader& t, Scene& s) {
   }
   if (o.times.empty() || o.times.back() < o.end_time * (1 - 1e-12)) o.times.push_back(o.end_time);
   o.times.back() = o.end_time;
+  o.probe_interval = t.number("probe_interval", o.end_time / 1000);
+  positive(t, "probe_interval", o.probe_interval);
+}
+
+// [[probe]]: pressure sensors on segments inside the domain, each with a unique column name.
+void read_probes(TableReader& root, TableReader& out_t, Scene& s) {
+  const auto& d = s.domain;
+  const double xlo = d.symmetry_plane ? 0.0 : d.x_min;
+  for (TableReader* t : root.array_of_tables("probe")) {
+    ProbeSpec p;
+    if (!t->has("name")) t->fail("name", "missing required key (the probes.csv column)");
+    p.name = t->string("name", "");
+    const bool plain = !p.name.empty() && std::all_of(p.name.begin(), p.name.end(), [](char c) {
+      return std::isalnum(static_cast<unsigned char>(c)) || c == '_';
+    });
+    if (!plain) t->fail("name", "use letters, digits and '_' only");
+    for (const auto& q : s.probes)
+      if (q.name == p.name) t->fail("name", "\"" + p.name + "\" names two probes");
+    if (t->has("at") == t->has("from")) t->fail("at", "give either at = [x, y] or from and to");
+    if (t->has("from") != t->has("to"))
+      t->fail(t->has("from") ? "to" : "from", "give both from and to");
+    const std::string key = t->has("at") ? "at" : "from";
+    p.from = t->pair(key, {0, 0});
+    p.to = t->has("to") ? t->pair("to", {0, 0}) : p.from;
+    for (const auto& [pt, k] :
+         {std::pair{p.from, key}, std::pair{p.to, std::string(t->has("to") ? "to" : key)}})
+      if (!(pt[0] >= xlo && pt[0] <= d.x_max && pt[1] >= d.y_min && pt[1] <= d.y_max))
+        t->fail(k, "the point (" + fmt(pt[0]) + ", " + fmt(pt[1]) + ") m is outside the domain");
+    p.line = t->line_of("name");
+    s.probes.push_back(p);
+  }
+  if (s.probes.empty() && out_t.has("probe_interval"))
+    out_t.fail("probe_interval", "the scene has no [[probe]] to sample");
 }
 
 void read_limits(TableReader& t, Scene& s) {
@@ -623,6 +657,7 @@ Scene build(const toml::value& root_value, const std::string& file, const std::s
   read_physics(phys_t, s);
   read_integrator(integ_t, s);
   read_output(out_t, s);
+  read_probes(root, out_t, s);
   read_limits(root.table("limits"), s);
   check_fixed_step(s, integ_t);
   check_periodic(s, dom_t);
