@@ -544,13 +544,12 @@ TEST(Validation, CouetteStartUpMatchesTheSeries) {
   EXPECT_LT(rms, 0.005);
 }
 
-// The Taylor-Green vortex, doubly periodic, Re = 100, at 50 x 50: the kinetic energy decays as
-// exp(-16 pi^2 nu t / L^2). Over the first 0.1 s the fitted rate is within 0.03 % of it
-// (measured; 0.44 % at 100 x 100); asserted at 2 %, the issue's goal. Later the particles
-// cluster along the streamlines (no particle regularisation in the model) and the decay runs
-// away: +49 % by 0.2 s at either resolution (docs/validation.md), so the test stops at 0.1 s.
+// The Taylor-Green vortex, doubly periodic, Re = 100, at 50 x 50 (shifting, Wendland C2): the
+// kinetic energy decays as exp(-16 pi^2 nu t / L^2). The rate fitted over [0, 1] s is within
+// 0.3 % of it (measured; 2.0 % at 100 x 100, 3.2 % and 2.2 % over the start-up's first 0.1 s
+// alone); asserted at 2 %, the issue's goal.
 TEST(Validation, TaylorGreenVortexDecaysAtTheViscousRate) {
-  const auto c = run_case("taylor_green", {"output.end_time=0.1", "output.interval=0.01"});
+  const auto c = run_case("taylor_green", {"output.end_time=1.0", "output.interval=0.1"});
   ASSERT_EQ(c.result.status, "finished") << c.result.message;
   const double nu = 0.01, rate = 16 * std::numbers::pi * std::numbers::pi * nu;  // of the energy
   std::vector<double> t, log_ke;
@@ -833,20 +832,29 @@ TEST(Validation, CavityReachesGhiaWithShifting) {
 // At 50 x 50 the amplitude settles 6-7 % low by 0.3 s and stays there (resolution: 0.9 % at 1 s at
 // 100 x 100); without shifting it is 66 % low at 1 s.
 TEST(Validation, TaylorGreenAmplitudeWithAndWithoutShifting) {
-  auto amplitude_error = [](const std::string& shifting) {
-    const auto c = run_case("taylor_green", {"physics.shifting=" + shifting, "output.end_time=1.0",
-                                             "output.interval=0.25"});
+  // The largest |amplitude / exp(-8 pi^2 nu t) - 1| over the frames to T [s].
+  auto amplitude_error = [](const std::string& shifting, double T) {
+    const auto c =
+        run_case("taylor_green", {"physics.shifting=" + shifting,
+                                  "output.end_time=" + std::to_string(T), "output.interval=0.25"});
     EXPECT_EQ(c.result.status, "finished") << c.result.message;
     auto ke = [](const Frame& f) {
       double e = 0;
       for (std::size_t i = 0; i < f.size(); ++i) e += f.u[i] * f.u[i] + f.v[i] * f.v[i];
       return e;
     };
-    const double exact = std::exp(-8 * std::numbers::pi * std::numbers::pi * 0.01 * 1.0);
-    return std::sqrt(ke(c.frames.back()) / ke(c.frames.front())) / exact - 1;
+    double worst = 0;
+    for (const Frame& f : c.frames) {
+      const double exact = std::exp(-8 * std::numbers::pi * std::numbers::pi * 0.01 * f.time);
+      const double e = std::sqrt(ke(f) / ke(c.frames.front())) / exact - 1;
+      if (std::abs(e) > std::abs(worst)) worst = e;
+    }
+    return worst;
   };
-  const double on = amplitude_error("delta_plus"), off = amplitude_error("none");
-  std::printf("amplitude error at 1 s, 50 x 50: shifting %.4f, none %.4f\n", on, off);
-  EXPECT_LT(std::abs(on), 0.08);
+  const double on = amplitude_error("delta_plus", 2.0), off = amplitude_error("none", 1.0);
+  std::printf("largest amplitude error, 50 x 50: shifting %.4f to 2 s, none %.4f to 1 s\n", on,
+              off);
+  // Issue 46's bound, 2 % to 2 s (measured 0.7 %); without shifting measured -56 % at 1 s.
+  EXPECT_LT(std::abs(on), 0.02);
   EXPECT_LT(off, -0.3);
 }
