@@ -545,7 +545,8 @@ def dam_break_buchner(eng, quick):
     H, g = 0.6, 9.81
     ts, ps = np.sqrt(g / H), 1000 * g * H
     paper = ["physics.shifting=none", "physics.wall_model=paper", "physics.density_diffusion=none", "physics.mls=true"]
-    variants = {"shifting, adami, H/40": ("buchner_40", []), "paper's recipe, H/40": ("buchner_paper_40", paper)}
+    variants = {"shifting, adami, H/40": ("buchner_40", []),
+                "MLS, paper walls, no shifting, H/40": ("buchner_paper_40", paper)}
     if not quick:
         variants["shifting, adami, H/80"] = ("buchner_80", ["resolution.d0=0.0075"])
     done = series(eng, "dam_break_buchner", variants)
@@ -569,7 +570,9 @@ def dam_break_buchner(eng, quick):
             line, = ax[i].plot(t, p, "-", lw=0.4, alpha=0.6)
             ax[i].plot(c, m, "-", lw=2, color=line.get_color(), label=f"{label} (0.1 means)")
         out[label] = res
-    rise_exp = float(np.interp(0.1, ref["P1"][20:35, 1], ref["P1"][20:35, 0]))
+    k = int(np.argmax(ref["P1"][:, 1] > 0.1))  # the first point past 0.1, and the one before
+    (t0, p0), (t1, p1) = ref["P1"][k - 1], ref["P1"][k]
+    rise_exp = float(t0 + (0.1 - p0) * (t1 - t0) / (p1 - p0))
     out["Buchner's P1 rises past 0.1 rho g H at t*"] = rise_exp
     for i, k in enumerate(("P1", "P2")):
         ax[i].plot(ref[k][:, 0], ref[k][:, 1], "k^", ms=4, label="Buchner 2002 (experiment)")
