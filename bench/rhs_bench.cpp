@@ -263,11 +263,12 @@ void register_all() {
                    {"physics.xsph=false", "physics.shifting=delta_plus"},
                    false,
                    2.5e-4});
-  cases.push_back({"paper_case2_all_terms_shifting_noale",
-                   "paper_case2",
-                   {"physics.xsph=false", "physics.shifting=delta_plus", "physics.shifting_ale=false"},
-                   false,
-                   2.5e-4});
+  cases.push_back(
+      {"paper_case2_all_terms_shifting_noale",
+       "paper_case2",
+       {"physics.xsph=false", "physics.shifting=delta_plus", "physics.shifting_ale=false"},
+       false,
+       2.5e-4});
   cases.push_back(
       {"paper_case2_all_terms_adami", "paper_case2", {"physics.wall_model=adami"}, false, 2.5e-4});
   for (const auto& c : cases) {

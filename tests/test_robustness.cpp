@@ -168,9 +168,9 @@ TEST(Robustness, ResumeWithAChangedSceneRefusesAndNamesTheKeys) {
   wait_for(d / "frames" / "000001.h5");
   kill(pid, SIGINT);
   wait_exit(pid);
-  const std::string cmd =
-      std::string(CROWNSPH_BINARY) + " run --resume " + d.string() + " " + kScene +
-      " --set output.end_time=1e-3 --set output.interval=2.5e-4 --set physics.alpha_pi=0.5 2>&1";
+  std::string cmd = std::string(CROWNSPH_BINARY) + " run --resume " + d.string() + " " + kScene;
+  for (const std::string& a : kShort) cmd += " '" + a + "'";  // the run's own overrides
+  cmd += " --set physics.alpha_pi=0.5 2>&1";
   FILE* p = popen(cmd.c_str(), "r");
   char buf[4096] = {0};
   std::string out;
@@ -178,10 +178,10 @@ TEST(Robustness, ResumeWithAChangedSceneRefusesAndNamesTheKeys) {
   EXPECT_EQ(WEXITSTATUS(pclose(p)), 2);
   EXPECT_NE(out.find("the scene differs from the run's in physics.alpha_pi"), std::string::npos)
       << out;
-  EXPECT_EQ(wait_exit(spawn({"run", "--resume", d.string(), kScene, "--set", "output.end_time=1e-3",
-                             "--set", "output.interval=2.5e-4", "--set", "physics.alpha_pi=0.5",
-                             "--force"})),
-            0);
+  std::vector<std::string> forced{"run", "--resume", d.string(), kScene};
+  forced.insert(forced.end(), kShort.begin(), kShort.end());
+  forced.insert(forced.end(), {"--set", "physics.alpha_pi=0.5", "--force"});
+  EXPECT_EQ(wait_exit(spawn(forced)), 0);
   fs::remove_all(d);
 }
 

@@ -69,10 +69,23 @@ struct TermNeeds {
 // The fused pair loop of continuity (4), momentum (8) and XSPH (9) (forces.cpp), compiled once
 // per combination of these bits so that a bit that is off costs nothing per pair. A term that
 // acts per pair inside (8) or (9) turns its bit on; its few lines live in that loop.
-enum PairBits : unsigned { kPairPressure = 1, kPairStress = 2, kPairPi = 4, kPairXsph = 8 };
+enum PairBits : unsigned {
+  kPairPressure = 1,
+  kPairStress = 2,
+  kPairPi = 4,
+  kPairXsph = 8,
+  kPairShift = 16
+};
+// Particle shifting's pair sums (shifting.cpp), kShiftSums per fluid particle, in this order:
+// M_i = sum_j V_j r_ji (x) grad_i W_ij (xx, xy, yy); sum_j V_j [1 + R (W_ij / W(d0))^4] grad_i W_ij
+// (x, y); the difference gradients sum_j V_j (phi_j - phi_i) grad_i W_ij of u (x, y), v (x, y)
+// and rho (x, y; over the fluid only).
+inline constexpr std::size_t kShiftSums = 11;
 struct PairCoefficients {
-  double alpha = 0, beta = 0;  // artificial viscosity Pi_ij (6)
-  double xsph_epsilon = 0;     // XSPH (9)
+  double alpha = 0, beta = 0;                 // artificial viscosity Pi_ij (6)
+  double xsph_epsilon = 0;                    // XSPH (9)
+  double shift_r = 0, shift_inv_w_d0 = 0;     // shifting: R and 1 / W(d0) [m^2]
+  std::vector<double>* shift_sums = nullptr;  // shifting's buffer, resized by the pair loop
 };
 
 struct TermContext {

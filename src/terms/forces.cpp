@@ -1,4 +1,5 @@
-// Continuity (4), momentum (8) and XSPH (9): the one loop over the fluid's pairs. It is compiled
+// Continuity (4), momentum (8), XSPH (9) and particle shifting's sums: the one loop over the
+// fluid's pairs. It is compiled
 // once per combination of the pair bits that the enabled terms declare (term.hpp), so a term that
 // is off costs nothing inside the loop. The pair terms keep their few lines here, fused, rather
 // than a pair loop each, which would read every pair's positions and kernel values again.
@@ -23,6 +24,27 @@ void pressure_factors(ParticleArrays& P) {
 }
 
 namespace {
+
+// Particle shifting's share of pair (i, j) (shifting.cpp, term.hpp's kShiftSums): with
+// V_j grad_i W_ij = V_j F r_ij. The self pair adds nothing (r_ii = 0).
+inline void shift_pair(const ParticleArrays& P, const PairCoefficients& c, double xij, double yij,
+                       double uij, double vij, double ri, std::uint32_t j, double w, double f,
+                       double* sh) {
+  const double vf = P.vol[j] * f, gx = vf * xij, gy = vf * yij;
+  sh[0] -= xij * gx;  // r_ji (x) V_j grad_i W_ij
+  sh[1] -= xij * gy;
+  sh[2] -= yij * gy;
+  const double k = w * c.shift_inv_w_d0, k2 = k * k, t = 1.0 + c.shift_r * k2 * k2;
+  sh[3] += t * gx;
+  sh[4] += t * gy;
+  sh[5] -= uij * gx;  // (u_j - u_i) = -u_ij
+  sh[6] -= uij * gy;
+  sh[7] -= vij * gx;
+  sh[8] -= vij * gy;
+  const double dr = P.kind[j] == Kind::Fluid ? P.rho[j] - ri : 0.0;
+  sh[9] += dr * gx;
+  sh[10] += dr * gy;
+}
 
 template <unsigned Mask>
 ForceInfo force_kernel(const ParticleArrays& P, const PairSource& pairs, const ModelParams& mp,
@@ -50,6 +72,7 @@ ForceInfo force_kernel(const ParticleArrays& P, const PairSource& pairs, const M
       if constexpr ((Mask & kPairStress) != 0)
         sxxi = P.sxx[i] * inv_ri2, sxyi = P.sxy[i] * inv_ri2, syyi = P.syy[i] * inv_ri2;
       double ax = 0, ay = 0, cont = 0, xu = 0, xv = 0;
+      double sh[kShiftSums] = {};  // shifting's sums (term.hpp), only with kPairShift
       const PairSource::Span nb = pairs.get(i, thread);
       n_pairs += nb.n;
       for (std::uint32_t q = 0; q < nb.n; ++q) {
@@ -89,7 +112,11 @@ ForceInfo force_kernel(const ParticleArrays& P, const PairSource& pairs, const M
           xu += k * uij;
           xv += k * vij;
         }
+        if constexpr ((Mask & kPairShift) != 0)
+          shift_pair(P, c, xij, yij, uij, vij, ri, j, nb.w[q], fq, sh);
       }
+      if constexpr ((Mask & kPairShift) != 0)
+        std::copy(sh, sh + kShiftSums, c.shift_sums->data() + kShiftSums * i);
       ax += gx;
       ay += gy;
       du[i] = ax;
@@ -111,14 +138,15 @@ constexpr std::array<Kernel, sizeof...(M)> make_table(std::integer_sequence<unsi
   return {&force_kernel<M>...};
 }
 
-constexpr auto kKernels = make_table(std::make_integer_sequence<unsigned, 16>{});
+constexpr auto kKernels = make_table(std::make_integer_sequence<unsigned, 32>{});
 
 }  // namespace
 
 ForceInfo force_pass(const ParticleArrays& P, const PairSource& pairs, const ModelParams& mp,
                      unsigned bits, const PairCoefficients& c, double* ydot) {
   if (mp.pressure) bits |= kPairPressure;
-  return kKernels[bits & 15u](P, pairs, mp, c, ydot);
+  if ((bits & kPairShift) != 0) c.shift_sums->resize(kShiftSums * P.nf);
+  return kKernels[bits & 31u](P, pairs, mp, c, ydot);
 }
 
 }  // namespace crownsph

@@ -58,16 +58,21 @@ class Shifting final : public Term {
         d_(s.coefficient * h * speed),
         inv_w_d0_(1.0 / w_d0) {}
 
-  TermNeeds needs() const override { return {.fluid_lists = true}; }
+  // Its pair sums come from the fused pair loop (forces.cpp, term.hpp's kShiftSums), which reads
+  // each pair's positions and kernel values once for every term.
+  unsigned pair_bits() const override { return kPairShift; }
+  void coefficients(PairCoefficients& c) const override {
+    c.shift_r = kTensileR;
+    c.shift_inv_w_d0 = inv_w_d0_;
+    c.shift_sums = &sums_;
+  }
 
   void rates(TermContext& c, double* ydot) override {
-    const ParticleArrays& P = c.P;
-    const NeighbourList& nl = c.nl;
-    const std::size_t nf = P.nf;
+    const std::size_t nf = c.P.nf;
     long surface = 0;
 #pragma omp parallel for schedule(static) reduction(+ : surface)
     for (std::size_t i = 0; i < nf; ++i) {
-      Sums a = sums(P, nl, i);
+      const Sums a = sums(sums_.data() + kShiftSums * i);
       const Eigen::Vector2d du = shift(a, surface);
       ydot[i] += du.x();
       ydot[nf + i] += du.y();
@@ -90,43 +95,17 @@ class Shifting final : public Term {
 
  private:
   struct Sums {
-    Eigen::Matrix2d m = Eigen::Matrix2d::Zero();  // M_i
-    Eigen::Vector2d shift = Eigen::Vector2d::Zero();
-    Eigen::Vector2d grad_rho = Eigen::Vector2d::Zero(), grad_u = Eigen::Vector2d::Zero(),
-                    grad_v = Eigen::Vector2d::Zero();
+    Eigen::Matrix2d m;  // M_i
+    Eigen::Vector2d shift, grad_rho, grad_u, grad_v;
   };
 
-  // One pass over i's pairs, in scalars (Eigen's 2-vectors per pair cost a third more). The
-  // self pair adds nothing: r_ii = 0.
-  Sums sums(const ParticleArrays& P, const NeighbourList& nl, std::size_t i) const {
-    const double xi = P.x[i], yi = P.y[i], ri = P.rho[i], ui = P.u[i], vi = P.v[i];
-    double mxx = 0, mxy = 0, myy = 0, sx = 0, sy = 0, rx = 0, ry = 0, uxx = 0, uxy = 0, vxx = 0,
-           vxy = 0;
-    for (std::uint32_t q = nl.first[i]; q < nl.last[i]; ++q) {
-      const std::uint32_t j = nl.j[q];
-      const double xij = xi - P.x[j], yij = yi - P.y[j], vf = P.vol[j] * nl.f[q];
-      const double gx = vf * xij, gy = vf * yij;  // V_j grad_i W_ij = V_j F r_ij
-      mxx -= xij * gx;                            // r_ji (x) V_j grad_i W_ij
-      mxy -= xij * gy;
-      myy -= yij * gy;
-      const double k = nl.w[q] * inv_w_d0_, k2 = k * k, t = 1.0 + kTensileR * k2 * k2;
-      sx += t * gx;
-      sy += t * gy;
-      const double du = P.u[j] - ui, dv = P.v[j] - vi;
-      uxx += du * gx;
-      uxy += du * gy;
-      vxx += dv * gx;
-      vxy += dv * gy;
-      const double dr = P.kind[j] == Kind::Fluid ? P.rho[j] - ri : 0.0;
-      rx += dr * gx;
-      ry += dr * gy;
-    }
+  static Sums sums(const double* s) {
     Sums a;
-    a.m << mxx, mxy, mxy, myy;
-    a.shift = {sx, sy};
-    a.grad_rho = {rx, ry};
-    a.grad_u = {uxx, uxy};
-    a.grad_v = {vxx, vxy};
+    a.m << s[0], s[1], s[1], s[2];
+    a.shift = {s[3], s[4]};
+    a.grad_u = {s[5], s[6]};
+    a.grad_v = {s[7], s[8]};
+    a.grad_rho = {s[9], s[10]};
     return a;
   }
 
@@ -157,6 +136,7 @@ class Shifting final : public Term {
 
   Settings s_;
   double inv_speed2_, d_, inv_w_d0_;  // 1 / U^2 [s^2/m^2], A h U [m^2/s], 1 / W(d0) [m^2]
+  mutable std::vector<double> sums_;  // the pair loop's sums, kShiftSums per fluid particle
   long surface_ = 0;
 };
 
