@@ -6,7 +6,8 @@ set -euo pipefail
 crownsph=$1 mpiexec=$2 scene=$3
 dir=$(mktemp -d)
 trap 'rm -rf "$dir"' EXIT
-sets=(--set output.end_time=1e-3 --set output.interval=2.5e-4)
+sets=(--set output.end_time=1e-3 --set output.interval=2.5e-4
+      --set 'probe=[{name = "axis", at = [0.0, 0.0]}]' --set output.probe_interval=1e-4)
 "$crownsph" run "$scene" --out "$dir/one" "${sets[@]}" > "$dir/one.log"
 "$mpiexec" --oversubscribe -np 2 "$crownsph" run "$scene" --out "$dir/two" "${sets[@]}" \
   > "$dir/two.log"
@@ -16,6 +17,13 @@ steps() { grep -o '"steps": [0-9]*' "$1/summary.json"; }
 "$crownsph" diff "$dir/one" "$dir/two" | tee "$dir/diff.txt"
 awk '$1 == "position" || $1 == "velocity" || $1 == "density" { bad = bad || $3 != 0 }
      END { exit bad }' "$dir/diff.txt"
+# The probe rows at the same step times; each reading the sum of the processes' shares, so equal
+# to rounding (1e-9 of the reading, or 1e-9 Pa).
+[ "$(wc -l < "$dir/one/probes.csv")" = 12 ] || { echo "not 11 probe rows"; exit 1; }
+paste -d, "$dir/one/probes.csv" "$dir/two/probes.csv" | awk -F, 'NR > 1 {
+  d = $2 - $4; if (d < 0) d = -d; a = $2 < 0 ? -$2 : $2
+  if ($1 != $3 || d > 1e-9 * (a + 1)) { print "probe row " NR ": " $0; bad = 1 } }
+  END { exit bad }'
 
 # More processes than slabs that hold fluid (the elliptical drop at d0 = 0.2 m: 80 particles in
 # about 10 lattice columns): bad input, exit 2, one line naming the option, no run started.
