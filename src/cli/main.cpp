@@ -146,6 +146,9 @@ void print_scene(const Scene& s, const Layout& L) {
   for (const TermChoice& c : s.terms) (c.on ? on : off) += std::string(", ") + c.type->name;
   std::printf("terms      %s%s%s\n", on.empty() ? "none" : on.c_str() + 2,
               off.empty() ? "" : "  (off: ", off.empty() ? "" : (off.substr(2) + ")").c_str());
+  for (const ProbeSpec& p : s.probes)  // probes.csv's columns (docs/scene-format.md)
+    std::printf("probe      %s: (%.6g, %.6g) to (%.6g, %.6g) m, every %.3g s\n", p.name.c_str(),
+                p.from[0], p.from[1], p.to[0], p.to[1], s.output.probe_interval);
   for (const auto& w : s.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
 }
 
