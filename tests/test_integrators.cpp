@@ -5,6 +5,7 @@
 #include <cmath>
 #include <memory>
 #include <numeric>
+#include <ostream>
 #include <random>
 
 #include "crownsph/integrators/arkode_erk.hpp"
@@ -157,6 +158,11 @@ struct TableCase {
   int n_mls = 0;  // the same with MLS at fixed times, where it differs (0: n)
   double bound = 0;  // the observed order must exceed this (0: within 0.3 of the design order)
 };
+
+// How gtest and ctest -N show a case: by its table's name, not its bytes.
+void PrintTo(const TableCase& tc, std::ostream* os) {
+  *os << tc.name;
+}
 
 class ErkOrder : public ::testing::TestWithParam<TableCase> {};
 

@@ -612,17 +612,13 @@ class SurfaceTension final : public Term {
     }
   }
 
-  // pairwise: j is neither i nor a wall, and is in the band (band_pair) or not (bulk_pair).
+  // pairwise: j is neither i nor a wall, and is in the band (band_pair).
   static bool other_fluid(const ParticleArrays& P, std::size_t i, std::uint32_t j) {
     return j != i && !(j >= P.nf && j < P.nf + P.nw);
   }
   static bool band_pair(const ParticleArrays& P, const double* delta, std::size_t i,
                         std::uint32_t j) {
     return other_fluid(P, i, j) && delta[j] != 0.0;
-  }
-  static bool bulk_pair(const ParticleArrays& P, const double* delta, std::size_t i,
-                        std::uint32_t j) {
-    return other_fluid(P, i, j) && delta[j] == 0.0;
   }
   // The bulk core's W_ij / W(r0) for the pair (i, j), w = W_ij: r0 = d0 between two bulk
   // particles, r_bb (band_bulk_core) between a band particle and a bulk one, none (0) between two
