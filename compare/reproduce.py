@@ -135,7 +135,9 @@ def crown_angle(fr, d0, film):
     sheet = (y > film + 3 * d0) & (x > 0)
     if sheet.sum() < 10:
         return None
-    # the main sheet only: drop particles more than 2 d0 from any other (isolated droplets)
+    # up to the 98th percentile of the heights, so that the few droplets flung above the rim do
+    # not set the top (isolated particles are not removed: the outermost x per band is the sheet's
+    # unless a droplet sits beside it)
     ys, xs = y[sheet], x[sheet]
     top = np.percentile(ys, 98)
     bands = np.arange(film + 3 * d0, top - 2 * d0, 2 * d0)
