@@ -434,15 +434,14 @@ PRODUCTION_TIMES = (5e-4, 1e-3, 2e-3, 3e-3, 5e-3, 7e-3)  # [s] where the runs ar
 def position_error(run, ref, t):
     """`crownsph diff RUN REF --time T`: the RMS fluid-position difference [d0], or None where
     a run has no frame at T (it stopped before)."""
-    res = subprocess.run([common.BINARY, "diff", run, ref, "--time", f"{t:g}"], stdout=subprocess.PIPE,
-                         stderr=subprocess.STDOUT, text=True)
-    m = re.search(r"^position\s+(\S+)", res.stdout, re.M)
-    times = re.search(r"^frames\s+t = (\S+) s and (\S+) s", res.stdout, re.M)
-    if res.returncode != 0 or not m or not times:
+    res = subprocess.run([common.BINARY, "diff", run, ref, "--time", f"{t:g}", "--json"],
+                         stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True)
+    if res.returncode != 0:
         return None
+    d = json.loads(res.stdout)
     # diff takes each run's nearest frame: a run that stopped before T has none at T
-    ta, tb = float(times.group(1)), float(times.group(2))
-    return float(m.group(1)) if abs(ta - t) <= 1e-9 and abs(tb - t) <= 1e-9 else None
+    ta, tb = d["time_a [s]"], d["time_b [s]"]
+    return d["position [d0]"]["rms"] if abs(ta - t) <= 1e-9 and abs(tb - t) <= 1e-9 else None
 
 
 def production_sets(spec, h, c):

@@ -112,6 +112,13 @@ TEST(Cli, DiffOfTwoRuns) {
   ASSERT_EQ(std::sscanf(d.output.c_str() + at, "position %lf %lf", &rms, &mx), 2) << d.output;
   EXPECT_GT(rms, 0.0);
   EXPECT_LT(mx, 1e-3);
+  // --json: the same numbers, every digit, for scripts.
+  const Result j = run("diff " + a.string() + " " + b.string() + " --time 2.5e-4 --json");
+  EXPECT_EQ(j.status, 0) << j.output;
+  const auto key = j.output.find("\"position [d0]\": {\"rms\": ");
+  ASSERT_NE(key, std::string::npos) << j.output;
+  EXPECT_NEAR(std::stod(j.output.substr(key + 25)), rms, 1e-6 * rms);  // text: 7 digits
+  EXPECT_NE(j.output.find("\"fluid\": 80,"), std::string::npos) << j.output;
   EXPECT_EQ(run("diff " + a.string() + " /nonexistent").status, 4);
   fs::remove_all(a);
   fs::remove_all(b);

@@ -35,7 +35,7 @@ usage:
   crownsph run SCENE.toml [--out DIR] [--set KEY=VALUE ...] [--overwrite] [--fixed-threads]
   crownsph run --resume DIR [SCENE.toml] [--set KEY=VALUE ...] [--force] [--fixed-threads]
   crownsph info SCENE.toml [--set KEY=VALUE ...] [--json | --canonical]
-  crownsph diff RUN_A RUN_B [--time T]
+  crownsph diff RUN_A RUN_B [--time T] [--json]
   crownsph spectrum RUN_DIR [--time T] [--set KEY=VALUE ...] [--nev N] [--out FILE]
                     [--horizon T_H [--growth G]] [--dense]
   crownsph --help | --version
@@ -47,6 +47,7 @@ info   prints particle counts, derived parameters, the step size and a cost esti
        with its overrides as sorted `key = value` lines, what compare/ keys its cache on)
 diff   RMS and maximum differences of the fluid state between two runs of the same particles
        at time T [s] (default: the last frames), positions / d0, velocities / U, densities / rho0
+       (--json: the same as one JSON object)
 spectrum  the N (24) eigenvalues of largest magnitude of the Jacobian df/dy at a frame (time T
        [s], default the last), by Arnoldi, and the largest stable Courant number dt c/h that pc's
        and every ERK table's stability function predicts for them; writes
@@ -176,12 +177,23 @@ void check_free_space(const Scene& s, const Layout& L, const std::string& out, c
   throw SystemError(msg);
 }
 
+// A number for JSON: every digit a double holds, null where it is not finite.
+std::string json_number(double v) {
+  if (!std::isfinite(v)) return "null";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
 int cmd_diff(int argc, char** argv) {
   std::vector<std::string> runs;
   double t = -1;
+  bool json = false;
   for (int k = 2; k < argc; ++k) {
     const std::string s = argv[k];
-    if (s == "--time" && k + 1 < argc) {
+    if (s == "--json") {
+      json = true;
+    } else if (s == "--time" && k + 1 < argc) {
       char* end = nullptr;
       t = std::strtod(argv[++k], &end);
       if (!end || *end != '\0' || !(t >= 0))
@@ -199,6 +211,20 @@ int cmd_diff(int argc, char** argv) {
       a, b, run_attribute(runs[0], "d0 [m]"), run_attribute(runs[0], "U [m/s]"),
       run_attribute(runs[0], "rho0 [kg/m^3]"), run_attribute(runs[0], "period_x [m]", 0),
       run_attribute(runs[0], "period_y [m]", 0));
+  if (json) {  // the same numbers for scripts (compare/integrator_study.py), keys with units
+    auto field = [](const char* name, const FieldDiff& f) {
+      return std::string("\"") + name + "\": {\"rms\": " + json_number(f.rms) +
+             ", \"max\": " + json_number(f.max) + "}, ";
+    };
+    std::printf("%s\n",
+                ("{\"time_a [s]\": " + json_number(d.time_a) + ", \"time_b [s]\": " +
+                 json_number(d.time_b) + ", \"fluid\": " + std::to_string(d.fluid) + ", " +
+                 field("position [d0]", d.position) + field("velocity [U]", d.velocity) +
+                 field("density [rho0]", d.density) + "\"peak_pressure [Pa]\": [" +
+                 json_number(d.peak_pressure_a) + ", " + json_number(d.peak_pressure_b) + "]}")
+                    .c_str());
+    return 0;
+  }
   std::printf("frames     t = %.9g s and %.9g s, %zu fluid particles\n", d.time_a, d.time_b,
               d.fluid);
   std::printf("%-10s %14s %14s\n", "field", "RMS", "max");
@@ -213,12 +239,7 @@ int cmd_diff(int argc, char** argv) {
 // that does not apply (no viscosity: no viscous bound) is null.
 void print_info_json(const Scene& s, const Layout& L, const RightHandSide::Bounds& b, double dt,
                      double steps, double eval_s, double mem, double disk, double pairs) {
-  auto num = [](double v) {
-    if (!std::isfinite(v)) return std::string("null");
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%.17g", v);
-    return std::string(buf);
-  };
+  const auto num = json_number;
   std::size_t nr = 0;
   for (auto k : L.walls.kind) nr += (k == Kind::WallR);
   std::string file;
