@@ -26,7 +26,7 @@ TEST(Hdf5, FrameRoundTrip) {
     f.p.push_back(-5.0 * i);
   }
   {
-    OutputWriter w(dir.string(), false);
+    OutputWriter w(dir.string(), false, "t [s]\n");
     Frame g = f;
     g.time = 0;
     w.write_frame(g);

@@ -1,13 +1,32 @@
 #pragma once
 // Per-frame diagnostics and blow-up detection on a fluid state (layout of rhs.hpp).
+#include <cstddef>
 #include <optional>
 #include <string>
 #include <vector>
 
-#include "crownsph/io/output.hpp"
+#include "crownsph/analysis/crown.hpp"
 #include "crownsph/layout.hpp"
 
 namespace crownsph {
+
+struct DiagnosticsRow {
+  double t, dt;
+  long step;
+  std::size_t n_fluid;
+  double mass, kinetic, potential, max_density_dev;
+  std::size_t past_walls;
+  double wall_clearance;  // [m] (wall_clearance in layout.hpp)
+  double wall_time;
+  std::size_t isolated = 0;  // fluid particles with no fluid neighbour within 2h (count_isolated)
+  bool has_crown = false;    // scenes with a film: the crown metrics below are measured
+  CrownMetrics crown;
+};
+
+// diagnostics.csv's header and one row (docs/running.md lists the columns with their units:
+// compare/ reads them by name).
+std::string diagnostics_csv_header();
+std::string diagnostics_csv_row(const DiagnosticsRow& r);
 
 // gx, gy: the body force [m/s^2] (the potential energy is -m g.r; on a periodic axis the
 // positions are unwrapped, so the work a body force along it did).

@@ -5,7 +5,7 @@
 #include <vector>
 
 #include "crownsph/box.hpp"
-#include "crownsph/ghosts.hpp"
+#include "crownsph/ghost_spec.hpp"
 #include "crownsph/scene.hpp"
 
 namespace crownsph {

@@ -103,3 +103,39 @@ std::optional<std::string> find_blow_up(const Layout& L, const double* y, double
 }
 
 }  // namespace crownsph
+
+namespace crownsph {
+
+std::string diagnostics_csv_header() {
+  return "t [s],step,dt [s],n_fluid,mass [kg/m],kinetic_energy [J/m],potential_energy [J/m],"
+         "max_density_deviation [-],fluid_past_walls,wall_clearance [m],wall_time [s],"
+         "crown_outer [m],crown_inner [m],crown_full_width [m],crown_half_width [m],crown_height "
+         "[m],cavity_depth [m],droplets,"
+         "droplet_sizes [particles],isolated_particles\n";
+}
+
+std::string diagnostics_csv_row(const DiagnosticsRow& r) {
+  std::ostringstream row;  // one record, appended whole
+  row << std::setprecision(10) << r.t << ',' << r.step << ',' << r.dt << ',' << r.n_fluid << ','
+      << r.mass << ',' << r.kinetic << ',' << r.potential << ',' << r.max_density_dev << ','
+      << r.past_walls << ',';
+  if (std::isfinite(r.wall_clearance)) row << r.wall_clearance;  // blank without walls
+  row << ',' << r.wall_time;
+  const auto& c = r.crown;
+  if (r.has_crown) {  // right-hand side positions; blank fields before the crown rises
+    for (double v :
+         {c.outer_right, c.inner_right, c.full_width, c.half_width, c.height, c.cavity_depth}) {
+      row << ',';
+      if (c.crown) row << v;
+    }
+    row << ',' << c.droplets << ',';
+    for (std::size_t k = 0; k < c.droplet_sizes.size(); ++k)
+      row << (k > 0 ? " " : "") << c.droplet_sizes[k];
+  } else {
+    row << ",,,,,,,,";
+  }
+  row << ',' << r.isolated << '\n';
+  return row.str();
+}
+
+}  // namespace crownsph

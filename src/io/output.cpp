@@ -65,7 +65,9 @@ void write_frame_file(const std::string& path, const Frame& f) {
 }
 }  // namespace
 
-OutputWriter::OutputWriter(const std::string& dir, bool append) : dir_(dir) {
+OutputWriter::OutputWriter(const std::string& dir, bool append,
+                           const std::string& diagnostics_header)
+    : dir_(dir) {
   std::error_code ec;
   fs::create_directories(dir + "/frames", ec);
   if (ec) throw SystemError("cannot create " + dir + "/frames: " + ec.message());
@@ -90,14 +92,7 @@ OutputWriter::OutputWriter(const std::string& dir, bool append) : dir_(dir) {
     write_file_atomically(dir + "/diagnostics.csv", kept);
   }
   csv_ = AppendFile(dir + "/diagnostics.csv", !append);
-  if (!append) {
-    csv_.append(
-        "t [s],step,dt [s],n_fluid,mass [kg/m],kinetic_energy [J/m],potential_energy [J/m],"
-        "max_density_deviation [-],fluid_past_walls,wall_clearance [m],wall_time [s],"
-        "crown_outer [m],crown_inner [m],crown_full_width [m],crown_half_width [m],crown_height "
-        "[m],cavity_depth [m],droplets,"
-        "droplet_sizes [particles],isolated_particles\n");
-  }
+  if (!append) csv_.append(diagnostics_header);
 }
 
 void OutputWriter::attribute(const std::string& name, double value) {
@@ -129,28 +124,8 @@ void OutputWriter::write_master() const {
   write_file_atomically(path, h5::image(file.get()));
 }
 
-void OutputWriter::write_diagnostics(const DiagnosticsRow& r) {
-  std::ostringstream row;  // one record, appended whole
-  row << std::setprecision(10) << r.t << ',' << r.step << ',' << r.dt << ',' << r.n_fluid << ','
-      << r.mass << ',' << r.kinetic << ',' << r.potential << ',' << r.max_density_dev << ','
-      << r.past_walls << ',';
-  if (std::isfinite(r.wall_clearance)) row << r.wall_clearance;  // blank without walls
-  row << ',' << r.wall_time;
-  const auto& c = r.crown;
-  if (r.has_crown) {  // right-hand side positions; blank fields before the crown rises
-    for (double v :
-         {c.outer_right, c.inner_right, c.full_width, c.half_width, c.height, c.cavity_depth}) {
-      row << ',';
-      if (c.crown) row << v;
-    }
-    row << ',' << c.droplets << ',';
-    for (std::size_t k = 0; k < c.droplet_sizes.size(); ++k)
-      row << (k > 0 ? " " : "") << c.droplet_sizes[k];
-  } else {
-    row << ",,,,,,,,";
-  }
-  row << ',' << r.isolated << '\n';
-  csv_.append(row.str());
+void OutputWriter::write_diagnostics(const std::string& row) {
+  csv_.append(row);
 }
 
 void OutputWriter::write_xdmf() const {

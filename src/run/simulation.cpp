@@ -320,7 +320,7 @@ class RunInProgress {
         if (!probe_rows_.empty()) probe_log_.append(probe_rows_);
         probe_rows_.clear();
         out_->write_frame(make_frame_(g, t, step, dt));
-        out_->write_diagnostics(diagnostics(g, t, step, dt));
+        out_->write_diagnostics(diagnostics_csv_row(diagnostics(g, t, step, dt)));
       } catch (const SystemError& e) {
         failed = e.what();
       }
@@ -483,7 +483,7 @@ RunResult Simulation::run(const RunOptions& opt) {
   if (comm.root()) {
     if (!resume) write_file_atomically(opt.out_dir + "/scene.toml", scene_.source);
     write_summary(opt.out_dir, scene_, layout_, result);
-    out.emplace(opt.out_dir, resume);
+    out.emplace(opt.out_dir, resume, diagnostics_csv_header());
     open_output(*out);
   }
   const std::function<Frame(const double*, double, long, double)> frame_of =

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "crownsph/ghosts.hpp"
+#include "crownsph/ghost_spec.hpp"
 #include "crownsph/kernel.hpp"
 #include "crownsph/scene.hpp"
 

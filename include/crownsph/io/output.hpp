@@ -1,13 +1,13 @@
 #pragma once
 // A run's output folder: particles.h5 (one group per frame), particles.xdmf (ParaView time
-// series), diagnostics.csv (one row per frame) and summary.json. Each frame is flushed to disk
+// series), diagnostics.csv (one row per frame, as the diagnostics format it: diagnostics.hpp)
+// and summary.json. Each frame is flushed to disk
 // as it is written, so a run that stops early leaves every earlier frame readable.
 #include <cstdint>
 #include <fstream>
 #include <string>
 #include <vector>
 
-#include "crownsph/analysis/crown.hpp"
 #include "crownsph/io/file.hpp"
 #include "crownsph/io/hdf5.hpp"
 
@@ -23,19 +23,6 @@ struct Frame {
   std::size_t size() const { return x.size(); }
 };
 
-struct DiagnosticsRow {
-  double t, dt;
-  long step;
-  std::size_t n_fluid;
-  double mass, kinetic, potential, max_density_dev;
-  std::size_t past_walls;
-  double wall_clearance;  // [m] (wall_clearance in layout.hpp)
-  double wall_time;
-  std::size_t isolated = 0;  // fluid particles with no fluid neighbour within 2h (count_isolated)
-  bool has_crown = false;    // scenes with a film: the crown metrics below are measured
-  CrownMetrics crown;
-};
-
 // Crash-safe layout: every frame is its own file frames/NNNNNN.h5, written under a temporary
 // name and renamed when complete; particles.h5 holds the run's attributes and external links
 // /frames/NNNNNN to those files, and is itself replaced atomically after each frame. A kill at
@@ -44,9 +31,11 @@ class OutputWriter {
  public:
   // append = false: a new output in `dir`; append = true: continue after the frames that are
   // already there (resume), dropping torn temporary files.
-  OutputWriter(const std::string& dir, bool append);
+  // `diagnostics_header`: diagnostics.csv's first line, written by a new output.
+  OutputWriter(const std::string& dir, bool append, const std::string& diagnostics_header);
   void write_frame(const Frame& f);
-  void write_diagnostics(const DiagnosticsRow& row);
+  // One row of diagnostics.csv, appended whole (a complete line, ending in a newline).
+  void write_diagnostics(const std::string& row);
   // Root attributes of particles.h5 describing the run (d0, h, symmetry plane, ...).
   void attribute(const std::string& name, double value);
   const std::string& dir() const { return dir_; }
