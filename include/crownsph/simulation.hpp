@@ -103,10 +103,6 @@ void fluid_state_from_frame(const Frame& f, const Layout& layout, const std::str
 // unknown ARKODE table).
 void check_integrator_choice(const Scene& scene);
 
-// The integrator a scene asks for, on a problem and an initial state.
-std::unique_ptr<Integrator> make_integrator(const Scene& scene, OdeProblem problem,
-                                            const double* y0, const StartPoint& start = {});
-
 // Estimated peak memory of a run [bytes]: particle arrays (doubled with a symmetry plane),
 // neighbour lists (~25 pairs of 28 bytes per particle), and the integrator's state vectors.
 double estimate_memory_bytes(const Scene& scene, const Layout& layout);

@@ -1,27 +1,14 @@
-#include <stdexcept>
+#include "crownsph/integrators/factory.hpp"
 
-#include "crownsph/error.hpp"
 #include "crownsph/integrators/arkode_erk.hpp"
 #include "crownsph/integrators/cvode_adams.hpp"
 #include "crownsph/integrators/predictor_corrector.hpp"
-#include "crownsph/simulation.hpp"
 
 namespace crownsph {
 
-void check_integrator_choice(const Scene& s) {
-  const auto& in = s.integrator;
-  if (in.method != "arkode-erk") return;
-  try {
-    erk_table(in.table);
-  } catch (const std::invalid_argument& e) {
-    s.fail("integrator.table", e.what());
-  }
-}
-
-std::unique_ptr<Integrator> make_integrator(const Scene& s, OdeProblem problem, const double* y0,
-                                            const StartPoint& start) {
-  const auto& in = s.integrator;
-  check_integrator_choice(s);
+std::unique_ptr<Integrator> make_integrator(const IntegratorSpec& in, OdeProblem problem,
+                                            const double* y0, const StartPoint& start,
+                                            bool hook_edits_state) {
   std::unique_ptr<Integrator> out;
   if (in.method == "pc") {
     out = std::make_unique<PredictorCorrector>(std::move(problem), y0, start.t, in.dt);
@@ -38,8 +25,7 @@ std::unique_ptr<Integrator> make_integrator(const Scene& s, OdeProblem problem, 
     // (MLS every K steps in hook mode) or where the table's defect needs it. Otherwise the
     // hooks, which only read the state, run between single steps (ARK_ONE_STEP), as in reset
     // mode, whose restart then never happens.
-    const bool hook_edits = s.physics.mls && !(s.physics.mls_interval > 0);
-    o.reset_mode = in.mls_mode == "reset" || !hook_edits;
+    o.reset_mode = in.mls_mode == "reset" || !hook_edits_state;
     o.initial_dt = start.dt;
     out = std::make_unique<ArkodeErk>(std::move(problem), y0, start.t, o);
   } else {

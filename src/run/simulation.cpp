@@ -12,10 +12,13 @@
 #include <memory>
 #include <optional>
 #include <sstream>
+#include <stdexcept>
 
 #include "crownsph/analysis/probes.hpp"
 #include "crownsph/diagnostics.hpp"
 #include "crownsph/error.hpp"
+#include "crownsph/integrators/erk_tables.hpp"
+#include "crownsph/integrators/factory.hpp"
 #include "crownsph/io/file.hpp"
 #include "crownsph/io/output.hpp"
 #include "crownsph/parallel/decomposition.hpp"
@@ -26,6 +29,16 @@
 namespace crownsph {
 
 namespace fs = std::filesystem;
+
+void check_integrator_choice(const Scene& s) {
+  const auto& in = s.integrator;
+  if (in.method != "arkode-erk") return;
+  try {
+    erk_table(in.table);
+  } catch (const std::invalid_argument& e) {
+    s.fail("integrator.table", e.what());
+  }
+}
 
 Simulation::Simulation(const Scene& scene) : scene_(scene), layout_(make_layout(scene)) {
   rhs_ = std::make_unique<RightHandSide>(scene, layout_);
@@ -508,7 +521,10 @@ RunResult Simulation::run(const RunOptions& opt) {
   run.open_probe_log(start.t);
 
   std::vector<double> y = share.part(y0.data());
-  auto integrator = make_integrator(scene_, pb, y.data(), start);
+  check_integrator_choice(scene_);
+  // MLS every K steps edits the state in the step hook; at fixed times the run restarts instead.
+  const bool hook_edits = scene_.physics.mls && !(scene_.physics.mls_interval > 0);
+  auto integrator = make_integrator(scene_.integrator, pb, y.data(), start, hook_edits);
   const double mls_interval = scene_.physics.mls ? scene_.physics.mls_interval : 0.0;
   try {
     if (!resume) run.sample_probes(0.0, y.data());
