@@ -94,6 +94,7 @@ add_library(crownsph_lib
   src/analysis/state_diff.cpp
   src/analysis/crown.cpp
   src/analysis/probes.cpp
+  src/analysis/modes.cpp
   src/analysis/spectrum.cpp
   src/run/simulation.cpp
 )
@@ -112,7 +113,7 @@ if(CROWNSPH_MPI)
   target_compile_definitions(crownsph_lib PUBLIC CROWNSPH_HAVE_MPI)
 endif()
 
-add_executable(crownsph src/cli/main.cpp src/cli/progress.cpp src/cli/spectrum.cpp)
+add_executable(crownsph src/cli/main.cpp src/cli/progress.cpp src/cli/spectrum_command.cpp)
 target_link_libraries(crownsph PRIVATE crownsph_lib)
 
 if(CROWNSPH_BUILD_BENCHMARKS)

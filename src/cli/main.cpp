@@ -22,7 +22,7 @@
 #include "crownsph/simulation.hpp"
 #include "crownsph/version.hpp"
 #include "progress.hpp"
-#include "spectrum.hpp"
+#include "spectrum_command.hpp"
 
 namespace fs = std::filesystem;
 using namespace crownsph;
