@@ -70,10 +70,12 @@ add_custom_target(crownsph_version ALL
 file(GLOB CROWNSPH_TERM_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/terms/*.cpp)
 add_library(crownsph_lib
   ${CROWNSPH_TERM_SOURCES}
+  src/model/forces.cpp
+  src/model/mls.cpp
   src/scene/toml_reader.cpp
   src/scene/scene.cpp
   src/layout/layout.cpp
-  src/neighbours/cell_list.cpp
+  src/neighbours/neighbours.cpp
   src/walls/walls.cpp
   src/ghosts/ghosts.cpp
   src/rhs/rhs.cpp

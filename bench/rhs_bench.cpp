@@ -28,8 +28,8 @@
 #include "crownsph/integrators/arkode_erk.hpp"
 #include "crownsph/integrators/cvode_adams.hpp"
 #include "crownsph/integrators/predictor_corrector.hpp"
-#include "crownsph/rhs.hpp"
-#include "crownsph/semidiscretisation.hpp"
+#include "crownsph/rhs/rhs.hpp"
+#include "crownsph/rhs/semidiscretisation.hpp"
 
 using namespace crownsph;
 

@@ -1,5 +1,5 @@
 # The libFuzzer target over the scene reader (scripts/fuzz.sh configures this folder alone
-# with clang). The terms read their own keys (include/crownsph/term.hpp), so they come along,
+# with clang). The terms read their own keys (include/crownsph/terms/term.hpp), so they come along,
 # with what they call: the ghosts, Eigen and OpenMP.
 cmake_minimum_required(VERSION 3.24)
 project(crownsph_fuzz LANGUAGES CXX)

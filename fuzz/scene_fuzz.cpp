@@ -7,7 +7,7 @@
 #include <string>
 
 #include "crownsph/error.hpp"
-#include "crownsph/scene.hpp"
+#include "crownsph/scene/scene.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "crownsph/io/output.hpp"
-#include "crownsph/simulation.hpp"
+#include "crownsph/run/simulation.hpp"
 
 namespace crownsph::testing {
 

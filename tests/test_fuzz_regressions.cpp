@@ -6,7 +6,7 @@
 #include <fstream>
 
 #include "crownsph/error.hpp"
-#include "crownsph/scene.hpp"
+#include "crownsph/scene/scene.hpp"
 
 namespace fs = std::filesystem;
 

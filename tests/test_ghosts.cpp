@@ -9,10 +9,10 @@
 
 #include "crownsph/analysis/state_diff.hpp"
 #include "crownsph/error.hpp"
-#include "crownsph/layout.hpp"
+#include "crownsph/layout/layout.hpp"
 #include "crownsph/parallel/decomposition.hpp"
-#include "crownsph/rhs.hpp"
-#include "crownsph/scene.hpp"
+#include "crownsph/rhs/rhs.hpp"
+#include "crownsph/scene/scene.hpp"
 
 using namespace crownsph;
 

@@ -11,9 +11,9 @@
 #include "crownsph/integrators/arkode_erk.hpp"
 #include "crownsph/integrators/cvode_adams.hpp"
 #include "crownsph/integrators/predictor_corrector.hpp"
-#include "crownsph/rhs.hpp"
-#include "crownsph/semidiscretisation.hpp"
-#include "crownsph/simulation.hpp"
+#include "crownsph/rhs/rhs.hpp"
+#include "crownsph/rhs/semidiscretisation.hpp"
+#include "crownsph/run/simulation.hpp"
 
 using namespace crownsph;
 

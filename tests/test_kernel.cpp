@@ -6,7 +6,7 @@
 #include <cmath>
 #include <vector>
 
-#include "crownsph/kernel.hpp"
+#include "crownsph/model/kernel.hpp"
 
 using crownsph::Kernel;
 using crownsph::KernelKind;

@@ -6,9 +6,9 @@
 #include <map>
 #include <set>
 
-#include "crownsph/diagnostics.hpp"
-#include "crownsph/layout.hpp"
-#include "crownsph/scene.hpp"
+#include "crownsph/analysis/diagnostics.hpp"
+#include "crownsph/layout/layout.hpp"
+#include "crownsph/scene/scene.hpp"
 
 using namespace crownsph;
 

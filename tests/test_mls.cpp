@@ -3,7 +3,7 @@
 
 #include <random>
 
-#include "crownsph/rhs.hpp"
+#include "crownsph/rhs/rhs.hpp"
 
 using namespace crownsph;
 

@@ -13,7 +13,7 @@
 #include "crownsph/io/output.hpp"
 #include "crownsph/parallel/communicator.hpp"
 #include "crownsph/parallel/decomposition.hpp"
-#include "crownsph/simulation.hpp"
+#include "crownsph/run/simulation.hpp"
 
 namespace fs = std::filesystem;
 using namespace crownsph;

@@ -6,7 +6,7 @@
 #include <random>
 #include <set>
 
-#include "crownsph/neighbours.hpp"
+#include "crownsph/neighbours/neighbours.hpp"
 
 using namespace crownsph;
 

@@ -9,12 +9,12 @@
 #include <numbers>
 #include <random>
 
-#include "crownsph/kernel.hpp"
-#include "crownsph/layout.hpp"
-#include "crownsph/rhs.hpp"
-#include "crownsph/scene.hpp"
+#include "crownsph/layout/layout.hpp"
+#include "crownsph/model/kernel.hpp"
+#include "crownsph/rhs/rhs.hpp"
+#include "crownsph/scene/scene.hpp"
 #include "crownsph/terms/pair_tension.hpp"
-#include "crownsph/walls.hpp"
+#include "crownsph/walls/walls.hpp"
 
 using namespace crownsph;
 

@@ -7,7 +7,7 @@
 #include <sstream>
 
 #include "crownsph/error.hpp"
-#include "crownsph/scene.hpp"
+#include "crownsph/scene/scene.hpp"
 
 using namespace crownsph;
 

@@ -9,9 +9,9 @@
 
 #include "crownsph/analysis/spectrum.hpp"
 #include "crownsph/integrators/erk_tables.hpp"
-#include "crownsph/rhs.hpp"
-#include "crownsph/semidiscretisation.hpp"
-#include "crownsph/simulation.hpp"
+#include "crownsph/rhs/rhs.hpp"
+#include "crownsph/rhs/semidiscretisation.hpp"
+#include "crownsph/run/simulation.hpp"
 #include "run_case.hpp"
 
 using namespace crownsph;

@@ -10,8 +10,8 @@
 #include <vector>
 
 #include "crownsph/analysis/probes.hpp"
-#include "crownsph/layout.hpp"
-#include "crownsph/rhs.hpp"
+#include "crownsph/layout/layout.hpp"
+#include "crownsph/rhs/rhs.hpp"
 #include "run_case.hpp"
 
 using namespace crownsph;

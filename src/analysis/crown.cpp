@@ -8,7 +8,7 @@
 #include <numeric>
 #include <vector>
 
-#include "crownsph/neighbours.hpp"
+#include "crownsph/neighbours/neighbours.hpp"
 
 namespace crownsph {
 

@@ -1,10 +1,10 @@
-#include "crownsph/diagnostics.hpp"
+#include "crownsph/analysis/diagnostics.hpp"
 
 #include <cmath>
 #include <iomanip>
 #include <sstream>
 
-#include "crownsph/neighbours.hpp"
+#include "crownsph/neighbours/neighbours.hpp"
 
 namespace crownsph {
 

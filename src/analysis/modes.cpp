@@ -8,7 +8,7 @@
 
 #include "crownsph/box.hpp"
 #include "crownsph/integrators/erk_tables.hpp"
-#include "crownsph/neighbours.hpp"
+#include "crownsph/neighbours/neighbours.hpp"
 
 namespace crownsph {
 

@@ -19,7 +19,7 @@
 #include "crownsph/error.hpp"
 #include "crownsph/io/file.hpp"
 #include "crownsph/parallel/communicator.hpp"
-#include "crownsph/simulation.hpp"
+#include "crownsph/run/simulation.hpp"
 #include "crownsph/version.hpp"
 #include "progress.hpp"
 #include "spectrum_command.hpp"

@@ -2,7 +2,7 @@
 // Progress display: a bar on a terminal, a plain line every few seconds otherwise.
 #include <string>
 
-#include "crownsph/simulation.hpp"
+#include "crownsph/run/simulation.hpp"
 
 namespace crownsph::cli {
 

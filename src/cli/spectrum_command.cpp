@@ -18,10 +18,10 @@
 #include "crownsph/error.hpp"
 #include "crownsph/integrators/erk_tables.hpp"
 #include "crownsph/io/output.hpp"
-#include "crownsph/kernel.hpp"
-#include "crownsph/neighbours.hpp"
-#include "crownsph/semidiscretisation.hpp"
-#include "crownsph/simulation.hpp"
+#include "crownsph/model/kernel.hpp"
+#include "crownsph/neighbours/neighbours.hpp"
+#include "crownsph/rhs/semidiscretisation.hpp"
+#include "crownsph/run/simulation.hpp"
 
 namespace crownsph {
 

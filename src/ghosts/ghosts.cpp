@@ -1,8 +1,8 @@
-#include "crownsph/ghosts.hpp"
+#include "crownsph/ghosts/ghosts.hpp"
 
 #include <cmath>
 
-#include "crownsph/particles.hpp"
+#include "crownsph/model/particles.hpp"
 
 namespace crownsph {
 

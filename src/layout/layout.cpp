@@ -4,7 +4,7 @@
 // symmetry plane at x = 0 mirrors columns onto columns) and rows at y = y_min + j d0 (the bottom
 // wall's R-row is row 0). Side walls are snapped to columns and the lid to a row, so that fluid,
 // R- and I-particles together form one uniform lattice with no gap or overlap at any wall.
-#include "crownsph/layout.hpp"
+#include "crownsph/layout/layout.hpp"
 
 #include <algorithm>
 #include <cmath>

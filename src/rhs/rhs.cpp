@@ -1,4 +1,4 @@
-#include "crownsph/rhs.hpp"
+#include "crownsph/rhs/rhs.hpp"
 
 #include <omp.h>
 
@@ -6,7 +6,7 @@
 #include <cmath>
 #include <limits>
 
-#include "crownsph/walls.hpp"
+#include "crownsph/walls/walls.hpp"
 
 namespace crownsph {
 

@@ -1,4 +1,4 @@
-#include "crownsph/semidiscretisation.hpp"
+#include "crownsph/rhs/semidiscretisation.hpp"
 
 namespace crownsph {
 

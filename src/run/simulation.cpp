@@ -1,4 +1,4 @@
-#include "crownsph/simulation.hpp"
+#include "crownsph/run/simulation.hpp"
 
 #include <omp.h>
 
@@ -14,8 +14,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "crownsph/analysis/diagnostics.hpp"
 #include "crownsph/analysis/probes.hpp"
-#include "crownsph/diagnostics.hpp"
 #include "crownsph/error.hpp"
 #include "crownsph/integrators/erk_tables.hpp"
 #include "crownsph/integrators/factory.hpp"
@@ -23,7 +23,7 @@
 #include "crownsph/io/output.hpp"
 #include "crownsph/parallel/decomposition.hpp"
 #include "crownsph/parallel/thread_governor.hpp"
-#include "crownsph/semidiscretisation.hpp"
+#include "crownsph/rhs/semidiscretisation.hpp"
 #include "crownsph/version.hpp"
 
 namespace crownsph {

@@ -1,5 +1,5 @@
 // Scene files: TOML -> validated Scene. Units are SI throughout (docs/scene-format.md).
-#include "crownsph/scene.hpp"
+#include "crownsph/scene/scene.hpp"
 
 #include <algorithm>
 #include <cctype>
@@ -11,7 +11,7 @@
 #include <sstream>
 
 #include "crownsph/error.hpp"
-#include "crownsph/term.hpp"
+#include "crownsph/terms/term.hpp"
 #include "toml_reader.hpp"
 
 namespace crownsph {

@@ -1,7 +1,7 @@
 // Artificial viscosity Pi_ij (MODEL.md (6)) in the momentum equation (8): a pair term, so its
 // lines live in the fused pair loop (forces.cpp, kPairPi); this file declares it.
 // Keys: physics.artificial_viscosity (on/off), alpha_pi, beta_pi [-].
-#include "crownsph/term.hpp"
+#include "crownsph/terms/term.hpp"
 
 namespace crownsph {
 

@@ -15,8 +15,8 @@
 #include <Eigen/Dense>
 #include <cmath>
 
-#include "crownsph/ghosts.hpp"
-#include "crownsph/term.hpp"
+#include "crownsph/ghosts/ghosts.hpp"
+#include "crownsph/terms/term.hpp"
 
 namespace crownsph {
 

@@ -1,5 +1,5 @@
 // The list of terms (registry.def) and the terms a scene turns on.
-#include "crownsph/term.hpp"
+#include "crownsph/terms/term.hpp"
 
 namespace crownsph {
 

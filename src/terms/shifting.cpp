@@ -25,7 +25,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "crownsph/term.hpp"
+#include "crownsph/terms/term.hpp"
 
 namespace crownsph {
 

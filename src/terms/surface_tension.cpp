@@ -13,9 +13,9 @@
 #include <numbers>
 #include <vector>
 
-#include "crownsph/ghosts.hpp"
-#include "crownsph/term.hpp"
+#include "crownsph/ghosts/ghosts.hpp"
 #include "crownsph/terms/pair_tension.hpp"
+#include "crownsph/terms/term.hpp"
 
 namespace crownsph {
 

@@ -4,7 +4,7 @@
 // Keys: physics.viscosity (on/off), viscous_form, deviatoric. Step bound: viscous (section 4).
 #include <cmath>
 
-#include "crownsph/term.hpp"
+#include "crownsph/terms/term.hpp"
 
 namespace crownsph {
 

@@ -10,7 +10,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "crownsph/term.hpp"
+#include "crownsph/terms/term.hpp"
 
 namespace crownsph {
 

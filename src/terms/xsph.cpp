@@ -1,7 +1,7 @@
 // XSPH (MODEL.md (9)): the particles move with their velocity smoothed over their neighbours. A
 // pair term, so its lines live in the fused pair loop (forces.cpp, kPairXsph); this file
 // declares it. Keys: physics.xsph (on/off), xsph_epsilon [-], in [0, 1].
-#include "crownsph/term.hpp"
+#include "crownsph/terms/term.hpp"
 
 namespace crownsph {
 

@@ -1,10 +1,10 @@
 // MODEL.md section 3: R- and I-particle values from the fluid, every evaluation.
-#include "crownsph/walls.hpp"
+#include "crownsph/walls/walls.hpp"
 
 #include <algorithm>
 #include <cmath>
 
-#include "crownsph/kernel.hpp"
+#include "crownsph/model/kernel.hpp"
 
 namespace crownsph {
 

@@ -4,7 +4,7 @@
 #include <cstddef>
 #include <vector>
 
-#include "crownsph/layout.hpp"
+#include "crownsph/layout/layout.hpp"
 
 namespace crownsph {
 

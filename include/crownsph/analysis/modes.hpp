@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "crownsph/analysis/spectrum.hpp"
-#include "crownsph/kernel.hpp"
+#include "crownsph/model/kernel.hpp"
 
 namespace crownsph {
 

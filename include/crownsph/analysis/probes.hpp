@@ -9,9 +9,9 @@
 #include <string>
 #include <vector>
 
-#include "crownsph/ghost_spec.hpp"
-#include "crownsph/kernel.hpp"
-#include "crownsph/scene.hpp"
+#include "crownsph/ghosts/ghost_spec.hpp"
+#include "crownsph/model/kernel.hpp"
+#include "crownsph/scene/scene.hpp"
 
 namespace crownsph {
 

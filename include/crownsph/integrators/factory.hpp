@@ -4,7 +4,7 @@
 #include <memory>
 
 #include "crownsph/integrators/integrator.hpp"
-#include "crownsph/scene.hpp"
+#include "crownsph/scene/scene.hpp"
 
 namespace crownsph {
 

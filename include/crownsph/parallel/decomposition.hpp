@@ -11,7 +11,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "crownsph/layout.hpp"
+#include "crownsph/layout/layout.hpp"
 #include "crownsph/parallel/communicator.hpp"
 
 namespace crownsph {

@@ -10,7 +10,7 @@
 #include <cmath>
 #include <utility>
 
-#include "crownsph/terms.hpp"
+#include "crownsph/model/passes.hpp"
 
 namespace crownsph {
 

@@ -18,7 +18,7 @@
 #include <vector>
 
 #include "crownsph/box.hpp"
-#include "crownsph/ghost_spec.hpp"
+#include "crownsph/ghosts/ghost_spec.hpp"
 #include "crownsph/parallel/communicator.hpp"
 
 namespace crownsph {
@@ -29,7 +29,6 @@ struct ParticleArrays;
 // the off-diagonal of symmetric tensors (s_xy, tau_xy) change sign; scalars, y-components and
 // diagonal terms do not. Periodic shifts change no value.
 enum class Parity : std::uint8_t { Even, Odd };
-
 
 class Ghosts {
  public:

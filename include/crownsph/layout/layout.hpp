@@ -5,8 +5,8 @@
 #include <vector>
 
 #include "crownsph/box.hpp"
-#include "crownsph/ghost_spec.hpp"
-#include "crownsph/scene.hpp"
+#include "crownsph/ghosts/ghost_spec.hpp"
+#include "crownsph/scene/scene.hpp"
 
 namespace crownsph {
 

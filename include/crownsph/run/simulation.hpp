@@ -7,10 +7,10 @@
 
 #include "crownsph/integrators/integrator.hpp"
 #include "crownsph/io/output.hpp"
-#include "crownsph/layout.hpp"
+#include "crownsph/layout/layout.hpp"
 #include "crownsph/parallel/communicator.hpp"
-#include "crownsph/rhs.hpp"
-#include "crownsph/scene.hpp"
+#include "crownsph/rhs/rhs.hpp"
+#include "crownsph/scene/scene.hpp"
 
 namespace crownsph {
 

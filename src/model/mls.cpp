@@ -2,7 +2,7 @@
 #include <Eigen/Dense>
 #include <cmath>
 
-#include "crownsph/terms.hpp"
+#include "crownsph/model/passes.hpp"
 
 namespace crownsph {
 

@@ -1,11 +1,11 @@
+#include "crownsph/neighbours/neighbours.hpp"
+
 #include <omp.h>
 
 #include <algorithm>
 #include <cmath>
 #include <numeric>
 #include <utility>
-
-#include "crownsph/neighbours.hpp"
 
 namespace crownsph {
 

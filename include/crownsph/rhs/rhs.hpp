@@ -8,14 +8,14 @@
 #include <utility>
 #include <vector>
 
-#include "crownsph/ghosts.hpp"
-#include "crownsph/kernel.hpp"
-#include "crownsph/layout.hpp"
-#include "crownsph/neighbours.hpp"
-#include "crownsph/particles.hpp"
-#include "crownsph/scene.hpp"
-#include "crownsph/term.hpp"
-#include "crownsph/terms.hpp"
+#include "crownsph/ghosts/ghosts.hpp"
+#include "crownsph/layout/layout.hpp"
+#include "crownsph/model/kernel.hpp"
+#include "crownsph/model/particles.hpp"
+#include "crownsph/model/passes.hpp"
+#include "crownsph/neighbours/neighbours.hpp"
+#include "crownsph/scene/scene.hpp"
+#include "crownsph/terms/term.hpp"
 
 namespace crownsph {
 

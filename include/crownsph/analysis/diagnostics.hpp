@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "crownsph/analysis/crown.hpp"
-#include "crownsph/layout.hpp"
+#include "crownsph/layout/layout.hpp"
 
 namespace crownsph {
 

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "crownsph/kernel.hpp"
+#include "crownsph/model/kernel.hpp"
 
 namespace crownsph {
 

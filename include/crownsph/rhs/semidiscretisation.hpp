@@ -4,9 +4,9 @@
 // The one place that makes it: the run, the tests and the benchmarks take it from here and add
 // their own step hooks.
 #include "crownsph/integrators/integrator.hpp"
-#include "crownsph/layout.hpp"
-#include "crownsph/rhs.hpp"
-#include "crownsph/scene.hpp"
+#include "crownsph/layout/layout.hpp"
+#include "crownsph/rhs/rhs.hpp"
+#include "crownsph/scene/scene.hpp"
 
 namespace crownsph {
 

@@ -2,8 +2,8 @@
 // Wall particle values, recomputed at every evaluation (MODEL.md section 3):
 // R-particles: Shepard interpolation (11) of the fluid pressure, zero velocity (no slip).
 // I-particles: Shepard values at their fluid probe, extrapolated linearly through the wall.
-#include "crownsph/neighbours.hpp"
-#include "crownsph/particles.hpp"
+#include "crownsph/model/particles.hpp"
+#include "crownsph/neighbours/neighbours.hpp"
 
 namespace crownsph {
 

@@ -8,8 +8,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "crownsph/kernel.hpp"
-#include "crownsph/layout.hpp"
+#include "crownsph/layout/layout.hpp"
+#include "crownsph/model/kernel.hpp"
 
 namespace crownsph {
 

@@ -2,9 +2,9 @@
 // The passes of the model itself (MODEL.md section 2) that every scene runs: the pair loop of
 // continuity (4), momentum (8) and XSPH (9), and the MLS density (10). The optional physical
 // terms are units of their own (term.hpp, src/terms/). None knows about integrators.
-#include "crownsph/neighbours.hpp"
-#include "crownsph/particles.hpp"
-#include "crownsph/term.hpp"
+#include "crownsph/model/particles.hpp"
+#include "crownsph/neighbours/neighbours.hpp"
+#include "crownsph/terms/term.hpp"
 
 namespace crownsph {
 

@@ -15,9 +15,9 @@
 #include <utility>
 #include <vector>
 
-#include "crownsph/neighbours.hpp"
-#include "crownsph/particles.hpp"
-#include "crownsph/scene.hpp"
+#include "crownsph/model/particles.hpp"
+#include "crownsph/neighbours/neighbours.hpp"
+#include "crownsph/scene/scene.hpp"
 
 namespace crownsph {
 
