@@ -1,6 +1,7 @@
 """Shared helpers for the compare/ scripts: crownsph info, fits, figures. Runs go through the
 sweep engine (sweep.py)."""
 import json
+import math
 import os
 import subprocess
 
@@ -60,3 +61,24 @@ def figures_dir():
     d = os.path.join(ROOT, "docs", "figures")
     os.makedirs(d, exist_ok=True)
     return d
+
+
+def output_times(times):
+    """The --set of a list of output times [s]."""
+    return "output.times=[" + ", ".join(f"{t:.6g}" for t in times) + "]"
+
+
+def fit_with_uncertainty(t, x, resamples=200, seed=1):
+    """The fit and the standard deviation of c and t0 over bootstrap resamples of the frames."""
+    c, t0, r = fit_sqrt(t, x)
+    rng = np.random.default_rng(seed)
+    cs, t0s = [], []
+    for _ in range(resamples):
+        k = np.unique(rng.integers(0, len(t), len(t)))
+        if len(k) >= 4:
+            cb, tb, _ = fit_sqrt(t[k], x[k])
+            cs.append(cb)
+            t0s.append(tb)
+    ms = math.sqrt(1e-3)  # c in the paper's units (x in m, t in ms)
+    return {"c": c * ms, "c_std": float(np.std(cs)) * ms, "t0_ms": t0 * 1e3, "t0_std_ms": float(np.std(t0s)) * 1e3,
+            "rms_residual_mm": r * 1e3}

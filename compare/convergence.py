@@ -35,8 +35,8 @@ import numpy as np  # noqa: E402
 import common  # noqa: E402
 import sweep  # noqa: E402
 from crownsph_io import diagnostics  # noqa: E402
-from paper import D  # noqa: E402
-from reproduce import CASE2_TIMES, fit_with_uncertainty, output_times  # noqa: E402
+from common import fit_with_uncertainty, output_times  # noqa: E402
+from paper import CASE2_TIMES, D  # noqa: E402
 
 RUNS = os.path.join(common.ROOT, "runs", "convergence")
 SCENE = "paper_case2_coarse"  # its resolution is set per run; everything else is case 2's

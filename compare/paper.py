@@ -19,3 +19,7 @@ def half_width_law(t):
     import numpy as np
     t = np.asarray(t, dtype=float)
     return np.where(t >= T0_S, C_SI * np.sqrt(np.maximum(t - T0_S, 0.0)), np.nan)
+
+# The output times [s] of the case 2 runs that reproduce and convergence compare: the figures'
+# times and every 0.25 ms to 7 ms.
+CASE2_TIMES = sorted(set(FIG2 + [0.3e-3] + [k * 0.25e-3 for k in range(1, 29)]))

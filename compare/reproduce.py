@@ -26,7 +26,6 @@ Runs go to runs/paper/ (runs/paper_quick/ with --quick), figures to docs/figures
 """
 import argparse
 import json
-import math
 import os
 import sys
 
@@ -37,12 +36,13 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 import common  # noqa: E402
+import convergence  # noqa: E402
 import sweep  # noqa: E402
 from crownsph_io import Run, diagnostics, mirrored  # noqa: E402
-from paper import D, FIG1A, FIG1B, FIG2, half_width_law  # noqa: E402
+from common import fit_with_uncertainty, output_times  # noqa: E402
+from paper import CASE2_TIMES, D, FIG1A, FIG1B, FIG2, half_width_law  # noqa: E402
 from drawing import MM, draw  # noqa: E402
 
-CASE2_TIMES = sorted(set(FIG2 + [0.3e-3] + [k * 0.25e-3 for k in range(1, 29)]))
 # Case 2's density re-initialisation at fixed times (issue 17): every 5 us, close to the paper's
 # 20 steps at D/60 (20 x 0.29 us), the same physical interval at every resolution.
 MLS_INTERVAL = 5e-6  # [s]
@@ -50,15 +50,9 @@ RIM_TIMES = (1e-3, 2e-3, 3e-3, 4e-3, 5e-3, 6e-3, 7e-3)  # [s] the rim's thicknes
 RIM_TIMES_MS = [f"{t * 1e3:g}" for t in RIM_TIMES]
 
 
-def output_times(times):
-    """The --set of a list of output times [s]."""
-    return "output.times=[" + ", ".join(f"{t:.6g}" for t in times) + "]"
-
-
 def model_variants(n):
     """Case 2 at d0 = D/n three ways (docs/reproduction.md, "What the full model changes"):
     {label: (scene, overrides, run directory)}. The delta-SPH run is the convergence study's."""
-    import convergence  # noqa: E402 (it imports this module)
     base = [f"resolution.d0={D / n:.6g}", output_times(CASE2_TIMES)]
     root = os.path.join(common.ROOT, "runs", "paper", "variants")
     return {"MLS every 20 steps": ("paper_case2_coarse", base, os.path.join(root, f"D{n}_mls_every20")),
@@ -100,22 +94,6 @@ def rim_thickness(fr, d0, film, height):
         starts, ends = np.r_[0, cuts + 1], np.r_[cuts, xs.size - 1]
         widest = max(widest, float((xs[ends] - xs[starts]).max()) + d0)
     return widest or None
-
-
-def fit_with_uncertainty(t, x, resamples=200, seed=1):
-    """The fit and the standard deviation of c and t0 over bootstrap resamples of the frames."""
-    c, t0, r = common.fit_sqrt(t, x)
-    rng = np.random.default_rng(seed)
-    cs, t0s = [], []
-    for _ in range(resamples):
-        k = np.unique(rng.integers(0, len(t), len(t)))
-        if len(k) >= 4:
-            cb, tb, _ = common.fit_sqrt(t[k], x[k])
-            cs.append(cb)
-            t0s.append(tb)
-    ms = math.sqrt(1e-3)  # c in the paper's units (x in m, t in ms)
-    return {"c": c * ms, "c_std": float(np.std(cs)) * ms, "t0_ms": t0 * 1e3, "t0_std_ms": float(np.std(t0s)) * 1e3,
-            "rms_residual_mm": r * 1e3}
 
 
 def crown_fits(run_dir, tmin, d=None):
