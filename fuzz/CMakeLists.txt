@@ -9,7 +9,7 @@ find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(OpenMP REQUIRED)
 file(GLOB TERM_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/../src/terms/*.cpp)
 add_executable(crownsph_scene_fuzz scene_fuzz.cpp ../src/scene/scene.cpp ../src/scene/toml_reader.cpp
-  ../src/ghosts/ghosts.cpp ../src/parallel/communicator.cpp ${TERM_SOURCES})
+  ../src/ghosts/ghosts.cpp ../src/parallel/communicator.cpp ../src/walls/repulsion.cpp ${TERM_SOURCES})
 target_include_directories(crownsph_scene_fuzz PRIVATE ../include)
 target_link_libraries(crownsph_scene_fuzz PRIVATE toml11::toml11 Eigen3::Eigen OpenMP::OpenMP_CXX)
 target_compile_options(crownsph_scene_fuzz PRIVATE -fsanitize=fuzzer,address,undefined -g)

@@ -12,6 +12,7 @@
 #include "crownsph/analysis/probes.hpp"
 #include "crownsph/layout/layout.hpp"
 #include "crownsph/rhs/rhs.hpp"
+#include "crownsph/walls/walls.hpp"
 #include "run_case.hpp"
 
 using namespace crownsph;
@@ -100,7 +101,8 @@ TEST_P(DamBreakWalls, NoFluidPastAnyWallInAnyFrame) {
     std::vector<double> x, y;
     for (std::size_t i = 0; i < f.size(); ++i)
       if (f.kind[i] == 0) x.push_back(f.x[i]), y.push_back(f.y[i]);
-    EXPECT_GT(wall_clearance(L, x.data(), y.data(), x.size()), 0.4 * L.d0) << "t = " << f.time;
+    EXPECT_GT(wall_clearance(L.lines, x.data(), y.data(), x.size()), 0.4 * L.d0)
+        << "t = " << f.time;
   }
   EXPECT_EQ(count_fluid(c.frames.back()), count_fluid(c.frames.front()));
 }

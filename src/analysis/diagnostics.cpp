@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "crownsph/neighbours/neighbours.hpp"
+#include "crownsph/walls/walls.hpp"
 
 namespace crownsph {
 
@@ -25,8 +26,8 @@ DiagnosticsRow diagnose(const Layout& L, const double* y, double rho0, double gx
   r.kinetic = k * ke;
   r.potential = k * pe;
   r.max_density_dev = dev;
-  r.past_walls = count_past_walls(L, y, y + n, n);
-  r.wall_clearance = wall_clearance(L, y, y + n, n);
+  r.past_walls = count_past_walls(L.lines, y, y + n, n);
+  r.wall_clearance = wall_clearance(L.lines, y, y + n, n);
   r.isolated = count_isolated(L, y, y + n, n, 2.0 * L.h);
   return r;
 }
@@ -56,7 +57,7 @@ namespace {
 // contact's edge), so a fast splash droplet reaching a side wall can pass the limit without any
 // instability (case 2 at D/80: a droplet at 7.2 m/s, c = 102 m/s, reached 0.106).
 std::string near_wall(const Layout& L, double x, double y) {
-  const auto [gap, side] = nearest_wall_line(L, x, y);
+  const auto [gap, side] = nearest_wall_line(L.lines, x, y);
   if (!(gap < 2.0 * L.h)) return {};
   std::ostringstream s;
   s << "; it is " << std::setprecision(3) << gap / L.d0 << " d0 from the " << side

@@ -247,27 +247,4 @@ Layout make_layout(const Scene& s) {
   return L;
 }
 
-std::size_t count_past_walls(const Layout& L, const double* x, const double* y, std::size_t n) {
-  std::size_t c = 0;
-  const auto& w = L.lines;
-  for (std::size_t i = 0; i < n; ++i)
-    if (x[i] < w.left || x[i] > w.right || y[i] < w.bottom || y[i] > w.top) ++c;
-  return c;
-}
-
-WallGap nearest_wall_line(const Layout& L, double x, double y) {
-  const auto& w = L.lines;
-  const WallGap sides[] = {
-      {x - w.left, "left"}, {w.right - x, "right"}, {y - w.bottom, "bottom"}, {w.top - y, "top"}};
-  return *std::min_element(
-      std::begin(sides), std::end(sides),
-      [](const WallGap& a, const WallGap& b) { return a.distance < b.distance; });
-}
-
-double wall_clearance(const Layout& L, const double* x, const double* y, std::size_t n) {
-  double c = std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i < n; ++i) c = std::min(c, nearest_wall_line(L, x[i], y[i]).distance);
-  return c;
-}
-
 }  // namespace crownsph

@@ -3,6 +3,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
+#include <limits>
 
 #include "crownsph/model/kernel.hpp"
 
@@ -136,6 +138,27 @@ void update_walls(ParticleArrays& P, const WallSet& walls, const NeighbourList& 
     P.rho[i] = mp.rho_of_p(P.p[i]);
     P.vol[i] = P.m[i] / P.rho[i];
   }
+}
+
+std::size_t count_past_walls(const WallLines& w, const double* x, const double* y, std::size_t n) {
+  std::size_t c = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    if (x[i] < w.left || x[i] > w.right || y[i] < w.bottom || y[i] > w.top) ++c;
+  return c;
+}
+
+WallGap nearest_wall_line(const WallLines& w, double x, double y) {
+  const WallGap sides[] = {
+      {x - w.left, "left"}, {w.right - x, "right"}, {y - w.bottom, "bottom"}, {w.top - y, "top"}};
+  return *std::min_element(
+      std::begin(sides), std::end(sides),
+      [](const WallGap& a, const WallGap& b) { return a.distance < b.distance; });
+}
+
+double wall_clearance(const WallLines& w, const double* x, const double* y, std::size_t n) {
+  double c = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < n; ++i) c = std::min(c, nearest_wall_line(w, x[i], y[i]).distance);
+  return c;
 }
 
 }  // namespace crownsph

@@ -54,17 +54,4 @@ struct Layout {
 
 Layout make_layout(const Scene& scene);
 
-// Fluid particles past a wall line (they must never be: MODEL.md section 3).
-std::size_t count_past_walls(const Layout& layout, const double* x, const double* y, std::size_t n);
-// The wall line nearest to the point (x, y): its distance [m], negative past it (infinity
-// without walls), and its side ("left", "right", "bottom" or "top").
-struct WallGap {
-  double distance;
-  const char* side;
-};
-WallGap nearest_wall_line(const Layout& layout, double x, double y);
-// The smallest distance of a fluid particle to a wall line [m], negative past it (infinity
-// without walls). The lattice starts at d0.
-double wall_clearance(const Layout& layout, const double* x, const double* y, std::size_t n);
-
 }  // namespace crownsph

@@ -16,4 +16,19 @@ double flat_wall_cover(double h, double d0, KernelKind kernel);
 void update_walls(ParticleArrays& P, const WallSet& walls, const NeighbourList& nl,
                   const NeighbourList& probes, const ModelParams& mp);
 
+// The wall lines' geometry, for diagnostics and error messages.
+// Fluid particles past a wall line (they must never be: MODEL.md section 3).
+std::size_t count_past_walls(const WallLines& lines, const double* x, const double* y,
+                             std::size_t n);
+// The wall line nearest to the point (x, y): its distance [m], negative past it (infinity
+// without walls), and its side ("left", "right", "bottom" or "top").
+struct WallGap {
+  double distance;
+  const char* side;
+};
+WallGap nearest_wall_line(const WallLines& lines, double x, double y);
+// The smallest distance of a fluid particle to a wall line [m], negative past it (infinity
+// without walls). The lattice starts at d0.
+double wall_clearance(const WallLines& lines, const double* x, const double* y, std::size_t n);
+
 }  // namespace crownsph
