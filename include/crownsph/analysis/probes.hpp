@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "crownsph/ghosts/ghost_spec.hpp"
+#include "crownsph/layout/ghost_spec.hpp"
 #include "crownsph/model/kernel.hpp"
 #include "crownsph/scene/scene.hpp"
 

@@ -18,7 +18,7 @@
 #include <vector>
 
 #include "crownsph/box.hpp"
-#include "crownsph/ghosts/ghost_spec.hpp"
+#include "crownsph/layout/ghost_spec.hpp"
 #include "crownsph/parallel/communicator.hpp"
 
 namespace crownsph {

@@ -5,7 +5,7 @@
 #include <vector>
 
 #include "crownsph/box.hpp"
-#include "crownsph/ghosts/ghost_spec.hpp"
+#include "crownsph/layout/ghost_spec.hpp"
 #include "crownsph/scene/scene.hpp"
 
 namespace crownsph {

@@ -1,5 +1,5 @@
 #pragma once
-// Which ghosts a domain has (ghosts.hpp makes them): a symmetry plane x = 0 and the periodic box.
+// Which ghosts a domain has (the layout holds it; ghosts/ghosts.hpp makes them): a symmetry plane x = 0 and the periodic box.
 // A layout holds one; it needs no communicator.
 
 namespace crownsph {
