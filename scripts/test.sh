@@ -45,8 +45,10 @@ cmake --build build-asan -j "$(nproc)"
 # sanitized (it ran past ctest's 600 s beside two other runs), and no code of its own: the
 # pairwise form's passes run sanitized in the square drop's test and the Rhs.Pairwise* tests.
 # Likewise the coarse disc with the Wendland kernel (8 s, 60 ms of the same passes): the Kernel.*
-# tests run Wendland's code sanitized.
-suite build-asan -E '^Validation\.(PairwiseSurfaceTensionHoldsADiscAtTheLaplacePressure|WendlandKernelHoldsTheCoarseDiscAtTheLaplacePressure)$'
+# tests run Wendland's code sanitized. And the dam break to t sqrt(g/H) = 7 and the vortex to 2 s
+# (6 s each): their shifting, generalised walls and probes run sanitized in the Shifting*,
+# GeneralisedWalls*, Probes* and Robustness.* tests, the vortex's code in TaylorGreenVortexDecays*.
+suite build-asan -E '^Validation\.(PairwiseSurfaceTensionHoldsADiscAtTheLaplacePressure|WendlandKernelHoldsTheCoarseDiscAtTheLaplacePressure|DamBreakWallPressureMatchesBuchner|TaylorGreenAmplitudeWithAndWithoutShifting)$'
 
 echo "== fuzzing the scene reader for 60 s (build-fuzz/)"
 ./scripts/fuzz.sh 60
