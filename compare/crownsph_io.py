@@ -49,12 +49,16 @@ class Run:
 
 
 class Columns(dict):
-    """diagnostics.csv by column: name (as docs/running.md lists them, with units, e.g.
-    "kinetic_energy [J/m]") -> numpy array over the frames, NaN where a field is blank (crown
+    """A CSV file of a run by column: name (as docs/running.md lists them, with units, e.g.
+    "kinetic_energy [J/m]") -> numpy array over the rows, NaN where a field is blank (crown
     metrics before the crown rises); "droplet_sizes [particles]" -> a list of int arrays."""
 
+    def __init__(self, file="diagnostics.csv"):
+        super().__init__()
+        self.file = file
+
     def __missing__(self, key):
-        raise KeyError(f"diagnostics.csv has no column {key!r} (docs/running.md lists them; "
+        raise KeyError(f"{self.file} has no column {key!r} (docs/running.md lists them; "
                        f"this run has: {', '.join(self)})")
 
 
@@ -93,7 +97,7 @@ def probes(run_dir):
     (docs/running.md), as numpy arrays over its rows."""
     with open(os.path.join(run_dir, "probes.csv")) as f:
         rows = list(csv.DictReader(f))
-    out = Columns()
+    out = Columns("probes.csv")
     for k in (rows[0] if rows else []):
         out[k] = np.array([float(r[k]) for r in rows])
     return out
