@@ -36,6 +36,24 @@ void expect_no_wall_crossing(const CaseRun& c) {
     EXPECT_EQ(past, 0u) << "at t = " << f.time;
   }
 }
+
+// The hydrostatic tank at d0 = 0.01 m in its initial state (liquid at rest, p = rho0 g (H - y)
+// through the density), with the overrides `sets`.
+struct TankAtRest {
+  Scene s;
+  Layout L;
+  std::vector<double> y;
+  explicit TankAtRest(const std::vector<std::string>& sets)
+      : s(load_scene(case_path("hydrostatic_tank"), with_coarse_d0(sets))),
+        L(make_layout(s)),
+        y(5 * L.fluid.size()) {
+    pack_initial_state(L.fluid, y.data());
+  }
+  static std::vector<std::string> with_coarse_d0(std::vector<std::string> sets) {
+    sets.insert(sets.begin(), "resolution.d0=0.01");
+    return sets;
+  }
+};
 }  // namespace
 
 TEST(Validation, HydrostaticTank) {
@@ -589,14 +607,11 @@ TEST(Validation, DropImpactWithMlsAtFixedTimes) {
 // (docs/validation.md; `compare/validation.py`).
 TEST(Validation, DensityDiffusionAtHydrostaticRest) {
   auto drho = [](const std::string& form) {
-    const Scene s = load_scene(case_path("hydrostatic_tank"),
-                               {"resolution.d0=0.01", "physics.density_diffusion=" + form});
-    const Layout L = make_layout(s);
-    RightHandSide f(s, L);
-    std::vector<double> y(f.state_size()), yd(y.size());
-    pack_initial_state(L.fluid, y.data());
-    f.evaluate(0, y.data(), yd.data());
-    const std::size_t n = L.fluid.size();
+    TankAtRest t({"physics.density_diffusion=" + form});
+    RightHandSide f(t.s, t.L);
+    std::vector<double> yd(t.y.size());
+    f.evaluate(0, t.y.data(), yd.data());
+    const std::size_t n = t.L.fluid.size();
     return std::vector<double>(yd.begin() + 4 * static_cast<long>(n), yd.end());
   };
   const auto none = drho("none"), fourtakas = drho("fourtakas"), molteni = drho("molteni");
@@ -651,13 +666,10 @@ TEST(Validation, ReadOnlyHooksCostNoEvaluation) {
 // and copy that gradient into the I-rows.
 TEST(Validation, GeneralisedWallsContinueTheHydrostaticPressure) {
   auto wall_error = [](const std::string& model) {
-    const Scene s = load_scene(case_path("hydrostatic_tank"),
-                               {"resolution.d0=0.01", "physics.wall_model=" + model});
-    const Layout L = make_layout(s);
-    RightHandSide f(s, L);
-    std::vector<double> y(f.state_size());
-    pack_initial_state(L.fluid, y.data());
-    f.prepare(y.data());
+    TankAtRest t({"physics.wall_model=" + model});
+    const Layout& L = t.L;
+    RightHandSide f(t.s, L);
+    f.prepare(t.y.data());
     const ParticleArrays& P = f.particles();
     const double g = 9.81, H = 0.2, rho0 = 1000, h = L.h;
     double se = 0;
@@ -688,18 +700,19 @@ TEST(Validation, GeneralisedWallsContinueTheHydrostaticPressure) {
 // Pressure probes (analysis/probes.hpp) on the tank at hydrostatic rest: a floor sensor, a
 // sensor along the side wall and a dry one above the liquid read rho0 g (H - y) and 0.
 TEST(Validation, ProbesReadTheHydrostaticWallPressure) {
-  const Scene s = load_scene(case_path("hydrostatic_tank"), {"resolution.d0=0.01"});
-  const Layout L = make_layout(s);
-  std::vector<double> y(5 * L.fluid.size());
-  pack_initial_state(L.fluid, y.data());
+  const TankAtRest t({});
+  const Scene& s = t.s;
+  const Layout& L = t.L;
+  const std::vector<double>& y = t.y;
   const double g = 9.81, H = 0.2, rho0 = 1000, xc = 0.5 * (L.lines.left + L.lines.right);
   const std::vector<ProbeSpec> specs{{"floor", {xc, L.lines.bottom}, {xc, L.lines.bottom}, 0},
                                      {"side", {L.lines.left, 0.05}, {L.lines.left, 0.1}, 0},
                                      {"dry", {xc, 0.28}, {xc, 0.28}, 0}};
   const Probes probes(specs, L.d0, Kernel(L.h, s.kernel));
   const std::size_t n = L.fluid.size();
-  const std::vector<double> p = probes.readings(probes.sums(
-      {y.data(), y.data() + n, y.data() + 4 * n, n, rho0, s.fluid.c, 0.0, -g, L.ghosts}));
+  const ModelParams mp = model_params(s, L);
+  const std::vector<double> p =
+      probes.readings(probes.sums({y.data(), y.data() + n, y.data() + 4 * n, n, mp, L.ghosts}));
   const double pg = rho0 * g * H;
   std::printf("probes / (rho0 g H): floor %.5f (exact %.5f), side %.5f (exact %.5f), dry %g\n",
               p[0] / pg, (H - L.lines.bottom) / H, p[1] / pg, (H - 0.075) / H, p[2]);
@@ -751,14 +764,13 @@ TEST(Validation, DamBreakWallPressureMatchesBuchner) {
 // Shifting at a free surface (issue 46): the tank's top row keeps only the tangential shift, so
 // it is not pushed out of the liquid; a particle displaced inside the liquid is pushed back.
 TEST(Validation, ShiftingIsTangentialAtAFreeSurfaceAndRestoresTheLattice) {
-  const Scene s = load_scene(case_path("hydrostatic_tank"),
-                             {"resolution.d0=0.01", "physics.shifting=delta_plus",
-                              "physics.xsph=false", "physics.gravity=false"});
-  const Layout L = make_layout(s);
+  TankAtRest t({"physics.shifting=delta_plus", "physics.xsph=false", "physics.gravity=false"});
+  const Scene& s = t.s;
+  const Layout& L = t.L;
   RightHandSide f(s, L);
   const std::size_t n = L.fluid.size();
-  std::vector<double> y(f.state_size()), yd(y.size());
-  pack_initial_state(L.fluid, y.data());
+  std::vector<double>& y = t.y;
+  std::vector<double> yd(y.size());
   for (std::size_t i = 0; i < n; ++i) y[4 * n + i] = 1000.0;  // uniform: no gravity here
   const double top =
       *std::max_element(y.begin() + static_cast<long>(n), y.begin() + 2 * static_cast<long>(n));

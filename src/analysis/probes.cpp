@@ -24,6 +24,8 @@ std::vector<double> Probes::sums(const ProbeField& f) const {
   std::vector<double> s(2 * sx_.size(), 0.0);
   const GhostSpec& g = f.ghosts;
   const double reach = kernel_.support();
+  const double gx = f.mp.gravity_on ? f.mp.gravity_x : 0.0,
+               gy = f.mp.gravity_on ? f.mp.gravity : 0.0;
   auto nearest = [&g](int axis, double d) {  // the nearest periodic image's offset
     return g.periodic(axis) ? d - g.length(axis) * std::round(d / g.length(axis)) : d;
   };
@@ -33,7 +35,7 @@ std::vector<double> Probes::sums(const ProbeField& f) const {
     const double rx = 0.5 * std::abs(sx_[b - 1] - sx_[a]) + reach;  // the probe's box
     const double ry = 0.5 * std::abs(sy_[b - 1] - sy_[a]) + reach;
     for (std::size_t i = 0; i < f.n; ++i) {
-      const double p = f.c * f.c * (f.rho[i] - f.rho0);  // (1)
+      const double p = f.mp.p_of_rho(f.rho[i]);  // (1)
       for (int image = 0; image < (g.mirror_x0 ? 2 : 1); ++image) {
         const double xi = image == 0 ? f.x[i] : -f.x[i];
         if (std::abs(nearest(0, cx - xi)) >= rx || std::abs(nearest(1, cy - f.y[i])) >= ry)
@@ -43,7 +45,7 @@ std::vector<double> Probes::sums(const ProbeField& f) const {
           const double r = std::hypot(dx, dy);
           if (r >= reach) continue;
           const double w = kernel_.w(r);
-          s[2 * q] += w * (p + f.rho[i] * (f.gx * dx + f.gy * dy));  // Adami 2012 (27), a_w = 0
+          s[2 * q] += w * (p + f.rho[i] * (gx * dx + gy * dy));  // Adami 2012 (27), a_w = 0
           s[2 * q + 1] += w;
         }
       }

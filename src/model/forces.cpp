@@ -1,8 +1,8 @@
 // Continuity (4), momentum (8), XSPH (9) and particle shifting's sums: the one loop over the
-// fluid's pairs. It is compiled
-// once per combination of the pair bits that the enabled terms declare (term.hpp), so a term that
-// is off costs nothing inside the loop. The pair terms keep their few lines here, fused, rather
-// than a pair loop each, which would read every pair's positions and kernel values again.
+// fluid's pairs. It is compiled once per combination of the pair bits that the enabled terms
+// declare (term.hpp), so a term that is off costs nothing inside the loop. The pair terms keep
+// their few lines here, fused, rather than a pair loop each, which would read every pair's
+// positions and kernel values again.
 #include <omp.h>
 
 #include <algorithm>

@@ -110,6 +110,17 @@ void fluid_state_from_frame(const Frame& f, const Layout& layout, const std::str
 
 namespace {
 
+// The steps between MLS re-initialisations in the step hook (10), 0 where there are none (MLS
+// off, or at fixed times).
+int mls_every(const PhysicsSpec& p) {
+  return p.mls && !(p.mls_interval > 0) ? p.mls_every : 0;
+}
+
+// The first multiple of dt after t (t itself counts as reached to 1e-12 relative).
+double next_multiple(double t, double dt) {
+  return (std::floor(t / dt * (1 + 1e-12)) + 1) * dt;
+}
+
 // Thrown by the step hook when a stop signal arrived.
 struct Interrupted {
   int signal;
@@ -253,8 +264,7 @@ class RunInProgress {
         out_(out),
         t_start_(t_start),
         make_frame_(make_frame),
-        mls_every_(scene.physics.mls && !(scene.physics.mls_interval > 0) ? scene.physics.mls_every
-                                                                          : 0),
+        mls_every_(mls_every(scene.physics)),
         probes_(scene.probes, layout.d0, Kernel(layout.h, scene.kernel)) {}
 
   // OdeProblem::after_step: the hooks in order; true if MLS edited the state.
@@ -288,8 +298,7 @@ class RunInProgress {
   // k probe_interval, at that step's own time, so that sampling never shortens a step.
   // Collective. A resumed run drops the rows after the frame it resumes from.
   void open_probe_log(double t_resume) {
-    const double dt = scene_.output.probe_interval;
-    if (t_resume > 0) next_probe_ = (std::floor(t_resume / dt * (1 + 1e-12)) + 1) * dt;
+    if (t_resume > 0) next_probe_ = next_multiple(t_resume, scene_.output.probe_interval);
     if (probes_.size() == 0 || !out_) return;
     const std::string path = opt_.out_dir + "/probes.csv";
     std::string header = "t [s]";
@@ -306,14 +315,11 @@ class RunInProgress {
     probe_log_ = AppendFile(path, false);
   }
   void sample_probes(double t, const double* y) {
-    const double dt = scene_.output.probe_interval;
     if (probes_.size() == 0 || t < next_probe_ * (1 - 1e-12)) return;
-    next_probe_ = (std::floor(t / dt * (1 + 1e-12)) + 1) * dt;
-    const bool g = scene_.physics.gravity;
+    next_probe_ = next_multiple(t, scene_.output.probe_interval);
     const std::size_t nf = share_.layout().fluid.size();
-    std::vector<double> sums = probes_.sums({y, y + nf, y + 4 * nf, nf, scene_.fluid.rho0,
-                                             scene_.fluid.c, g ? scene_.fluid.gravity_x : 0.0,
-                                             g ? scene_.fluid.gravity : 0.0, layout_.ghosts});
+    std::vector<double> sums =
+        probes_.sums({y, y + nf, y + 4 * nf, nf, share_.rhs().params(), layout_.ghosts});
     share_.comm().sum(sums);
     if (!out_) return;
     std::ostringstream r;
@@ -523,12 +529,14 @@ RunResult Simulation::run(const RunOptions& opt) {
   std::vector<double> y = share.part(y0.data());
   check_integrator_choice(scene_);
   // MLS every K steps edits the state in the step hook; at fixed times the run restarts instead.
-  const bool hook_edits = scene_.physics.mls && !(scene_.physics.mls_interval > 0);
-  auto integrator = make_integrator(scene_.integrator, pb, y.data(), start, hook_edits);
+  auto integrator =
+      make_integrator(scene_.integrator, pb, y.data(), start, mls_every(scene_.physics) > 0);
   const double mls_interval = scene_.physics.mls ? scene_.physics.mls_interval : 0.0;
   try {
-    if (!resume) run.sample_probes(0.0, y.data());
-    if (!resume) run.frame(y.data(), 0.0, 0, 0.0);
+    if (!resume) {
+      run.sample_probes(0.0, y.data());
+      run.frame(y.data(), 0.0, 0, 0.0);
+    }
     const std::vector<Stop> stops = stop_schedule(scene_.output.times, mls_interval, start.t);
     for (const Stop& stop : stops) {
       integrator->advance_to(stop.t);

@@ -11,6 +11,7 @@
 
 #include "crownsph/layout/ghost_spec.hpp"
 #include "crownsph/model/kernel.hpp"
+#include "crownsph/model/particles.hpp"
 #include "crownsph/scene/scene.hpp"
 
 namespace crownsph {
@@ -18,9 +19,8 @@ namespace crownsph {
 struct ProbeField {
   const double *x, *y, *rho;  // fluid positions [m] and densities [kg/m^3]
   std::size_t n;
-  double rho0, c;    // the equation of state (1): p = c^2 (rho - rho0)
-  double gx, gy;     // body force [m/s^2] (0 where gravity is off)
-  GhostSpec ghosts;  // images across a symmetry plane and periodic sides count
+  const ModelParams& mp;  // the equation of state (1) and the body force
+  GhostSpec ghosts;       // images across a symmetry plane and periodic sides count
 };
 
 class Probes {
