@@ -67,7 +67,8 @@ add_custom_target(crownsph_version ALL
 
 # Every file in src/terms/ is a term or a pass of the model (term.hpp): a new term is its file and
 # one line in src/terms/registry.def, nothing here.
-file(GLOB CROWNSPH_TERM_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/terms/*.cpp)
+file(GLOB CROWNSPH_TERM_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/terms/*.cpp
+     ${CMAKE_SOURCE_DIR}/src/terms/surface/*.cpp)
 add_library(crownsph_lib
   ${CROWNSPH_TERM_SOURCES}
   src/model/forces.cpp

@@ -234,26 +234,14 @@ void register_all() {
                      {std::string("physics.density_diffusion=") + form},
                      false,
                      2.5e-4});
-  // The thin-sheet surface tension's cost on top of every term (issue 18): the per-interface
-  // delta.
-  cases.push_back({"paper_case2_all_terms_interface",
-                   "paper_case2",
-                   {"physics.surface_delta=interface"},
-                   false,
-                   2.5e-4});
-  // ... and the pairwise form (its own pair pass over the band).
-  cases.push_back({"paper_case2_all_terms_pairwise",
-                   "paper_case2",
-                   {"physics.surface_form=pairwise"},
-                   false,
-                   2.5e-4});
-  // ... and with the deficiency share (one more pass over the particles, the bulk core on the
-  // band's pairs with the bulk).
-  cases.push_back({"paper_case2_all_terms_pairwise_deficiency",
-                   "paper_case2",
-                   {"physics.surface_form=pairwise", "physics.pair_share=deficiency"},
-                   false,
-                   2.5e-4});
+  // The surface forms' cost on top of every term (issue 47): csf and the pair tension (its own
+  // pair pass over the band) against (7).
+  for (const char* form : {"csf", "pairwise"})
+    cases.push_back({std::string("paper_case2_all_terms_") + form,
+                     "paper_case2",
+                     {std::string("physics.surface_form=") + form},
+                     false,
+                     2.5e-4});
   // Particle shifting (issue 46), which replaces XSPH, against the same run without XSPH; and the
   // generalised walls.
   cases.push_back(

@@ -200,8 +200,7 @@ def square(eng, quick):
     windows = [(0.015, 0.03), (0.03, 0.06)]
     variants = [(f"L/{round(L / d0)}", [f"resolution.d0={d0}"]) for d0 in d0s]
     if not quick:
-        variants.append(("stress form (7), L/40", ["physics.surface_form=stress", "physics.surface_delta=none",
-                                                   "physics.curvature_smoothing=0", "physics.normal_threshold=0.01"]))
+        variants.append(("stress form (7), L/40", ["physics.surface_form=stress"]))
     out = {}
     fig, axs = plt.subplots(1, 2, figsize=(10, 4))
     done = series(eng, "square_drop", {label: ("square_" + re.sub(r"[^A-Za-z0-9]+", "_", label).strip("_"), sets)
@@ -256,8 +255,6 @@ def laplace_disc(eng, quick):
                                                       [f"resolution.d0={d0}"])
     if not quick:
         runs["square, pairwise, L/40, c = 5 m/s"] = ("laplace_square", "square_pairwise_40_c5", ["fluid.c=5"])
-        runs["disc, stress form (7) + interface delta, R/d0 = 23"] = (
-            "laplace_disc", "disc_stress_interface_23", ["physics.surface_form=stress", "physics.surface_delta=interface"])
     done = series_of(eng, runs)
     out = {}
     fig, axs = plt.subplots(1, 2, figsize=(11, 4))
@@ -625,38 +622,32 @@ TC_CFL = (0.27, 0.3, 0.33)  # the pair tension's realisations (as laplace_realis
 
 def taylor_culick(eng, quick):
     """The rim of a free sheet retracting under surface tension, against the Taylor-Culick speed
-    sqrt(2 sigma / (rho e)), at e = 4, 6, 10 d0 (the pair tension also at 3), for the stress form (7) as written, with the flat
-    and the per-interface surface delta and the square drop's csf settings (these at MODEL.md's
-    alpha_pi = 1), and the pair tension (the scene's form, at its alpha_pi = 0.1): its default, the
-    gradient share it replaced, and the default at alpha_pi = 1. The pair tension's runs at three Courant numbers each (TC_CFL): a realisation moves
-    the rim's speed as it moves the Laplace drop's pressure. taylor_culick_measures gives the
-    numbers. The interface delta at e = 300 um also at d0 = 25 um (12 rows): a resolution study."""
+    sqrt(2 sigma / (rho e)), at e = 4, 6, 10 d0 (the pair tension also at 3), for the stress form (7)
+    as written and csf (these at MODEL.md's alpha_pi = 1), and the pair tension (the scene's form,
+    at its alpha_pi = 0.1, and at alpha_pi = 1). The pair tension's runs at three Courant numbers
+    each (TC_CFL): a realisation moves the rim's speed as it moves the Laplace drop's pressure.
+    taylor_culick_measures gives the numbers. The pair tension at e = 300 um also at d0 = 25 um
+    (12 rows): a resolution study."""
     T = 4e-3 if quick else 9e-3
-    # (7) and csf at MODEL.md's alpha_pi = 1: at the scene's 0.1 (7) with the interface delta tore
-    # the sheet at every thickness (docs/validation.md section 9).
-    stress = ["physics.surface_form=stress", "physics.alpha_pi=1"]
-    forms = {"(7) as written": stress + ["physics.surface_delta=none"],
-             "(7), flat delta": stress + ["physics.surface_delta=flat"],
-             "(7), interface delta": stress + ["physics.surface_delta=interface"],
-             "csf (square drop's)": ["physics.surface_form=csf", "physics.alpha_pi=1", "physics.surface_delta=flat",
-                                     "physics.normal_threshold=0.03", "physics.curvature_smoothing=6"],
+    # (7) and csf at MODEL.md's alpha_pi = 1 (docs/validation.md section 9).
+    forms = {"(7) as written": ["physics.surface_form=stress", "physics.alpha_pi=1"],
+             "csf": ["physics.surface_form=csf", "physics.alpha_pi=1"],
              "pairwise": ["physics.surface_form=pairwise"],
-             "pairwise, gradient share": ["physics.surface_form=pairwise", "physics.pair_share=gradient"],
              "pairwise, alpha_pi = 1": ["physics.surface_form=pairwise", "physics.alpha_pi=1"]}
     thick = [6] if quick else [3, 4, 6, 10]
     variants = {}
     for f, sets in forms.items():
         for e in thick:
-            if (f == "csf (square drop's)" and e != 6) or (e == 3 and not f.startswith("pairwise")):
+            if (f == "csf" and e != 6) or (e == 3 and not f.startswith("pairwise")):
                 continue
             for cfl in (TC_CFL if f.startswith("pairwise") and not quick else (0.3,)):
                 name = f"tc_{re.sub(r'[^A-Za-z0-9]+', '_', f).strip('_')}_e{e}" + (f"_cfl{cfl:g}" if cfl != 0.3 else "")
                 variants[(f, e, D0_TC, cfl)] = (name, [sheet_block(e * D0_TC), f"output.end_time={T}",
                                                        f"integrator.cfl={cfl}"] + sets)
     if not quick:  # the same 300 um sheet at half the spacing
-        variants[("(7), interface delta", 12, D0_TC / 2, 0.3)] = (
-            "tc_7_interface_delta_e12_d0_25um",
-            [sheet_block(6 * D0_TC), f"output.end_time={T}", f"resolution.d0={D0_TC / 2}"] + forms["(7), interface delta"])
+        variants[("pairwise", 12, D0_TC / 2, 0.3)] = (
+            "tc_pairwise_e12_d0_25um",
+            [sheet_block(6 * D0_TC), f"output.end_time={T}", f"resolution.d0={D0_TC / 2}"] + forms["pairwise"])
     done = series(eng, "taylor_culick", variants)
     out, labelled = {}, set()
     fig, axs = plt.subplots(1, 2, figsize=(11, 4))
@@ -722,18 +713,19 @@ def oscillating_drop(eng, quick):
     velocity, its deformation (diagnostics.csv drop_deformation) fitted by a damped sine over the
     first 1.5 periods of the capillary law, against w0^2 = 6 sigma / (rho R^3) and Lamb's decay
     4 nu / R^2 for a cylinder of liquid. The pair tension (the scene's) at two viscosities and two
-    resolutions, and csf with the square drop's settings. Monaghan's Pi (alpha_pi = 0.1) adds a
+    resolutions, and csf at the square drop's sound speed and the scene's. Monaghan's Pi (alpha_pi = 0.1) adds a
     viscosity of its own, the same at both viscosities: the difference of the two decay rates is
     the physical viscosity's, 4 (nu_2 - nu_1) / R^2."""
     d0s = [5e-5] if quick else [5e-5, 2.5e-5]
-    csf = ["physics.surface_form=csf", "physics.surface_delta=flat", "physics.normal_threshold=0.03",
-           "physics.curvature_smoothing=6", "fluid.c=5"]
+    csf = ["physics.surface_form=csf"]
     variants = {}
     for d0 in sorted(d0s):  # the longest first
         for mu in (0.005, 0.02):
             variants[("pair tension", mu, d0)] = (f"osc_pairwise_mu{mu:g}_R{round(OSC_R / d0)}",
                                                   [f"resolution.d0={d0}", f"fluid.mu={mu}", "output.end_time=0.03"])
-    variants[("csf, the square drop's settings", 0.005, 5e-5)] = ("osc_csf_mu0.005_R23", csf + ["output.end_time=0.03"])
+    for c in (5, 20):  # the square drop's sound speed and the scene's
+        variants[(f"csf, c = {c} m/s", 0.005, 5e-5)] = (f"osc_csf_c{c}_mu0.005_R23",
+                                                       csf + [f"fluid.c={c}", "output.end_time=0.03"])
     done = series(eng, "oscillating_drop", variants)
     T0 = 2 * np.pi / OSC_W0
     out = {"capillary period T0 [s]": float(T0)}

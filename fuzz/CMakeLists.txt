@@ -8,7 +8,8 @@ set(CMAKE_CXX_STANDARD 20)
 find_package(toml11 REQUIRED)
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(OpenMP REQUIRED)
-file(GLOB TERM_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/../src/terms/*.cpp)
+file(GLOB TERM_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/../src/terms/*.cpp
+     ${CMAKE_SOURCE_DIR}/../src/terms/surface/*.cpp)
 add_executable(crownsph_scene_fuzz scene_fuzz.cpp ../src/scene/scene.cpp ../src/scene/toml_reader.cpp
   ../src/ghosts/ghosts.cpp ../src/parallel/communicator.cpp ../src/walls/repulsion.cpp
   ../src/walls/models.cpp ${TERM_SOURCES})

@@ -22,7 +22,7 @@ def graph():
     for f in files:
         a = room(f)
         for line in open(f):
-            m = re.match(r'#include "crownsph/([^"]+)/[^"]+"', line)
+            m = re.match(r'#include "crownsph/([^"/]+)/[^"]+"', line)
             if a and m and m.group(1) != a:
                 edges[a].add(m.group(1))
     return edges

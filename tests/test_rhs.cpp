@@ -16,7 +16,7 @@
 #include "crownsph/layout/layout.hpp"
 #include "crownsph/rhs/rhs.hpp"
 #include "crownsph/scene/scene.hpp"
-#include "crownsph/terms/pair_tension.hpp"
+#include "crownsph/terms/surface/pair_lambda.hpp"
 #include "crownsph/walls/walls.hpp"
 
 using namespace crownsph;
@@ -166,14 +166,6 @@ TEST(Rhs, ConservesMomentumWithEveryTermOn) {
   EXPECT_LT(y, 1e-13);
 }
 
-TEST(Rhs, InterfaceDeltaConservesMomentum) {
-  // The per-interface surface delta changes only the stress phi_i of (7): the pair forces of (8)
-  // stay antisymmetric.
-  const auto [x, y] = momentum_imbalance({"physics.surface_delta=interface"}, 2);
-  EXPECT_LT(x, 1e-13);
-  EXPECT_LT(y, 1e-13);
-}
-
 // A scene's initial state and f there (one evaluation).
 struct FirstEvaluation {
   std::size_t n;  // fluid particles
@@ -189,9 +181,7 @@ static FirstEvaluation first_evaluation(const Scene& s) {
 // A free flat sheet `rows` lattice rows thick and 3 mm long, half of it beside a symmetry plane.
 // The only force on the half-sheet is the other half's pull across the plane: its x-momentum
 // changes at minus the sheet's tension, 2 sigma if each face carries sigma.
-static double half_sheet_tension(int rows, const std::string& delta,
-                                 const std::string& form = "stress",
-                                 const std::string& physics = "") {
+static double half_sheet_tension(int rows, const std::string& form) {
   const double d0 = 5e-5, e = rows * d0;
   const std::string text = R"([fluid]
 rho0 = 1000.0
@@ -214,10 +204,7 @@ y_max = 1.0e-3
 d0 = 5.0e-5
 [physics]
 gravity = false
-surface_delta = ")" + delta +
-                           R"("
-surface_form = ")" + form + "\"\n" +
-                           physics + R"(
+surface_form = ")" + form + R"("
 [output]
 end_time = 1e-3
 )";
@@ -227,55 +214,54 @@ end_time = 1e-3
   return -px / (2 * 0.0728);
 }
 
-TEST(Rhs, InterfaceDeltaSheetCarriesTwiceSigma) {
+TEST(Rhs, PairwiseSheetCarriesTheSameTensionAtEveryThickness) {
   // The interface delta integrates to the same constant across every face, whatever the sheet's
-  // thickness, and that constant is set so that a flat surface of a deep liquid transmits sigma
-  // through the discrete momentum equation (8). A sheet 10 rows thick (6.7 h) has two such faces
-  // whose bands do not overlap: 2 sigma to the calibration's rounding. Thinner sheets lose a
-  // little to the kernel's truncation of their narrower bands (measured: 0.998 at 6 rows, 0.939
-  // at 4, 0.837 at 3; docs/validation.md section 9). The model as written carries about a fifth.
-  EXPECT_NEAR(half_sheet_tension(10, "interface"), 1.0, 1e-3);
-  EXPECT_NEAR(half_sheet_tension(6, "interface"), 1.0, 0.01);
-  EXPECT_NEAR(half_sheet_tension(4, "interface"), 1.0, 0.1);
-  EXPECT_LT(half_sheet_tension(6, "none"), 0.25);
+  // thickness or the width of its band, so the pairs of a sheet 10 rows thick (6.7 h, faces whose
+  // bands do not overlap), 6 and 4 rows carry the same tension at the first evaluation. k is set
+  // so that the pairs and the band's pressures together carry sigma; before any pressure answers,
+  // the pairs alone carry more (measured 1.0452 x 2 sigma at all three). Bounds: 1e-3 between the
+  // thicknesses (the earlier |n| share lost 6 % at 4 rows); the pairs' excess within 10 %, since the
+  // pressures take it back (tests/test_validation.cpp, PairwiseSheetPullsWithTwiceSigma).
+  const double t10 = half_sheet_tension(10, "pairwise");
+  std::printf("pairs' tension / (2 sigma): %.4f, %.4f, %.4f at 10, 6, 4 rows\n", t10,
+              half_sheet_tension(6, "pairwise"), half_sheet_tension(4, "pairwise"));
+  EXPECT_NEAR(half_sheet_tension(6, "pairwise"), t10, 1e-3);
+  EXPECT_NEAR(half_sheet_tension(4, "pairwise"), t10, 1e-3);
+  EXPECT_GT(t10, 1.0);
+  EXPECT_LT(t10, 1.1);
 }
 
-TEST(Rhs, InterfaceDeltaPullsADiscInWithItsLaplaceForce) {
-  // A disc of liquid at rest (R = 2 mm = 10 d0, the free drop above): the surface stress pulls
-  // its rim inwards with sum_i m_i a_i . r^_i = -2 pi R sigma / R = -2 pi sigma (the curvature
-  // force sigma / R over the circumference). Measured at the first evaluation: 0.961 at
-  // R/d0 = 10, 0.973 at 20 (5 % allowed: the lattice disc is not a smooth circle); the model as
-  // written gives 0.21, what the colour gradient carries at a free surface (docs/model.md).
-  auto radial = [](const std::string& delta) {
-    const FirstEvaluation e = first_evaluation(load_scene_text(
-        kFreeDrop, "drop.toml",
-        {"physics.surface_delta=" + delta, "fluid.mu=0", "physics.artificial_viscosity=false"}));
-    const std::size_t n = e.n;
-    double fr = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-      const double r = std::hypot(e.y[i], e.y[n + i]);
-      if (r > 0) fr += e.mass * (e.ydot[2 * n + i] * e.y[i] + e.ydot[3 * n + i] * e.y[n + i]) / r;
-    }
-    return -fr / (2 * std::numbers::pi * 0.07);  // kFreeDrop's sigma
-  };
-  EXPECT_NEAR(radial("interface"), 1.0, 0.05);
-  EXPECT_NEAR(radial("none"), 0.21, 0.02);
+TEST(Rhs, PaperStressCarriesAFifthOfTheTension) {
+  // The stress (7) as MODEL.md writes it, on a free surface: the colour's gradient integrates to
+  // 0.23 of the jump a two-phase interface would have (docs/model.md), so a sheet carries about a
+  // fifth of 2 sigma at 6 rows, and a disc of liquid at rest (R = 2 mm = 10 d0,
+  // the free drop above) is pulled in with 0.21 of the Laplace force 2 pi sigma (the curvature
+  // force sigma / R over the circumference), sum_i m_i a_i . r^_i at the first evaluation.
+  EXPECT_LT(half_sheet_tension(6, "stress"), 0.25);
+  const FirstEvaluation e = first_evaluation(load_scene_text(
+      kFreeDrop, "drop.toml", {"fluid.mu=0", "physics.artificial_viscosity=false"}));
+  const std::size_t n = e.n;
+  double fr = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double r = std::hypot(e.y[i], e.y[n + i]);
+    if (r > 0) fr += e.mass * (e.ydot[2 * n + i] * e.y[i] + e.ydot[3 * n + i] * e.y[n + i]) / r;
+  }
+  EXPECT_NEAR(-fr / (2 * std::numbers::pi * 0.07), 0.21, 0.02);  // kFreeDrop's sigma
 }
 
 TEST(Rhs, PairwiseSurfaceTensionConservesMomentumAndAngularMomentum) {
   // surface_form = "pairwise" is a central force of each pair, equal and opposite: with every
   // term on, the momentum balance of ConservesMomentumWithEveryTermOn holds to rounding; and with
   // only the central forces (pressure and this one: no viscosity), so does the angular momentum,
-  // |sum m r x a| / sum m |r| |a| (measured 7e-18). The stress form's pair forces are not
-  // central (measured 1.1e-5 here), so this check fails it.
+  // |sum m r x a| / sum m |r| |a| (measured 1.2e-17). The stress form's pair forces are not
+  // central (measured 2.7e-6 here), so this check fails it.
   const auto [x, y] = momentum_imbalance({"physics.surface_form=pairwise"}, 3);
   EXPECT_LT(x, 1e-13);
   EXPECT_LT(y, 1e-13);
-  auto torque = [](const std::string& form, const std::string& delta) {
-    const Scene s =
-        load_scene_text(kFreeDrop, "drop.toml",
-                        {"physics.surface_form=" + form, "physics.surface_delta=" + delta,
-                         "physics.viscosity=false", "physics.artificial_viscosity=false"});
+  auto torque = [](const std::string& form) {
+    const Scene s = load_scene_text(kFreeDrop, "drop.toml",
+                                    {"physics.surface_form=" + form, "physics.viscosity=false",
+                                     "physics.artificial_viscosity=false"});
     const Layout L = make_layout(s);
     RightHandSide f(s, L);
     const std::size_t n = L.fluid.size();
@@ -290,115 +276,20 @@ TEST(Rhs, PairwiseSurfaceTensionConservesMomentumAndAngularMomentum) {
     }
     return std::abs(lz) / scale;
   };
-  const double pairwise = torque("pairwise", "interface"), stress = torque("stress", "interface");
+  const double pairwise = torque("pairwise"), stress = torque("stress");
   std::printf("angular momentum imbalance: pairwise %.2e, stress %.2e\n", pairwise, stress);
   EXPECT_LT(pairwise, 1e-13);
   EXPECT_GT(stress, 1e-6);
 }
 
-TEST(Rhs, PairwiseBulkCorePartsAPressedPairAsItsFormulaSays) {
-  // The gradient share's (the deficiency share's default needs epsilon > 0 and adds the
-  // band-bulk core). The free drop's lattice with one particle near the centre moved 0.3 d0 towards
-  // its neighbour on the right: that pair, both of the bulk, is the only one closer than d0 (the
-  // diagonal ones are 1.22 d0 apart). physics.bulk_core = epsilon changes f by the bulk core alone,
-  // a push epsilon sigma ((W(0.7 d0)/W(d0))^4 - 1) along the pair, equal and opposite on the two,
-  // and nothing anywhere else (the other pairs' forces and the band do not depend on epsilon).
-  // At MODEL.md's normal threshold 0.01, or at 0.5 d0 even at the pairwise form's default 0.03,
-  // one of the pair gets a colour gradient above the threshold and counts as band, where the bulk
-  // core does not act.
-  auto evaluate = [](double epsilon, std::size_t& i, std::size_t& j) {
-    const Scene s = load_scene_text(kFreeDrop, "drop.toml",
-                                    {"physics.surface_form=pairwise", "physics.pair_share=gradient",
-                                     "physics.bulk_core=" + std::to_string(epsilon)});
-    const Layout L = make_layout(s);
-    RightHandSide f(s, L);
-    const std::size_t n = L.fluid.size();
-    std::vector<double> y(5 * n), yd(5 * n);
-    pack_initial_state(L.fluid, y.data());
-    i = j = n;
-    for (std::size_t k = 0; k < n && i == n; ++k)  // the first particle within d0 of the centre
-      if (std::hypot(y[k], y[n + k]) < L.d0) i = k;
-    for (std::size_t k = 0; k < n; ++k)
-      if (std::hypot(y[k] - y[i] - L.d0, y[n + k] - y[n + i]) < 1e-3 * L.d0) j = k;
-    EXPECT_LT(j, n);
-    y[i] += 0.3 * L.d0;
-    f.evaluate(0, y.data(), yd.data());
-    return yd;
-  };
-  std::size_t i = 0, j = 0;
-  const std::vector<double> off = evaluate(0.0, i, j), on = evaluate(0.25, i, j);
-  const Scene s = load_scene_text(kFreeDrop, "drop.toml");
-  const std::size_t n = off.size() / 5;
-  const Kernel k(s.derived.h, KernelKind::cubic_spline);
-  const double ratio = k.w(0.7 * s.d0) / k.w(s.d0), m = make_layout(s).fluid.mass;
-  const double push = 0.25 * s.fluid.sigma * (std::pow(ratio, 4) - 1);
-  std::printf("push %.4e N/m, (W/W(d0))^4 - 1 = %.3f\n", push, std::pow(ratio, 4) - 1);
-  for (std::size_t q = 0; q < n; ++q) {
-    const double expect_x = q == i ? -push / m : q == j ? push / m : 0.0;
-    EXPECT_NEAR(on[2 * n + q] - off[2 * n + q], expect_x, 1e-9 * push / m) << q;
-    EXPECT_NEAR(on[3 * n + q] - off[3 * n + q], 0.0, 1e-9 * push / m) << q;
-  }
-}
-
-TEST(Rhs, PairwiseBandBulkCorePushesWithinItsRangeOnly) {
-  // The free drop's lattice along +x: its rows 1-3 from the edge are band (the gradient share
-  // spreads |n| over three rows), row 4 is bulk. Row 4's particle moved 0.2 d0 outwards is 0.8 d0
-  // from row 3's. physics.band_bulk_core = 0.9 changes f by one push, epsilon sigma ((W(0.8
-  // d0)/W(0.9 d0))^4 - 1) along that pair, equal and opposite, and nothing elsewhere (the gradient
-  // share's default, 0, has no band-bulk core); at 0.75 < 0.8 it changes nothing. The gradient
-  // share is set: the deficiency share (the default) has other rows in its band.
-  auto evaluate = [](const std::string& range, std::size_t& i, std::size_t& j) {
-    const Scene s = load_scene_text(kFreeDrop, "drop.toml",
-                                    {"physics.surface_form=pairwise", "physics.pair_share=gradient",
-                                     "physics.band_bulk_core=" + range});
-    const Layout L = make_layout(s);
-    RightHandSide f(s, L);
-    const std::size_t n = L.fluid.size();
-    std::vector<double> y(5 * n), yd(5 * n);
-    pack_initial_state(L.fluid, y.data());
-    std::size_t edge = 0;  // the outermost particle on the +x axis
-    for (std::size_t k = 0; k < n; ++k)
-      if (std::abs(y[n + k]) < 0.6 * L.d0 && y[k] > y[edge]) edge = k;
-    i = j = n;
-    for (std::size_t k = 0; k < n; ++k) {
-      const double dx = y[edge] - y[k], dy = y[n + k] - y[n + edge];
-      if (std::abs(dy) > 1e-3 * L.d0) continue;
-      if (std::abs(dx - 2 * L.d0) < 1e-3 * L.d0) j = k;  // row 3 (band)
-      if (std::abs(dx - 3 * L.d0) < 1e-3 * L.d0) i = k;  // row 4 (bulk)
-    }
-    EXPECT_LT(i, n);
-    EXPECT_LT(j, n);
-    y[i] += 0.2 * L.d0;
-    f.evaluate(0, y.data(), yd.data());
-    return yd;
-  };
-  std::size_t i = 0, j = 0;
-  const std::vector<double> off = evaluate("0", i, j), on = evaluate("0.9", i, j),
-                            short_range = evaluate("0.75", i, j);
-  const Scene s = load_scene_text(kFreeDrop, "drop.toml");
-  const std::size_t n = off.size() / 5;
-  const Kernel k(s.derived.h, KernelKind::cubic_spline);
-  const double ratio = k.w(0.8 * s.d0) / k.w(0.9 * s.d0), m = make_layout(s).fluid.mass;
-  const double push = 0.25 * s.fluid.sigma * (std::pow(ratio, 4) - 1);  // bulk_core's default
-  std::printf("push %.4e N/m, (W(0.8 d0)/W(0.9 d0))^4 - 1 = %.3f\n", push, std::pow(ratio, 4) - 1);
-  for (std::size_t q = 0; q < n; ++q) {
-    const double expect_x = q == i ? -push / m : q == j ? push / m : 0.0;  // j lies outwards
-    EXPECT_NEAR(on[2 * n + q] - off[2 * n + q], expect_x, 1e-9 * push / m) << q;
-    EXPECT_NEAR(on[3 * n + q] - off[3 * n + q], 0.0, 1e-9 * push / m) << q;
-    EXPECT_EQ(short_range[2 * n + q], off[2 * n + q]) << q;
-    EXPECT_EQ(short_range[3 * n + q], off[3 * n + q]) << q;
-  }
-}
-
 // The pull of the pairwise form on the lattice disc of the free drop (R = 10 d0, a staircase) at
 // the first evaluation, before the pressure answers, over 2 pi times the tension a flat 10-row
 // sheet carries per face then.
-static double pairwise_disc_pull_over_flat(bool tolman, const std::string& share = "gradient") {
-  const FirstEvaluation e = first_evaluation(load_scene_text(
-      kFreeDrop, "drop.toml",
-      {"physics.surface_form=pairwise", "fluid.mu=0", "physics.artificial_viscosity=false",
-       std::string("physics.tolman_correction=") + (tolman ? "true" : "false"),
-       "physics.pair_share=" + share}));
+static double pairwise_disc_pull_over_flat() {
+  const FirstEvaluation e = first_evaluation(
+      load_scene_text(kFreeDrop, "drop.toml",
+                      {"physics.surface_form=pairwise", "fluid.mu=0",
+                       "physics.artificial_viscosity=false"}));
   const std::size_t n = e.n;
   double fr = 0;
   for (std::size_t i = 0; i < n; ++i) {
@@ -406,16 +297,14 @@ static double pairwise_disc_pull_over_flat(bool tolman, const std::string& share
     if (r > 0) fr += e.mass * (e.ydot[2 * n + i] * e.y[i] + e.ydot[3 * n + i] * e.y[n + i]) / r;
   }
   const double pull = -fr / (2 * std::numbers::pi * 0.07);  // kFreeDrop's sigma
-  const double flat =
-      half_sheet_tension(10, "interface", "pairwise", "pair_share = \"" + share + "\"");
-  std::printf("tolman %d: disc pull %.4f sigma, flat face %.4f sigma: ratio %.4f\n", tolman, pull,
-              flat, pull / flat);
+  const double flat = half_sheet_tension(10, "pairwise");
+  std::printf("disc pull %.4f sigma, flat face %.4f sigma: ratio %.4f\n", pull, flat, pull / flat);
   return pull / flat;
 }
 
 TEST(Rhs, PairLambdaStaysWithinItsClipWhereTauCrossesZero) {
   // lambda_i = a_i / tau_i within [lo, hi]. The values are those of the particle whose pairs
-  // kicked nine particles by up to 42 m/s in one step of paper_case1_st with pair_share =
+  // kicked nine particles by up to 42 m/s in one step of paper_case1_st (the pair tension)
   // "deficiency" at 6.62 ms: lo, hi = 0.5, 1.5 lambda_flat, a_i < 0 (its core's virial), and
   // tau_i falling from 1.3e-5 through 0 to -4.5e-6 over three evaluations; at -1.76e-8 the form
   // as first shipped gave a / tau = 9.7e5.
@@ -437,29 +326,12 @@ TEST(Rhs, PairLambdaStaysWithinItsClipWhereTauCrossesZero) {
 }
 
 TEST(Rhs, PairwiseTensionIsTheSameOnACurvedLatticeSurface) {
-  // A string under a uniform tension T pulls a circle in with 2 pi T, whatever its radius. So
-  // without the Tolman correction the ratio is 1 if a curved, stepped surface carries the flat
-  // face's tension. Measured 0.969 with the renormalisation lambda_i at the form's normal threshold
-  // 0.03 (0.976 at 0.01, where the staircase's inner corners keep one more row in the band);
-  // without it 1.13 at R = 22.6 d0, because the attraction's profile is sampled at other distances
-  // on a stepped face than on a flat one. Bound 4 %: the issue asks for the Laplace pressure
-  // within 3 % at R/d0 = 22.6, and this disc is half as fine.
-  const double off = pairwise_disc_pull_over_flat(false);
-  EXPECT_NEAR(off, 1.0, 0.04);
-  // The Tolman correction weighs each band particle by 1 - delta kappa_i (delta = 1.28 d0 at h/d0
-  // = 1.5), kappa_i its pairs' curvature, 1/rho on a circle of radius rho. The pairs' tension sits
-  // 1.23 d0 below the disc's edge R (the lattice calibration's rows), so the pull falls by 1 -
-  // 1.28 / (R - 1.23 d0) = 0.854: measured 0.854. Bound 2 %, a tenth of the correction's size: a
-  // curvature off by the disc's own staircase, or of the wrong sign, misses it by more.
-  const double R_over_d0 = 10.0;
-  EXPECT_NEAR(pairwise_disc_pull_over_flat(true) / off, 1.0 - 1.28 / (R_over_d0 - 1.23), 0.02);
-}
-
-TEST(Rhs, DeficiencyShareCarriesTheSameTensionOnACurvedLatticeSurface) {
-  // pair_share = "deficiency" moves the shares into the outer row; the renormalisation must still
-  // make a stepped, curved surface carry the flat face's tension (the string's 2 pi T). Measured
-  // 1.011 (the gradient share: 0.969). Bound 4 %, as the gradient share's above.
-  EXPECT_NEAR(pairwise_disc_pull_over_flat(false, "deficiency"), 1.0, 0.04);
+  // A string under a uniform tension T pulls a circle in with 2 pi T, whatever its radius, so the
+  // ratio is 1 if a curved, stepped surface carries the flat face's tension. The renormalisation
+  // lambda_i makes it so: measured 1.011; without it the attraction's profile is sampled at other
+  // distances on a stepped face than on a flat one (1.13 at R = 22.6 d0). Bound 4 %: the issue
+  // asks for the Laplace pressure within 3 % at R/d0 = 22.6, and this disc is half as fine.
+  EXPECT_NEAR(pairwise_disc_pull_over_flat(), 1.0, 0.04);
 }
 
 TEST(Rhs, SwitchedOffTermsDoNotRun) {

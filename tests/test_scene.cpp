@@ -121,60 +121,29 @@ TEST(Scene, ImpossibleValues) {
             "t.toml:16: resolution.h_over_d0: must be >= 1, got 0.8");
   EXPECT_EQ(error_of(replace(kBase, "d0 = 0.001\n", "d0 = 0.001\nkernel = \"quintic\"\n")),
             "t.toml:16: resolution.kernel: 'quintic' is not one of: cubic_spline, wendland_c2");
-  // The curvature is smoothed in the csf form only: asking for it with the stress form (7),
-  // where there is no curvature, is a mistake, not a no-op.
-  EXPECT_EQ(
-      error_of(kBase + "[physics]\ncurvature_smoothing = 2\n"),
-      "t.toml:20: physics.curvature_smoothing: not used by physics.surface_form = \"stress\"");
-  EXPECT_EQ(error_of(kBase + "[physics]\nsurface_form = \"pairwise\"\ncurvature_smoothing = 2\n"),
-            "t.toml:21: physics.curvature_smoothing: not used by physics.surface_form = "
-            "\"pairwise\"");
-  // The pairwise form weighs its pairs by the per-interface delta; another delta is refused.
-  EXPECT_EQ(error_of(kBase + "[physics]\nsurface_form = \"pairwise\"\nsurface_delta = \"flat\"\n"),
-            "t.toml:21: physics.surface_delta: physics.surface_form = \"pairwise\" weighs its "
-            "pairs by the per-interface delta: must be \"interface\" (or left out)");
-  EXPECT_EQ(error_of(kBase + "[physics]\nnormal_threshold = 0.0\n"),
-            "t.toml:20: physics.normal_threshold: must be a positive number, got 0");
 }
 
-// The pairwise form's own keys: each refused with another form (not ignored), checked with it,
-// and refused without what it needs.
-TEST(Scene, PairwiseKeysAreRefusedElsewhereAndChecked) {
+// The keys of the surface-tension variants retired by issue 47: each an error that names what
+// replaced it, whatever the form, and the scene goes no further.
+TEST(Scene, RetiredSurfaceKeysNameWhatReplacedThem) {
   const std::pair<std::string, std::string> cases[] = {
-      {"surface_form = \"csf\"\nbulk_core = 1e-3\n",
-       "t.toml:21: physics.bulk_core: not used by physics.surface_form = \"csf\""},
-      {"surface_form = \"pairwise\"\nbulk_core = -1e-3\n",
-       "t.toml:21: physics.bulk_core: must lie in [0, 10], got -0.001"},
-      {"surface_form = \"csf\"\npair_calibration = \"pressure\"\n",
-       "t.toml:21: physics.pair_calibration: not used by physics.surface_form = \"csf\""},
-      {"surface_form = \"pairwise\"\npair_calibration = \"p\"\n",
-       "t.toml:21: physics.pair_calibration: 'p' is not one of: virial, pressure"},
-      {"tolman_correction = false\n",
-       "t.toml:20: physics.tolman_correction: not used by physics.surface_form = \"stress\""},
-      {"surface_form = \"pairwise\"\ntolman_correction = 1\n",
-       "t.toml:21: physics.tolman_correction: expected true or false, got 1"},
-      {"surface_form = \"csf\"\npair_share = \"deficiency\"\n",
-       "t.toml:21: physics.pair_share: not used by physics.surface_form = \"csf\""},
-      {"surface_form = \"pairwise\"\npair_share = \"colour\"\n",
-       "t.toml:21: physics.pair_share: 'colour' is not one of: gradient, deficiency"},
-      {"surface_form = \"pairwise\"\nbulk_core = 0\npair_share = \"deficiency\"\n",
-       "t.toml:21: physics.bulk_core: physics.pair_share = \"deficiency\" needs the bulk core (> "
-       "0): it keeps the band's second row from pairing up (docs/model.md)"},
-      {"surface_form = \"csf\"\nband_bulk_core = 0.9\n",
-       "t.toml:21: physics.band_bulk_core: not used by physics.surface_form = \"csf\""},
-      {"surface_form = \"pairwise\"\nband_bulk_core = 1.5\n",
-       "t.toml:21: physics.band_bulk_core: must lie in [0, 1], got 1.5"},
-      {"surface_form = \"pairwise\"\npair_share = \"gradient\"\nbulk_core = 0\nband_bulk_core = "
-       "0.9\n",
-       "t.toml:23: physics.band_bulk_core: needs the bulk core (physics.bulk_core > 0), whose "
-       "epsilon it uses"},
-      // The default share is the deficiency's, which needs the core.
-      {"surface_form = \"pairwise\"\nbulk_core = 0\n",
-       "t.toml:21: physics.bulk_core: physics.pair_share = \"deficiency\" needs the bulk core (> "
-       "0): it keeps the band's second row from pairing up (docs/model.md)"},
+      {"curvature_smoothing = 2\n", "physics.curvature_smoothing: removed (docs/validation.md, "
+                                     "\"Tried and dropped\"): csf smooths its curvature by six passes"},
+      {"surface_delta = \"flat\"\n", "physics.surface_delta: removed"},
+      {"normal_threshold = 0.03\n", "physics.normal_threshold: removed"},
+      {"pair_share = \"gradient\"\n", "physics.pair_share: removed"},
+      {"pair_calibration = \"virial\"\n", "physics.pair_calibration: removed"},
+      {"tolman_correction = true\n", "physics.tolman_correction: removed"},
+      {"bulk_core = 0.1\n", "physics.bulk_core: removed"},
+      {"band_bulk_core = 0.9\n", "physics.band_bulk_core: removed"},
   };
   for (const auto& [physics, error] : cases)
-    EXPECT_EQ(error_of(kBase + "[physics]\n" + physics), error) << physics;
+    for (const char* form : {"stress", "csf", "pairwise"}) {
+      const std::string text =
+          kBase + "[physics]\nsurface_form = \"" + form + "\"\n" + physics;
+      EXPECT_EQ(error_of(text).rfind("t.toml:21: " + error, 0), 0u) << form << ": " << physics
+                                                                    << error_of(text);
+    }
 }
 
 // Particle shifting and the wall model (issue 46): each bad value names its file, line and key.
@@ -268,25 +237,24 @@ TEST(Scene, SuspiciousValuesWarnOnce) {
   EXPECT_EQ(t.warnings[0], "film has only 3 particle rows (fewer than 4)");
 }
 
-TEST(Scene, DeficiencyShareWarnsOfSlowSound) {
+TEST(Scene, PairTensionWarnsOfSlowSound) {
   // rho0 c^2 d0 / sigma, kBase's d0 = 1 mm with water's sigma: 34 000 at c = 50 m/s; 13.7 at
   // c = 1 m/s, under the 24 below the least at which the square drop held (docs/validation.md
   // section 10).
-  const std::string pairwise =
-      replace(kBase, "c = 50.0", "c = 50.0\nsigma = 0.0728") +
-      "[physics]\nsurface_form = \"pairwise\"\npair_share = \"deficiency\"\n";
+  const std::string pairwise = replace(kBase, "c = 50.0", "c = 50.0\nsigma = 0.0728") +
+                               "[physics]\nsurface_form = \"pairwise\"\n";
   EXPECT_TRUE(load_scene_text(pairwise, "t.toml").warnings.empty());
   const std::string slow = replace(pairwise, "c = 50.0", "c = 1.0");
   const Scene s = load_scene_text(slow, "t.toml");
   ASSERT_FALSE(s.warnings.empty());
-  EXPECT_EQ(s.warnings.back().rfind("physics.pair_share (t.toml:22): \"deficiency\" with rho0 c^2 "
-                                    "d0 / sigma = 13.7, under 24",
+  EXPECT_EQ(s.warnings.back().rfind("physics.surface_form (t.toml:21): \"pairwise\" with rho0 "
+                                    "c^2 d0 / sigma = 13.7, under 24",
                                     0),
             0u)
       << s.warnings.back();
-  // The gradient share spreads the tension over three rows: no such warning (the one left is c
+  // The csf form carries the tension over three rows: no such warning (the one left is c
   // against the drop's speed).
-  const Scene g = load_scene_text(replace(slow, "\"deficiency\"", "\"gradient\""), "t.toml");
+  const Scene g = load_scene_text(replace(slow, "\"pairwise\"", "\"csf\""), "t.toml");
   EXPECT_EQ(g.warnings.size(), s.warnings.size() - 1);
 }
 

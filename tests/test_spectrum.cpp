@@ -87,15 +87,14 @@ TEST(Spectrum, LargestStableStepOfKnownCases) {
   EXPECT_GT(dt, largest_stable_step(pc, {{0.0, 1000.0}}));
 }
 
-// The pair tension's stiffest mode and its step bound, kPairStep (or kPairStepDeficiency) times
+// The pair tension's stiffest mode and its step bound, kStep (pair_tension.cpp) times
 // MODEL.md's k sqrt(rho h^3 / (2 pi sigma)) at k = 0.25: cases/laplace_disc.toml at d0 = 200 um
 // (80 particles), relaxed for 5 ms (the lattice's staircase puts particles on the normal
 // threshold, where f jumps), then sigma 1e4 times water's, so that capillarity, not sound, sets
 // the spectrum's radius (sigma / h = 2.4 MPa against rho c^2 = 0.4 MPa). The bound must keep pc's
 // growth over 10 ms under 1e4 on these eigenvalues (crownsph spectrum --horizon's test).
-static void expect_stiffest_mode_within_bound(const std::string& share, double measured,
-                                              double step_factor) {
-  const std::vector<std::string> sets{"resolution.d0=2e-4", "physics.pair_share=" + share};
+static void expect_stiffest_mode_within_bound(double measured, double step_factor) {
+  const std::vector<std::string> sets{"resolution.d0=2e-4"};
   auto relax = sets;
   relax.push_back("output.end_time=0.005");
   const auto c = run_case("laplace_disc", relax);
@@ -114,7 +113,7 @@ static void expect_stiffest_mode_within_bound(const std::string& share, double m
   const double h = s.derived.h, rho = s.fluid.rho0, sigma = s.fluid.sigma;
   const double radius = std::abs(sp.eigenvalues.front()) / std::sqrt(sigma / (rho * h * h * h));
   // Capillary, not acoustic (c/h is a tenth of this radius); within 30 % of the measured.
-  std::printf("%s: |lambda|max = %.3f sqrt(sigma / (rho h^3))\n", share.c_str(), radius);
+  std::printf("|lambda|max = %.3f sqrt(sigma / (rho h^3))\n", radius);
   EXPECT_NEAR(radius, measured, 0.3 * measured);
   const double bound =
       step_factor * 0.25 * std::sqrt(rho * h * h * h / (2 * std::numbers::pi * sigma));
@@ -130,12 +129,9 @@ static void expect_stiffest_mode_within_bound(const std::string& share, double m
 }
 
 TEST(Spectrum, PairwiseTensionsStiffestModeIsWithinItsStepBound) {
-  // The gradient share: 3.07 sqrt(sigma / (rho h^3)) here, 3.85 at d0 = 100 um
-  // (docs/integrators.md, "The capillary bound"); kPairStep = 0.5.
-  expect_stiffest_mode_within_bound("gradient", 3.07, 0.5);
-  // The deficiency share, its tension in the outer row: 4.20 here, 4.95 at d0 = 100 um;
-  // kPairStepDeficiency = 0.39, the same |lambda| dt.
-  expect_stiffest_mode_within_bound("deficiency", 4.20, 0.39);
+  // The tension in the outer row: 4.09 sqrt(sigma / (rho h^3)) here, 4.95 at d0 = 100 um
+  // (docs/integrators.md, "The capillary bound"); kStep = 0.39, |lambda| dt = 0.19.
+  expect_stiffest_mode_within_bound(4.09, 0.39);
 }
 
 TEST(Spectrum, GrowingModesOfAKnownLinearSystem) {

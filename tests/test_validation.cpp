@@ -344,14 +344,13 @@ TEST(Validation, PairwiseSurfaceTensionHoldsADiscAtTheLaplacePressure) {
 
 TEST(Validation, WendlandKernelHoldsTheCoarseDiscAtTheLaplacePressure) {
   // cases/laplace_disc.toml at R/d0 = 11 (d0 = 100 um) with resolution.kernel = "wendland_c2",
-  // 60 ms. With the cubic spline this disc holds only 0.69 sigma/R over 30-60 ms (the bulk core
+  // 60 ms. With the cubic spline this disc holds only 0.775 sigma/R over 30-60 ms (the bulk core
   // bears part of the surface's pull there; docs/validation.md section 10); with Wendland's C2,
-  // whose positive Fourier transform rules out pairing, measured 0.948 over the frames from 30 ms
-  // (single frames 0.91-0.99, the acoustic-capillary ringing). Bound 12 %, as the disc test above:
-  // the spline misses it by 0.19. With the gradient share, as measured there (the deficiency
-  // share, the default, reads 0.897 with Wendland's kernel and 0.775 with the spline).
+  // whose positive Fourier transform rules out pairing, measured 0.896 over the frames from 30 ms
+  // (single frames vary with the acoustic-capillary ringing). Bound 12 %, as the disc test
+  // above: the spline misses it by 0.1.
   const auto c = run_case("laplace_disc", {"resolution.kernel=wendland_c2", "resolution.d0=1e-4",
-                                           "physics.pair_share=gradient", "output.end_time=0.06"});
+                                           "output.end_time=0.06"});
   ASSERT_EQ(c.result.status, "finished") << c.result.message;
   const double R = 2.2568e-3 / 2, laplace = 0.0728 / R, d0 = c.scene.d0;
   const Frame& last = c.frames.back();
@@ -398,14 +397,12 @@ TEST(Validation, PairwiseSquareDropRelaxesToTheLaplacePressure) {
 // the pairwise form, in units of 2 sigma: the only force on the half-sheet is the pull of the other
 // half across the symmetry plane, the sheet's tension, 2 sigma if each face carries sigma. Its
 // x-momentum, fitted over 0.4 ms (the pressure in the bands answers within 10 us).
-static double pairwise_sheet_tension(const std::string& calibration,
-                                     const std::string& share = "gradient") {
+TEST(Validation, PairwiseSheetPullsWithTwiceSigma) {
   const auto c =
       run_case("taylor_culick",
-               {"physics.surface_form=pairwise", "physics.pair_calibration=" + calibration,
-                "physics.pair_share=" + share, "output.end_time=4e-4", "output.interval=5e-5",
+               {"output.end_time=4e-4", "output.interval=5e-5",
                 "block=[{corner=[0.0, -1.0e-4], size=[2.0e-3, 2.0e-4], hydrostatic=false}]"});
-  EXPECT_EQ(c.result.status, "finished") << c.result.message;
+  ASSERT_EQ(c.result.status, "finished") << c.result.message;
   const double m = c.scene.fluid.rho0 * c.scene.d0 * c.scene.d0;
   std::vector<double> t, px;
   for (const auto& f : c.frames) {
@@ -415,28 +412,11 @@ static double pairwise_sheet_tension(const std::string& calibration,
     px.push_back(p);
   }
   const double tension = -least_squares_slope(t, px) / (2 * 0.0728);
-  std::printf("%s, %s: tension / (2 sigma) = %.4f\n", calibration.c_str(), share.c_str(), tension);
-  return tension;
-}
-
-TEST(Validation, PairwiseSheetPullsWithTwiceSigma) {
-  // The virial calibration (the gradient share's default) makes the pairs' Kirkwood-Buff tension
-  // sigma, which assumes that the band's pressure takes up their normal virial exactly; the
-  // discrete pressure of (8) transmits more along the face: 0.933 here (0.94-0.95 at 4, 6 and 10
-  // rows over 9 ms; 0.933 on the lattice, pair_calibration). Bound 10 %: a rim within 10 % of
-  // Taylor-Culick's speed needs the tension within 20 %.
-  EXPECT_NEAR(pairwise_sheet_tension("virial"), 1.0, 0.1);
-  // physics.pair_calibration = "pressure" solves for the band's pressures and counts what they
-  // transmit: 1.000 here (1.004-1.018 at 4, 6 and 10 rows over 6 ms at alpha_pi = 1). Bound 5 %:
-  // that calibration is exact on a deep lattice face, and a 4-row sheet's faces overlap by a row;
-  // the virial calibration's 0.93 misses it. (The form's default, the deficiency share with this
-  // calibration: tests/python/test_taylor_culick.py.)
-  EXPECT_NEAR(pairwise_sheet_tension("pressure"), 1.0, 0.05);
-  // pair_share = "deficiency" puts the shares in the outer two rows, where the band's pressures
-  // take up nearly all of the pairs' normal virial: the lattice face carries 0.984 sigma with the
-  // virial calibration (pair_calibration), and this sheet 0.984. Bound 3 %: the gradient
-  // share's 0.94 misses it.
-  EXPECT_NEAR(pairwise_sheet_tension("virial", "deficiency"), 1.0, 0.03);
+  std::printf("tension / (2 sigma) = %.4f\n", tension);
+  // k is calibrated with the band's pressures on a deep lattice face, and a 4-row sheet's faces
+  // overlap by a row: measured 0.9998. Bound 3 %: calibrated on the pairs' Kirkwood-Buff
+  // tension alone (retired) the sheet carried 0.933, which misses it.
+  EXPECT_NEAR(tension, 1.0, 0.03);
 }
 
 TEST(Validation, DropImpactCoarse) {
