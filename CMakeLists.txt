@@ -72,6 +72,7 @@ file(GLOB CROWNSPH_TERM_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/terms/
 add_library(crownsph_lib
   ${CROWNSPH_TERM_SOURCES}
   src/model/forces.cpp
+  src/model/geometry.cpp
   src/model/mls.cpp
   src/scene/toml_reader.cpp
   src/scene/scene.cpp

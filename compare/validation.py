@@ -804,6 +804,54 @@ def capillary_times(eng, quick):
     return out
 
 
+def axisymmetric(eng, quick):
+    """Issue 48's axisymmetric geometry on 3D laws: Poiseuille flow in a pipe, u = F (R^2 - r^2) /
+    (4 nu) at 1.5 R^2/nu (R: the wall's R-row, from the frame), at R/d0 = 20.5 and 40.5; and the
+    cylindrical tank's hydrostatic pressure at d0 = 10 and 5 mm, with the rings' mass (diagnostics.csv
+    mass [kg]) against rho0 pi R^2 H."""
+    pipe_d0s = [5e-5] if quick else [5e-5, 2.5e-5]
+    tank_d0s = [0.01] if quick else [0.01, 0.005]
+    runs = {}
+    for d0 in pipe_d0s:
+        runs[("pipe", d0)] = ("pipe_poiseuille", f"axi_pipe_{d0:g}", [f"resolution.d0={d0}"])
+    for d0 in tank_d0s:
+        runs[("tank", d0)] = ("hydrostatic_cylinder", f"axi_tank_{d0:g}", [f"resolution.d0={d0}"])
+    done = series_of(eng, runs)
+    out = {}
+    fig, axs = plt.subplots(1, 2, figsize=(10, 4))
+    for (kind, d0), (s, path) in done.items():
+        res = {"status": s["status"], "message": s["message"], "wall_time_s": s.get("wall_time_s")}
+        if s["status"] == "finished":
+            f = Run(path).frame()
+            fl = f["kind"] == 0
+            if kind == "pipe":
+                R = float(f["x"][f["kind"] == 1].min())  # the wall's R-row
+                F, nu = 2e-4, 1e-6
+                v0 = F * R ** 2 / (4 * nu)
+                r, v = f["x"][fl], f["v"][fl]
+                res.update({"R / d0": R / d0, "largest |u - F (R^2 - r^2) / (4 nu)| / v0": float(
+                    np.abs(v - F * (R ** 2 - r ** 2) / (4 * nu)).max() / v0)})
+                axs[0].plot(r / R, v / v0, ".", ms=2, label=f"R/d0 = {R / d0:.1f}")
+            else:
+                y, p = f["y"][fl], f["p"][fl]
+                d = Run(path).diagnostics()
+                mass = d["mass [kg]"]
+                res.update({"RMS of p - rho0 g (H - y) / (rho0 g H)": float(
+                    np.sqrt(np.mean((p - 1000 * 9.81 * (0.2 - y)) ** 2)) / (1000 * 9.81 * 0.2)),
+                            "max speed at the end [m/s]": float(np.hypot(f["u"], f["v"])[fl].max()),
+                            "mass [kg]": float(mass[0]), "mass drift [-]": float(abs(mass[-1] / mass[0] - 1))})
+                axs[1].plot(p, y, ".", ms=2, label=f"d0 = {d0 * 1e3:g} mm")
+        out[f"{kind}, d0 = {d0:g} m"] = res
+    rr = np.linspace(0, 1, 50)
+    axs[0].plot(rr, 1 - rr ** 2, "k--", label="F (R² − r²) / (4ν)")
+    common.finish_axes(axs[0], "r / R", "u / v0", "Poiseuille flow in a pipe at 1.5 R²/ν", 7)
+    yy = np.linspace(0, 0.2, 50)
+    axs[1].plot(1000 * 9.81 * (0.2 - yy), yy, "k-", label="ρ0 g (H − y)")
+    common.finish_axes(axs[1], "p [Pa]", "y [m]", "Cylindrical tank at 1 s", 7)
+    common.save_figure(fig, figure("validation_axisymmetric.png"), dpi=120)
+    return out
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--quick", action="store_true")
@@ -813,7 +861,7 @@ def main():
               "square_drop": square, "poiseuille": poiseuille, "couette": couette,
               "taylor_green": taylor_green, "cavity": cavity, "taylor_culick": taylor_culick, "laplace_disc": laplace_disc,
               "capillary_times": capillary_times, "laplace_realisations": laplace_realisations,
-              "oscillating_drop": oscillating_drop}
+              "oscillating_drop": oscillating_drop, "axisymmetric": axisymmetric}
     ap.add_argument("--only", nargs="+", choices=sorted(scenes))
     ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                     help="an override for every run (repeatable): the results go to validation.json "

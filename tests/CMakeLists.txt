@@ -20,6 +20,7 @@ add_executable(crownsph_tests
   test_threads.cpp
   test_faults.cpp
   test_ghosts.cpp
+  test_axisymmetric.cpp
 )
 target_link_libraries(crownsph_tests PRIVATE crownsph_lib GTest::gtest_main)
 target_compile_definitions(crownsph_tests PRIVATE

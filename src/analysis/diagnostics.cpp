@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <iomanip>
+#include <numbers>
 #include <sstream>
 
 #include "crownsph/neighbours/neighbours.hpp"
@@ -23,22 +24,27 @@ CrownMetrics crown_of(const Layout& L, const double* y, const DiagnosticsSpec& s
 
 DiagnosticsRow diagnose(const Layout& L, const double* y, const DiagnosticsSpec& spec) {
   const std::size_t n = L.fluid.size();
-  const double m = L.fluid.mass;
   DiagnosticsRow r{};
   r.n_fluid = n;
-  r.mass = m * static_cast<double>(n) * (L.symmetry_plane ? 2.0 : 1.0);  // whole drop, both halves
-  double ke = 0, pe = 0, dev = 0, px = 0, py = 0;
+  double mass = 0, ke = 0, pe = 0, dev = 0, px = 0, py = 0;
   for (std::size_t i = 0; i < n; ++i) {
+    // A ring's mass in an axisymmetric scene (layout.hpp), else the planar particle's [kg/m].
+    const double m =
+        L.axisymmetric ? 2.0 * std::numbers::pi * L.fluid.x[i] * L.fluid.mass : L.fluid.mass;
     const double u = y[2 * n + i], v = y[3 * n + i];
+    if (L.axisymmetric) mass += m;
     ke += 0.5 * m * (u * u + v * v);
     pe += -m * (spec.gx * y[i] + spec.gy * y[n + i]);  // g < 0 points down: PE = m |g| y
     px += m * u, py += m * v;
     dev = std::max(dev, std::abs(y[4 * n + i] / spec.rho0 - 1.0));
   }
-  const double k = L.symmetry_plane ? 2.0 : 1.0;
+  // The mirror's half counts in a planar scene with a symmetry plane; an axisymmetric scene's
+  // mirror is the same rings, whose radial momenta cancel.
+  const double k = L.symmetry_plane && !L.axisymmetric ? 2.0 : 1.0;
+  r.mass = L.axisymmetric ? mass : L.fluid.mass * static_cast<double>(n) * k;
   r.kinetic = k * ke;
   r.potential = k * pe;
-  r.momentum_x = px;
+  r.momentum_x = L.axisymmetric ? 0.0 : px;
   r.momentum_y = k * py;
   r.max_density_dev = dev;
   r.past_walls = count_past_walls(L.lines, y, y + n, n);
@@ -131,12 +137,18 @@ std::optional<std::string> find_blow_up(const Layout& L, const double* y, double
 
 namespace crownsph {
 
-std::string diagnostics_csv_header() {
-  return "t [s],step,dt [s],n_fluid,mass [kg/m],kinetic_energy [J/m],potential_energy [J/m],"
+std::string diagnostics_csv_header(bool axisymmetric) {
+  // An axisymmetric run's rings: the whole body's mass, energies and axial momentum.
+  const std::string m = axisymmetric ? "mass [kg],kinetic_energy [J],potential_energy [J],"
+                                     : "mass [kg/m],kinetic_energy [J/m],potential_energy [J/m],";
+  const std::string p = axisymmetric ? "momentum_x [kg m/s],momentum_y [kg m/s],"
+                                     : "momentum_x [kg/s],momentum_y [kg/s],";
+  return "t [s],step,dt [s],n_fluid," + m +
          "max_density_deviation [-],fluid_past_walls,wall_clearance [m],wall_time [s],"
          "crown_outer [m],crown_inner [m],crown_full_width [m],crown_half_width [m],crown_height "
          "[m],cavity_depth [m],droplets,"
-         "droplet_sizes [particles],isolated_particles,momentum_x [kg/s],momentum_y [kg/s],"
+         "droplet_sizes [particles],isolated_particles," +
+         p +
          "crown_rim_thickness [m],crown_wall_angle [deg],drop_pressure_inside [Pa],"
          "drop_radius_max [m],drop_speed_median [m/s],drop_deformation [-],sheet_end [m],"
          "sheet_rim_inner [m],"

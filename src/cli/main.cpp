@@ -126,7 +126,11 @@ void print_scene(const Scene& s, const Layout& L) {
   for (const auto& n : s.notes) std::printf("derived    %s\n", n.c_str());
   std::printf("particles  %zu fluid, %zu wall R, %zu wall I%s\n", L.fluid.size(), nr,
               L.walls.size() - nr,
-              L.symmetry_plane ? " (half domain, symmetry plane at x = 0)" : "");
+              L.axisymmetric     ? " (rings about the axis x = 0)"
+              : L.symmetry_plane ? " (half domain, symmetry plane at x = 0)"
+                                 : "");
+  std::printf("geometry   %s\n",
+              L.axisymmetric ? "axisymmetric: x is the radius r, y the axis" : "planar");
   std::printf("lattice    d0 = %.4g m, h = %.4g m (h/d0 = %.3g), %s kernel\n", s.d0, L.h,
               s.h_over_d0, kernel_name(s.kernel).c_str());
   std::printf("fluid      rho0 = %.6g kg/m^3, mu = %.4g Pa s, sigma = %.4g N/m, c = %.4g m/s\n",
@@ -269,6 +273,7 @@ void print_info_json(const Scene& s, const Layout& L, const RightHandSide::Bound
       {"pairs_per_particle", pairs}};
   for (const auto& [k, v] : fields) j += ", \"" + std::string(k) + "\": " + num(v);
   j += ", \"symmetry_plane\": " + std::string(L.symmetry_plane ? "true" : "false");
+  j += ", \"geometry\": \"" + std::string(L.axisymmetric ? "axisymmetric" : "planar") + "\"";
   j += ", \"terms\": [";  // the registered terms the scene turns on, in the order f applies them
   std::string sep;
   for (const TermChoice& c : s.terms)

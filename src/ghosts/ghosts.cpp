@@ -171,6 +171,7 @@ void Ghosts::refresh_images(ParticleArrays& P, std::initializer_list<Field> fiel
 
 void Ghosts::refresh_state(ParticleArrays& P) const {
   exchange_halo(P, {&P.x, &P.y, &P.u, &P.v, &P.rho, &P.p, &P.vol});
+  if (spec_.axisymmetric) exchange_halo(P, {&P.m});  // a ring's planar mass follows its radius
   if (source_.empty()) return;
   place(P);
   refresh_images(P, {{&P.u, Parity::Odd},
@@ -178,6 +179,7 @@ void Ghosts::refresh_state(ParticleArrays& P) const {
                      {&P.rho, Parity::Even},
                      {&P.p, Parity::Even},
                      {&P.vol, Parity::Even}});
+  if (spec_.axisymmetric) refresh_images(P, {{&P.m, Parity::Even}});
 }
 
 double GhostSpec::wrap(int axis, double v) const {

@@ -168,6 +168,7 @@ void make_walls(const Scene& s, const WallLines& w, int rows, WallSet& ws) {
   for (long j = j0; j <= j1; ++j) {
     const double y = d.y_min + static_cast<double>(j) * d0;
     if (y < y_lo - e || y > y_hi + e) continue;
+    if (d.periodic_y && y > d.y_max - 0.5 * d0) continue;  // the row at y_max is y_min's image
     for (long i = i0; i <= i1; ++i) {
       const double x = column(i, d0);
       if (x < x_lo - e || x > x_hi + e || (d.symmetry_plane && x < 0)) continue;
@@ -228,8 +229,10 @@ Layout make_layout(const Scene& s) {
   L.d0 = s.d0;
   L.h = s.h_over_d0 * s.d0;
   L.symmetry_plane = s.domain.symmetry_plane;
-  L.ghosts = {s.domain.symmetry_plane, s.domain.periodic_x, s.domain.periodic_y, s.domain.x_min,
-              s.domain.x_max,          s.domain.y_min,      s.domain.y_max};
+  L.axisymmetric = s.domain.axisymmetric;
+  L.ghosts = {s.domain.symmetry_plane, s.domain.axisymmetric, s.domain.periodic_x,
+              s.domain.periodic_y,     s.domain.x_min,        s.domain.x_max,
+              s.domain.y_min,          s.domain.y_max};
   L.wall_rows = static_cast<int>(std::ceil(2.0 * L.h / s.d0 - 1e-9));
   L.lines = snap_walls(s);
   LatticeFill fill;

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 
+#include "crownsph/model/geometry.hpp"
 #include "crownsph/walls/walls.hpp"
 
 namespace crownsph {
@@ -48,7 +49,8 @@ ModelParams model_params(const Scene& s, const Layout& L) {
           L.lines,
           s.physics.pressure,
           s.physics.gravity,
-          s.kernel};
+          s.kernel,
+          L.axisymmetric};
 }
 
 long PassStats::runs_of(const std::string& name) const {
@@ -78,6 +80,7 @@ RightHandSide::RightHandSide(const Scene& scene, const Layout& layout, const Com
       skin_(kSkinOverH * layout.h) {
   P_.nf = nf_;
   P_.nw = layout.walls.size();
+  P_.axisymmetric = layout.axisymmetric;
   terms_ = make_terms(scene, P_);  // their arrays join P's
   for (const MadeTerm& t : terms_) {
     const TermNeeds n = t.term->needs();
@@ -91,6 +94,7 @@ RightHandSide::RightHandSide(const Scene& scene, const Layout& layout, const Com
     stats_.seconds.push_back(0.0);
   }
   if (needs_.stress) pair_bits_ |= kPairStress;
+  needs_.fluid_lists = needs_.fluid_lists || mp_.axisymmetric;  // the hoop pass reads them
   fused_ = can_fuse();
   repartition();
 }
@@ -106,6 +110,10 @@ void RightHandSide::repartition() {
   P_.ng = 0;
   P_.resize(nf_ + P_.nw);
   std::fill(P_.m.begin(), P_.m.begin() + nf_, layout_.fluid.mass);
+  ring_m_.clear();  // axisymmetric: each ring's mass per radian, m x_i at the layout's radius
+  if (layout_.axisymmetric)
+    for (std::size_t i = 0; i < nf_; ++i)
+      ring_m_.push_back(layout_.fluid.mass * layout_.fluid.x[i]);
   std::fill(P_.kind.begin(), P_.kind.begin() + nf_, Kind::Fluid);
   for (std::size_t k = 0; k < P_.nw; ++k) {
     P_.x[nf_ + k] = W.x[k];
@@ -146,6 +154,7 @@ void RightHandSide::load(const double* y) {
     P_.v[i] = y[3 * n + i];
     P_.rho[i] = y[4 * n + i];
     P_.p[i] = mp_.p_of_rho(P_.rho[i]);
+    if (!ring_m_.empty()) P_.m[i] = ring_m_[i] / hoop_radius(P_.x[i], mp_.d0);  // geometry.hpp
     P_.vol[i] = P_.m[i] / P_.rho[i];
   }
 }
@@ -266,6 +275,7 @@ void RightHandSide::run_term_fields() {
     std::fill_n(P_.sxx.begin(), n, 0.0);
     std::fill_n(P_.sxy.begin(), n, 0.0);
     std::fill_n(P_.syy.begin(), n, 0.0);
+    if (P_.axisymmetric) std::fill_n(P_.stt.begin(), n, 0.0);
   }
   TermContext c{P_, nl_, ghosts_, mp_};
   for (std::size_t k = 0; k < terms_.size(); ++k) {
@@ -303,6 +313,7 @@ void RightHandSide::evaluate(double /*t*/, const double* y, double* ydot) {
     }
   }
   run_term_rates(ydot);
+  if (mp_.axisymmetric) add_hoop_terms(P_, nl_, mp_, needs_.stress, ydot);
   ++evaluations_;
 }
 

@@ -507,7 +507,7 @@ RunResult Simulation::run(const RunOptions& opt) {
   if (comm.root()) {
     if (!resume) write_file_atomically(opt.out_dir + "/scene.toml", scene_.source);
     write_summary(opt.out_dir, scene_, layout_, result);
-    out.emplace(opt.out_dir, resume, diagnostics_csv_header());
+    out.emplace(opt.out_dir, resume, diagnostics_csv_header(layout_.axisymmetric));
     open_output(*out);
   }
   const std::function<Frame(const double*, double, long, double)> frame_of =

@@ -171,8 +171,19 @@ void read_domain(TableReader& t, Scene& s) {
     else
       t.fail("walls", "'" + w + "' is not one of: bottom, left, right, top, tank");
   }
-  d.symmetry_plane = t.boolean("symmetry_plane", false);
-  if (d.symmetry_plane) {
+  const std::string geometry = t.string("geometry", "planar");
+  if (geometry != "planar" && geometry != "axisymmetric")
+    t.fail("geometry", "'" + geometry + "' is not one of: planar, axisymmetric");
+  d.axisymmetric = geometry == "axisymmetric";
+  d.symmetry_plane = t.boolean("symmetry_plane", d.axisymmetric);
+  if (d.axisymmetric) {  // the axis r = 0 is mirrored as a symmetry plane is
+    if (!d.symmetry_plane)
+      t.fail("symmetry_plane", "an axisymmetric scene mirrors its axis: leave this out");
+    if (d.x_min != 0.0) t.fail("x_min", "must be 0 in an axisymmetric scene (x is the radius r)");
+    if (d.wall_left)
+      t.fail("walls",
+             "the axis r = 0 is not a wall: remove \"left\" (\"tank\": \"bottom\", \"right\")");
+  } else if (d.symmetry_plane) {
     if (d.x_min != 0.0) t.fail("x_min", "must be 0 with a symmetry plane (the plane is x = 0)");
     if (d.wall_left) t.fail("walls", "a left wall and a symmetry plane exclude each other");
   }
@@ -188,6 +199,8 @@ void read_domain(TableReader& t, Scene& s) {
     t.fail("periodic", "a periodic x has no side walls: remove \"left\" and \"right\" from walls");
   if (d.periodic_y && (d.wall_bottom || d.wall_top))
     t.fail("periodic", "a periodic y has no bottom or top wall: remove them from walls");
+  if (d.periodic_x && d.axisymmetric)
+    t.fail("periodic", "an axisymmetric scene's x is the radius: it cannot be periodic");
   if (d.periodic_x && d.symmetry_plane)
     t.fail("periodic", "a periodic x and a symmetry plane exclude each other");
   struct Side {
@@ -596,6 +609,8 @@ void check_geometry(Scene& s, TableReader& drop_t, TableReader& film_t, TableRea
   for (const auto& b : s.blocks) {
     const bool inside = b.corner[0] >= d.x_min - eps && b.corner[0] + b.size[0] <= d.x_max + eps &&
                         b.corner[1] >= d.y_min - eps && b.corner[1] + b.size[1] <= d.y_max + eps;
+    if (d.axisymmetric && b.corner[0] < -eps)
+      throw InputError(s.file, b.line, "block", "an axisymmetric scene has no particles at r < 0");
     if (!inside) throw InputError(s.file, b.line, "block", "block does not fit inside the domain");
   }
   // Size before anything is generated: the lattice loops and the cell list scale with these.

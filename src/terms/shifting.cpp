@@ -143,6 +143,8 @@ class Shifting final : public Term {
 std::shared_ptr<const TermSettings> read(KeyReader& k) {
   auto s = std::make_shared<Settings>();
   s->form = k.choice("shifting", "none", {"none", "delta_plus"});
+  if (s->form != "none" && k.scene().domain.axisymmetric)  // its ALE sums read the ring form's rho
+    k.fail("shifting", "not yet in an axisymmetric scene (docs/model.md): use \"none\"");
   s->coefficient = k.positive("shifting_coefficient", s->coefficient);
   if (k.has("shifting_speed")) s->speed = k.positive("shifting_speed", 1.0);
   s->ale = k.boolean("shifting_ale", s->ale);

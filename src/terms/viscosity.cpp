@@ -2,8 +2,11 @@
 // tau = 2 mu eps added to the stress S of (8) ("stress", the model as written); or Morris, Fox &
 // Zhu 1997's Laplacian of u, one pair sum ("morris": docs/validation.md, Poiseuille).
 // Keys: physics.viscosity (on/off), viscous_form, deviatoric. Step bound: viscous (section 4).
+// Axisymmetric scenes: each form adds its hoop part (the stress form its tau_theta,theta, which the
+// model's hoop pass reads; Morris' form the Laplacian's hoop part; docs/model.md).
 #include <cmath>
 
+#include "crownsph/model/geometry.hpp"
 #include "crownsph/terms/term.hpp"
 
 namespace crownsph {
@@ -37,16 +40,23 @@ class Viscosity final : public Term {
   }
 
  private:
-  // tau = 2 mu (g_sym - deviatoric tr(g) I) of fluid and wall particles, added to S.
+  // tau = 2 mu (g_sym - deviatoric tr(g) I) of fluid and wall particles, added to S. In an
+  // axisymmetric scene tr(g) includes u_r / r, and S_theta,theta gets tau_rr - 2 mu r d(u_r/r)/dr,
+  // which is tau_theta,theta = 2 mu (u_r / r - deviatoric tr(g)) since g_rr - u_r/r = r
+  // d(u_r/r)/dr: so the hoop force (tau_rr - tau_theta,theta) / r is 2 mu d(u_r/r)/dr, a difference
+  // of neighbours' values (as in add_laplacian) rather than a particle's own u_r / r^2.
   void add_stress(TermContext& c) const {
     ParticleArrays& P = c.P;
     const NeighbourList& nl = c.nl;
     const std::size_t n = P.targets();
-    const double dev = s_.deviatoric, two_mu = 2.0 * c.mp.mu;
+    const double dev = s_.deviatoric, two_mu = 2.0 * c.mp.mu, d0 = c.mp.d0;
+    const bool axisymmetric = c.mp.axisymmetric;
 #pragma omp parallel for schedule(static)
     for (std::size_t i = 0; i < n; ++i) {
       double gxx = 0, gxy = 0, gyx = 0, gyy = 0;  // g_ab = d u^a / d x^b
+      double dqdr = 0;                            // axisymmetric: d(u_r/r)/dr
       const double ui = P.u[i], vi = P.v[i], xi = P.x[i], yi = P.y[i];
+      const double qi = axisymmetric ? ui / signed_radius(xi, d0) : 0.0;
       for (std::uint32_t q = nl.first[i]; q < nl.last[i]; ++q) {
         const std::uint32_t j = nl.j[q];
         const double du = P.vol[j] * (P.u[j] - ui), dv = P.vol[j] * (P.v[j] - vi);
@@ -55,11 +65,14 @@ class Viscosity final : public Term {
         gxy += du * gy;
         gyx += dv * gx;
         gyy += dv * gy;
+        if (axisymmetric) dqdr += P.vol[j] * (P.u[j] / signed_radius(P.x[j], d0) - qi) * gx;
       }
-      const double div = dev * (gxx + gyy);
+      const double hoop = axisymmetric ? ui / hoop_radius(xi, d0) : 0.0;  // u_r / r
+      const double div = dev * (gxx + gyy + hoop);
       P.sxx[i] += two_mu * (gxx - div);
       P.syy[i] += two_mu * (gyy - div);
       P.sxy[i] += two_mu * 0.5 * (gxy + gyx);
+      if (axisymmetric) P.stt[i] += two_mu * (gxx - div - hoop_radius(xi, d0) * dqdr);
     }
   }
 
@@ -72,15 +85,22 @@ class Viscosity final : public Term {
   // has its own error instead (cubic spline at 1.5 d0: +0.7 %; Wendland C2 at 1.75 d0: -0.6 %).
   // One pair sum of first differences, so it sees the odd-even velocity mode that the stress
   // form's two first derivatives miss.
+  // In an axisymmetric scene it adds the cylindrical Laplacian's hoop part, mu / rho ((1/r)
+  // du_r/dr - u_r/r^2, (1/r) du_z/dr), the first as d(u_r/r)/dr, which it equals: the SPH gradient
+  // sum_j V_j (q_j - q_i) dW_ij/dr of q = u_r/r, smooth across the axis (u_r and r both change
+  // sign in its image). Written as u_r/r^2 it acted on a particle's own u_r at the rate nu/r^2,
+  // 4 nu/d0^2 at the first column, beyond the viscous step bound: the pipe broke at 0.13 s.
   static void add_laplacian(TermContext& c, double* ydot) {
     const ParticleArrays& P = c.P;
     const NeighbourList& nl = c.nl;
     const std::size_t nf = P.nf;
-    const double eta2 = 1e-4 * c.mp.h * c.mp.h, two_mu = 2.0 * c.mp.mu;
+    const double eta2 = 1e-4 * c.mp.h * c.mp.h, two_mu = 2.0 * c.mp.mu, d0 = c.mp.d0;
+    const bool axisymmetric = c.mp.axisymmetric;
 #pragma omp parallel for schedule(static)
     for (std::size_t i = 0; i < nf; ++i) {
       const double xi = P.x[i], yi = P.y[i], ui = P.u[i], vi = P.v[i], ri = P.rho[i];
-      double ax = 0, ay = 0;
+      double ax = 0, ay = 0, dqdr = 0, dvdr = 0;
+      const double qi = axisymmetric ? ui / signed_radius(xi, d0) : 0.0;
       for (std::uint32_t q = nl.first[i]; q < nl.last[i]; ++q) {
         const std::uint32_t j = nl.j[q];
         const double dx = xi - P.x[j], dy = yi - P.y[j], r2 = dx * dx + dy * dy;
@@ -88,6 +108,15 @@ class Viscosity final : public Term {
         const double k = P.m[j] * nl.f[q] * r2 / (P.rho[j] * (r2 + eta2));
         ax += k * (ui - P.u[j]);
         ay += k * (vi - P.v[j]);
+        if (axisymmetric) {
+          const double g = P.vol[j] * nl.f[q] * dx;
+          dqdr += g * (P.u[j] / signed_radius(P.x[j], d0) - qi);
+          dvdr += g * (P.v[j] - vi);
+        }
+      }
+      if (axisymmetric) {  // times 2 mu / rho below
+        ax += 0.5 * dqdr;
+        ay += 0.5 * dvdr / hoop_radius(xi, d0);
       }
       ydot[2 * nf + i] += two_mu / ri * ax;
       ydot[3 * nf + i] += two_mu / ri * ay;

@@ -41,7 +41,7 @@ struct DiagnosticsRow {
 
 // diagnostics.csv's header and one row (docs/running.md lists the columns with their units:
 // compare/ reads them by name).
-std::string diagnostics_csv_header();
+std::string diagnostics_csv_header(bool axisymmetric = false);
 std::string diagnostics_csv_row(const DiagnosticsRow& r);
 
 // The potential energy is -m g.r; on a periodic axis the positions are unwrapped, so it counts

@@ -1,11 +1,12 @@
 #pragma once
-// Which ghosts a domain has (the layout holds it; ghosts/ghosts.hpp makes them): a symmetry plane x = 0 and the periodic box.
-// A layout holds one; it needs no communicator.
+// Which ghosts a domain has (the layout holds it; ghosts/ghosts.hpp makes them): a symmetry plane x
+// = 0 and the periodic box. A layout holds one; it needs no communicator.
 
 namespace crownsph {
 
 struct GhostSpec {
-  bool mirror_x0 = false;  // symmetry plane x = 0: the fluid is x > 0
+  bool mirror_x0 = false;     // symmetry plane x = 0: the fluid is x > 0
+  bool axisymmetric = false;  // x is the radius (geometry.hpp)
   bool periodic_x = false, periodic_y = false;
   double x_min = 0, x_max = 0, y_min = 0, y_max = 0;  // the periodic box [m]
   double length_x() const { return x_max - x_min; }

@@ -45,7 +45,9 @@ struct Layout {
   Box domain;      // leaving it stops the run
   Box search_box;  // the cell list's box: domain plus wall rows and one support
   bool symmetry_plane = false;
-  GhostSpec ghosts;  // symmetry plane and periodic axes
+  bool axisymmetric = false;  // x is the radius; fluid particle i is a ring of mass 2 pi x_i m (x_i
+                              // its initial radius, fluid.x), whatever its radius now
+  GhostSpec ghosts;           // symmetry plane and periodic axes
   double d0 = 0.0, h = 0.0;
   int wall_rows = 0;  // I-rows behind each wall: ceil(2h/d0)
   // A process's share of a run (parallel/decomposition.hpp): the global numbers of its fluid

@@ -19,6 +19,10 @@ struct ParticleArrays {
   // The stress S in the momentum equation (8) besides the pressure: the sum of the stress terms'
   // tensors (viscous tau, surface phi (7)); read by the pair loop only when a term adds to it.
   std::vector<double> sxx, sxy, syy;
+  // Axisymmetric scenes only (sized then): the hoop component S_theta,theta of the same terms,
+  // which the model's hoop pass reads (model/geometry.hpp).
+  bool axisymmetric = false;
+  std::vector<double> stt;
   std::size_t size() const { return nf + nw + ng; }
   std::size_t targets() const { return nf + nw; }  // particles that own a neighbour list
 
@@ -39,6 +43,7 @@ struct ParticleArrays {
   void resize(std::size_t n) {
     for (auto* a : core()) a->resize(n, 0.0);
     for (auto& f : fields_) f.resize(n, 0.0);
+    if (axisymmetric) stt.resize(n, 0.0);
     kind.resize(n, Kind::Fluid);
   }
 
@@ -60,7 +65,8 @@ struct ModelParams {
   double h, d0;
   WallLines walls;  // the wall lines [m] (absent walls at +-infinity)
   bool pressure, gravity_on;
-  KernelKind kernel;                                                  // resolution.kernel
+  KernelKind kernel;  // resolution.kernel
+  bool axisymmetric;  // domain.geometry: x is the radius, each particle a ring
   double p_of_rho(double rho) const { return c * c * (rho - rho0); }  // (1)
   double rho_of_p(double p) const { return rho0 + p / (c * c); }      // inverse of (1)
 };

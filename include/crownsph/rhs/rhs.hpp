@@ -133,7 +133,8 @@ class RightHandSide {
   CandidateLists candidates_, probe_candidates_;
   std::vector<double> probe_x_, probe_y_;  // NaN for R-particles: they have no probe
   std::vector<double> x_built_, y_built_;  // fluid positions at the last rebuild
-  std::size_t outside_built_ = 0;          // particles outside the search box then
+  std::vector<double> ring_m_;     // axisymmetric: each fluid ring's mass per radian [kg/rad]
+  std::size_t outside_built_ = 0;  // particles outside the search box then
   bool built_ = false;
   long rebuilds_ = 0;
   NeighbourList nl_, probe_nl_;

@@ -49,7 +49,10 @@ struct BlockSpec {
 struct DomainSpec {
   double x_min = -1, x_max = 1, y_min = 0, y_max = 1;  // [m]
   bool wall_bottom = false, wall_left = false, wall_right = false, wall_top = false;
-  bool symmetry_plane = false;                  // mirror plane at x = 0 replacing the half x < 0
+  bool symmetry_plane = false;  // mirror plane at x = 0 replacing the half x < 0
+  // domain.geometry = "axisymmetric": x is the radius r >= 0 and y the axis; every particle is a
+  // ring about the axis x = 0, which is mirrored as a symmetry plane is (docs/model.md).
+  bool axisymmetric = false;
   bool periodic_x = false, periodic_y = false;  // a particle leaving one side enters the other
   // Tangential velocity of each wall [m/s] (R-particles carry it; the wall stays in place).
   std::array<double, 2> bottom_velocity{0, 0}, top_velocity{0, 0}, left_velocity{0, 0},

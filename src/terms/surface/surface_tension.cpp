@@ -19,7 +19,8 @@ struct Settings : TermSettings {
   Form form = Form::Stress;
 };
 
-// The keys of the retired variants (docs/validation.md, "Tried and dropped"), and what replaced each.
+// The keys of the retired variants (docs/validation.md, "Tried and dropped"), and what replaced
+// each.
 constexpr const char* kRetired[][2] = {
     {"surface_delta",
      "each form has its delta: (7) |n|, csf the flat one, pairwise the interface one"},
@@ -48,6 +49,12 @@ std::pair<std::string, std::string> off(const Scene& scene, const TermSettings& 
   const auto& s = static_cast<const Settings&>(t);
   if (!s.on) return {"surface_tension", "physics.surface_tension = false"};
   if (!(scene.fluid.sigma > 0)) return {"surface_tension", "surface tension with fluid.sigma = 0"};
+  // Not yet axisymmetric: a drop on the axis breaks at its poles within 0.6 ms with every form,
+  // with or without the azimuthal curvature, MLS or delta-SPH (docs/model.md, "Axisymmetric").
+  if (scene.domain.axisymmetric)
+    scene.fail("fluid.sigma",
+               "surface tension is not yet available in an axisymmetric scene (docs/model.md): "
+               "set fluid.sigma = 0 or physics.surface_tension = false");
   return {};
 }
 
