@@ -150,6 +150,17 @@ TEST(Integrators, PredictorCorrectorIsSecondOrder) {
   EXPECT_NEAR(pc_order({}), 2.0, 0.2);
 }
 
+// The drop turned about its axis (issue 48): a spheroid with u_r = -50 r, u_z = 100 z, whose
+// cylindrical divergence is 0. The hoop terms are smooth in the state away from r = d0/4 (the
+// axis's floor, which no particle nears here): the model stays an ODE.
+const std::vector<std::string> kAxisymmetricDrop{
+    "domain.geometry=axisymmetric", "domain.x_min=0.0",
+    "drop.velocity_gradient=[[-50.0, 0.0], [0.0, 100.0]]"};
+
+TEST(Integrators, PredictorCorrectorIsSecondOrderAxisymmetric) {
+  EXPECT_NEAR(pc_order(kAxisymmetricDrop), 2.0, 0.2);
+}
+
 struct TableCase {
   const char* name;
   int order;
@@ -199,6 +210,17 @@ TEST_P(ErkOrder, FixedStepConvergesAtDesignOrder) {
   const double p = erk_order(tc, {}, tc.n);
   std::printf("%s: observed order %.2f (design %d)\n", tc.name, p, tc.order);
   EXPECT_GT(p, order_bound(tc));
+}
+
+// Every table meets its bound on the axisymmetric drop, as in the plane, except Fehlberg 7(8),
+// which reads 6.55 at 3 and 6 steps (errors 2.6e-10, 2.7e-12) and 6.63 at 2 and 4, as with
+// delta-SPH (6.64): the cubic spline is only twice differentiable at its breakpoints, which an
+// eighth-order method sees first (the bounds' comment above). Its bound here is 6.5.
+TEST_P(ErkOrder, FixedStepConvergesAtDesignOrderAxisymmetric) {
+  const auto tc = GetParam();
+  const double p = erk_order(tc, kAxisymmetricDrop, tc.order == 8 ? 3 : tc.n);
+  std::printf("%s, axisymmetric: observed order %.2f (design %d)\n", tc.name, p, tc.order);
+  EXPECT_GT(p, tc.order == 8 ? 6.5 : order_bound(tc));
 }
 
 TEST_P(ErkOrder, FixedStepConvergesAtDesignOrderWithMlsAtFixedTimes) {
