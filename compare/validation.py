@@ -8,8 +8,9 @@ usage: /usr/bin/python3 compare/validation.py [--quick] [--force] [--only SCENE 
   --force   rerun what the cache holds (runs are cached by content: compare/sweep.py)
   --scheduler, --workers  where the runs go (default: a LocalCluster of one worker per core)
   --only    these scenes only (hydrostatic_tank dam_break dam_break_buchner elliptical_drop square_drop poiseuille
-            couette taylor_green cavity taylor_culick laplace_disc capillary_times laplace_realisations); their entries in validation.json are replaced, the others kept
-  --set KEY=VALUE  an override for every run (repeatable), e.g. --set physics.bulk_core=0.1: the
+            couette taylor_green cavity taylor_culick laplace_disc capillary_times laplace_realisations
+            oscillating_drop axisymmetric); their entries in validation.json are replaced, the others kept
+  --set KEY=VALUE  an override for every run (repeatable), e.g. --set physics.alpha_pi=1: the
             entries go to validation.json as "SCENE [KEY=VALUE]", runs and figures to runs/validation/
 """
 import argparse
