@@ -9,7 +9,7 @@ usage: /usr/bin/python3 compare/validation.py [--quick] [--force] [--only SCENE 
   --scheduler, --workers  where the runs go (default: a LocalCluster of one worker per core)
   --only    these scenes only (hydrostatic_tank dam_break dam_break_buchner elliptical_drop square_drop poiseuille
             couette taylor_green cavity taylor_culick laplace_disc capillary_times laplace_realisations
-            oscillating_drop axisymmetric); their entries in validation.json are replaced, the others kept
+            oscillating_drop axisymmetric taylor_green_shift); their entries in validation.json are replaced, the others kept
   --set KEY=VALUE  an override for every run (repeatable), e.g. --set physics.alpha_pi=1: the
             entries go to validation.json as "SCENE [KEY=VALUE]", runs and figures to runs/validation/
 """
@@ -399,13 +399,23 @@ def couette(eng, quick):
     return channel(eng, "couette", couette_exact, 2.5e-5, "U0", quick)
 
 
+def tgv_l1(f, nu=0.01, U=1.0, L=1.0):
+    """The L1 error of a Taylor-Green frame's velocity against the exact decaying field, over its
+    amplitude U exp(-8 pi^2 nu t / L^2) (cases/taylor_green.toml's nu, U and L)."""
+    fl = f["kind"] == 0
+    k, x, y = 2 * np.pi / L, np.mod(f["x"][fl], L), np.mod(f["y"][fl], L)
+    e = U * np.exp(-8 * np.pi ** 2 * nu / L ** 2 * f["time"])
+    ue, ve = e * np.sin(k * x) * np.cos(k * y), -e * np.cos(k * x) * np.sin(k * y)
+    return float(np.mean(np.hypot(f["u"][fl] - ue, f["v"][fl] - ve)) / e)
+
+
 def taylor_green(eng, quick):
     """The Taylor-Green vortex (cases/taylor_green.toml: shifting on) at 50^2, 100^2 (and 200^2)
     to 2 s, and at 50^2 and 100^2 with shifting off: the velocity amplitude sqrt(E_k / E_k(0))
     against exp(-8 pi^2 nu t / L^2), the energy's decay rate fitted over [0, T], and the L1 error
     of the velocity field against the exact one at 1 s and 2 s, with its observed order."""
     ns = [50, 100] if quick else [50, 100, 200]
-    nu, U, L, out = 0.01, 1.0, 1.0, {}
+    nu, L, out = 0.01, 1.0, {}
     rate = 8 * np.pi ** 2 * nu / L ** 2  # of the velocity
     sets = lambda n: [f"resolution.d0={1.0 / n}", "output.end_time=2.0"]  # noqa: E731
     variants = {(n, "shifting"): (f"taylor_green_{n}", sets(n)) for n in ns}
@@ -422,16 +432,10 @@ def taylor_green(eng, quick):
         res = {"status": s["status"], "wall_time_s": s["wall_time_s"], "t_end [s]": float(t[-1]),
                "largest amplitude error over [0, t_end]": float(np.abs(amp).max()),
                "amplitude error at t_end": float(amp[-1])}
-        k = 2 * np.pi / L
         for T in (1.0, 2.0):
             if t[-1] < T - 1e-9:
                 continue
-            f = run.frame(time=T)
-            fl = f["kind"] == 0
-            x, y = np.mod(f["x"][fl], L), np.mod(f["y"][fl], L)
-            e = U * np.exp(-rate * f["time"])
-            ue, ve = e * np.sin(k * x) * np.cos(k * y), -e * np.cos(k * x) * np.sin(k * y)
-            err = float(np.mean(np.hypot(f["u"][fl] - ue, f["v"][fl] - ve)) / e)
+            err = tgv_l1(run.frame(time=T))
             res[f"L1 velocity error / amplitude at {T:g} s"] = err
             if label == "shifting":
                 l1.setdefault(T, []).append((n, err))
@@ -853,6 +857,26 @@ def axisymmetric(eng, quick):
     return out
 
 
+def taylor_green_shift(eng, quick):
+    """The Taylor-Green vortex's L1 error at 1 s over the shift's coefficient A (U_s = c/10, the
+    scene's) at 50^2, 100^2 and 200^2: where the optimum lies at each resolution (issue 46's
+    convergence study)."""
+    grid = {50: [4, 8, 16], 100: [2, 4, 8], 200: [1, 2, 4, 8]}
+    if quick:
+        grid = {50: [4, 8]}
+    runs = {(n, A): (f"taylor_green_{n}_A{A:g}", [f"resolution.d0={1.0 / n}", "output.end_time=1.0",
+                                                 f"physics.shifting_coefficient={A}"])
+            for n, As in grid.items() for A in As}
+    done = series(eng, "taylor_green", runs)
+    out = {}
+    for (n, A), (s, path) in sorted(done.items()):
+        res = {"status": s["status"], "message": s["message"], "wall_time_s": s["wall_time_s"]}
+        if s["status"] == "finished":
+            res["L1 velocity error / amplitude at 1 s"] = tgv_l1(Run(path).frame(time=1.0))
+        out[f"{n}x{n}, A = {A:g}"] = res
+    return out
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--quick", action="store_true")
@@ -862,7 +886,8 @@ def main():
               "square_drop": square, "poiseuille": poiseuille, "couette": couette,
               "taylor_green": taylor_green, "cavity": cavity, "taylor_culick": taylor_culick, "laplace_disc": laplace_disc,
               "capillary_times": capillary_times, "laplace_realisations": laplace_realisations,
-              "oscillating_drop": oscillating_drop, "axisymmetric": axisymmetric}
+              "oscillating_drop": oscillating_drop, "axisymmetric": axisymmetric,
+              "taylor_green_shift": taylor_green_shift}
     ap.add_argument("--only", nargs="+", choices=sorted(scenes))
     ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                     help="an override for every run (repeatable): the results go to validation.json "
