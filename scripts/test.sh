@@ -48,7 +48,10 @@ cmake --build build-asan -j "$(nproc)"
 # tests run Wendland's code sanitized. And the dam break to t sqrt(g/H) = 7 and the vortex to 2 s
 # (6 s each): their shifting, generalised walls and probes run sanitized in the Shifting*,
 # GeneralisedWalls*, Probes* and Robustness.* tests, the vortex's code in TaylorGreenVortexDecays*.
-suite build-asan -E '^Validation\.(PairwiseSurfaceTensionHoldsADiscAtTheLaplacePressure|WendlandKernelHoldsTheCoarseDiscAtTheLaplacePressure|DamBreakWallPressureMatchesBuchner|TaylorGreenAmplitudeWithAndWithoutShifting)$'
+# And the ERK tables' orders on the axisymmetric drop (20 runs, 0.5 s each, several times that
+# sanitized): the same tables run sanitized in the plane, the axisymmetric code in pc's order
+# test and the Axisymmetric.* tests.
+suite build-asan -E '^(Validation\.(PairwiseSurfaceTensionHoldsADiscAtTheLaplacePressure|WendlandKernelHoldsTheCoarseDiscAtTheLaplacePressure|DamBreakWallPressureMatchesBuchner|TaylorGreenAmplitudeWithAndWithoutShifting)|Tables/ErkOrder\.FixedStepConvergesAtDesignOrderAxisymmetric/.*)$'
 
 echo "== fuzzing the scene reader for 60 s (build-fuzz/)"
 ./scripts/fuzz.sh 60
