@@ -53,4 +53,10 @@ if(CROWNSPH_MPI)
             ${CMAKE_SOURCE_DIR}/cases/paper_case2_coarse.toml)
   set_tests_properties(Mpi.CommandLineGivesTheOneProcessAnswer PROPERTIES
     ENVIRONMENT "${CROWNSPH_MPI_ENV}" TIMEOUT 600 PROCESSORS 2)
+  # The axisymmetric geometry's planar masses and hoop terms across the slabs' halo.
+  add_test(NAME Mpi.AxisymmetricGivesTheOneProcessAnswer
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi_cli.sh $<TARGET_FILE:crownsph> ${MPIEXEC_EXECUTABLE}
+            ${CMAKE_SOURCE_DIR}/cases/hydrostatic_cylinder.toml)
+  set_tests_properties(Mpi.AxisymmetricGivesTheOneProcessAnswer PROPERTIES
+    ENVIRONMENT "${CROWNSPH_MPI_ENV}" TIMEOUT 600 PROCESSORS 2)
 endif()
