@@ -12,7 +12,6 @@
 #include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 
 #include "crownsph/ghosts/ghosts.hpp"
 #include "crownsph/terms/surface/pair_lambda.hpp"
@@ -78,13 +77,15 @@ std::vector<double> least_squares(const std::vector<std::vector<double>>& A,
   return x;
 }
 
-// On the flat lattice face (d0 = sigma = 1, rows from the face down): k, and the face's mean
-// lambda. The pairs pull the band's rows together across the face; the rows' pressures p_r that
-// balance them are solved for (least squares over rows deeper than the unknowns, where their
-// alternating tail has died out), and k makes pairs and pressures carry sigma across a cut between
-// two columns. Calibrated on the Kirkwood-Buff tension alone a face carried 0.933 sigma, because
-// the discrete pressure of (8) transmits more along a free face than a continuum's would.
+// On the flat lattice face (d0 = sigma = 1, rows from the face down): the interface delta's C, k,
+// and the face's mean lambda. The pairs pull the band's rows together across the face; the rows'
+// pressures p_r that balance them are solved for (least squares over rows deeper than the
+// unknowns, where their alternating tail has died out), and k makes pairs and pressures carry
+// sigma across a cut between two columns. Calibrated on the Kirkwood-Buff tension alone a face
+// carried 0.933 sigma: the discrete pressure of (8) transmits more along a free face than a
+// continuum's would.
 struct Calibration {
+  double C;  // the interface delta's constant (interface_delta_constant)
   double k, lambda_flat;
 };
 Calibration calibrate(const Kernel& kernel) {
@@ -151,16 +152,13 @@ Calibration calibrate(const Kernel& kernel) {
   });
   double T = 0;
   for (int r = 0; r < rows; ++r) T += share[r];
-  return {1.0 / T, sa / st};
+  return {C, 1.0 / T, sa / st};
 }
 
 class PairTension final : public Term {
  public:
   PairTension(const Scene& scene, ParticleArrays& P)
-      : delta_lattice_(interface_delta_constant(
-            interface_delta_rows(lattice_kernel(scene), kThreshold, Measure::Deficiency),
-            lattice_kernel(scene))),
-        cal_(calibrate(lattice_kernel(scene))),
+      : cal_(calibrate(lattice_kernel(scene))),
         inv_bulk_colour_(1.0 / lattice_bulk_colour(lattice_kernel(scene))),
         inv_w0_(1.0 / Kernel(scene.derived.h, scene.kernel).w(scene.d0)),
         inv_wbb_(1.0 / Kernel(scene.derived.h, scene.kernel).w(kBandBulk * scene.d0)),
@@ -177,7 +175,7 @@ class PairTension final : public Term {
     colour(P, c.nl, P.field(colour_).data(), &close_, inv_w0_);
     c.ghosts.refresh(P, {{&P.field(colour_), Parity::Even}});
     n_.compute(c, P.field(colour_).data(), kThreshold / c.mp.h, 1.0);
-    interface_delta(P, c.nl, n_, deficiencies(P), delta_lattice_, Kernel(c.mp.h, c.mp.kernel),
+    interface_delta(P, c.nl, n_, deficiencies(P), cal_.C, Kernel(c.mp.h, c.mp.kernel),
                     P.field(delta_).data());
     shares(P, c.mp.d0);
     c.ghosts.refresh(P, {{&P.field(delta_), Parity::Even}, {&P.field(share_), Parity::Even}});
@@ -344,7 +342,6 @@ class PairTension final : public Term {
     fy += f * dy;
   }
 
-  double delta_lattice_;  // C of interface_delta_constant
   Calibration cal_;
   double inv_bulk_colour_, inv_w0_, inv_wbb_;  // 1 / the lattice bulk's colour, W(d0), W(r_bb)
   ParticleArrays::FieldId colour_;
